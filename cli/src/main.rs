@@ -1,0 +1,39 @@
+//! `sagnac`: check gyro specs, simulate them, analyse recordings.
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+mod allan;
+mod check;
+mod sim;
+
+/// Exit codes: 0 success (warnings may be printed), 1 the input is wrong (a spec error,
+/// a bad recording), 2 usage error (clap), 3 an I/O or internal failure.
+#[derive(Parser)]
+#[command(name = "sagnac", version, about = "Compile FOG error-model specs into simulators and compensators; analyse gyro recordings")]
+#[command(propagate_version = true)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Check a gyro spec and print a summary of the checked model (engineering units and SI).
+    Check(check::Args),
+    /// Simulate a scene of a spec with the generic model; write CSV or .npy.
+    Sim(sim::Args),
+    /// Allan deviation (and friends) of a recording, with confidence intervals.
+    Allan(allan::Args),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let code = match cli.command {
+        Command::Check(a) => check::run(a),
+        Command::Sim(a) => sim::run(a),
+        Command::Allan(a) => allan::run(a),
+    };
+    ExitCode::from(code)
+}

@@ -1,0 +1,1 @@
+//! Expression language (owned by the units/expr work).

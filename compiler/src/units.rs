@@ -1,0 +1,1 @@
+//! Units and dimensions (owned by the units/expr work).

@@ -1,0 +1,1 @@
+//! The `sagnac` binary end to end.
