@@ -1,1 +1,0 @@
-//! The `sagnac` binary end to end.

@@ -1,0 +1,1 @@
+//! cli_allan integration tests.

@@ -1,0 +1,1 @@
+//! cli_check integration tests.

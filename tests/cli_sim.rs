@@ -1,0 +1,1 @@
+//! cli_sim integration tests.

@@ -1,0 +1,1 @@
+//! ir integration tests.
