@@ -22,9 +22,20 @@ pub mod __private {
 ///
 /// Arguments: the spec path (a string literal), then optionally `scene = "NAME"`,
 /// `name = module_ident`, `float = f32`.
+#[cfg(feature = "sim")]
 #[macro_export]
 macro_rules! gyro {
     ($($args:tt)*) => {
-        $crate::__private::gyro_impl!($crate, $($args)*);
+        $crate::__private::gyro_impl!($crate, sim = true, $($args)*);
+    };
+}
+
+/// Expands a gyro spec into a module holding the `no_std` `Compensator` (this build of the
+/// facade has no `sim` feature, so no `Simulator` is generated).
+#[cfg(not(feature = "sim"))]
+#[macro_export]
+macro_rules! gyro {
+    ($($args:tt)*) => {
+        $crate::__private::gyro_impl!($crate, sim = false, $($args)*);
     };
 }

@@ -33,6 +33,7 @@ pub struct Builder {
     out_dir: Option<PathBuf>,
     float: Float,
     runtime_path: String,
+    simulator: bool,
 }
 
 impl Default for Builder {
@@ -65,7 +66,13 @@ impl std::error::Error for Error {}
 
 impl Builder {
     pub fn new() -> Self {
-        Builder { jobs: Vec::new(), out_dir: None, float: Float::F64, runtime_path: "::sagnac::runtime".into() }
+        Builder {
+            jobs: Vec::new(),
+            out_dir: None,
+            float: Float::F64,
+            runtime_path: "::sagnac::runtime".into(),
+            simulator: true,
+        }
     }
 
     /// Adds a spec; the path is relative to the package root (`CARGO_MANIFEST_DIR`).
@@ -93,6 +100,12 @@ impl Builder {
     /// Emits the compensator in f32 (for embedded targets); the simulator stays f64.
     pub fn float32(mut self) -> Self {
         self.float = Float::F32;
+        self
+    }
+
+    /// Emits only the `no_std` compensator (for firmware that has no use for the simulator).
+    pub fn compensator_only(mut self) -> Self {
+        self.simulator = false;
         self
     }
 
@@ -136,6 +149,7 @@ impl Builder {
                 scene: job.scene.clone(),
                 float: self.float,
                 spec_label: job.spec.display().to_string(),
+                simulator: self.simulator,
             };
             let generated = codegen::generate(&checked, &opts)
                 .map_err(|d| Error::Spec { spec: job.spec.clone(), rendered: d.render_plain() })?;

@@ -17,8 +17,9 @@ use syn::{Ident, LitStr, Token};
 pub fn gyro_impl(input: proc_macro::TokenStream) -> proc_macro::TokenStream {
     let input = TokenStream::from(input);
     let (krate, rest) = split_krate(input);
+    let (simulator, rest) = split_sim_flag(rest);
     match syn::parse2::<Args>(rest) {
-        Ok(args) => expand(krate, args).into(),
+        Ok(args) => expand(krate, simulator, args).into(),
         Err(e) => e.to_compile_error().into(),
     }
 }
@@ -36,6 +37,21 @@ fn split_krate(input: TokenStream) -> (TokenStream, TokenStream) {
         krate.extend([tt]);
     }
     (krate, iter.collect())
+}
+
+/// The facade passes `sim = true|false` (its `sim` feature) after `$crate`: without it only the
+/// `no_std` compensator is emitted.
+fn split_sim_flag(input: TokenStream) -> (bool, TokenStream) {
+    let tokens: Vec<TokenTree> = input.clone().into_iter().collect();
+    if let [TokenTree::Ident(key), TokenTree::Punct(eq), TokenTree::Ident(val), TokenTree::Punct(comma), rest @ ..] =
+        tokens.as_slice()
+        && key == "sim"
+        && eq.as_char() == '='
+        && comma.as_char() == ','
+    {
+        return (val == "true", rest.iter().cloned().collect());
+    }
+    (true, input)
 }
 
 struct Args {
@@ -79,7 +95,7 @@ impl Parse for Args {
     }
 }
 
-fn expand(krate: TokenStream, args: Args) -> TokenStream {
+fn expand(krate: TokenStream, simulator: bool, args: Args) -> TokenStream {
     let span = args.path.span();
     let rel = args.path.value();
     let root = std::env::var_os("CARGO_MANIFEST_DIR").map(PathBuf::from).unwrap_or_default();
@@ -95,6 +111,7 @@ fn expand(krate: TokenStream, args: Args) -> TokenStream {
         scene: args.scene.as_ref().map(LitStr::value),
         float: args.float,
         spec_label: rel.clone(),
+        simulator,
     };
     let result = sagnac_compiler::compile_file(&path)
         .and_then(|checked| codegen::generate(&checked, &opts).map(|g| (checked, g)));
@@ -116,10 +133,10 @@ fn expand(krate: TokenStream, args: Args) -> TokenStream {
             let msg = diags.render_plain();
             let err = syn::Error::new(span, msg).to_compile_error();
             // A stub module so that one bad spec gives one error, not one per use of the module.
+            let stub = codegen::stub_module(&stub_name.to_string(), &opts);
             quote! {
                 #err
-                #[allow(dead_code)]
-                pub mod #stub_name {}
+                #stub
             }
         }
     }

@@ -1,0 +1,3 @@
+fn main() {
+    sagnac_build::Builder::new().spec("../../spec/vg910q.yaml").compile_or_exit();
+}
