@@ -1,0 +1,222 @@
+//! Noise generators, exact in discrete time (math-reference §1.1–1.3). Each owns its
+//! [`Stream`]; rates are in rad/s, time index `k` → `t = k as f64 · dt`.
+//!
+//! Draw order within a term is fixed and documented on each `step`.
+
+use std::vec::Vec;
+
+use crate::KernelError;
+use crate::gm::{GmSection, check_dt};
+use crate::stream::{Stream, TermId};
+
+/// Quantization (angle) noise: `y_k = (Q/dt)·(w_{k+1} − w_k)`, i.e. differenced white angle
+/// noise `e = Q·w`; AVAR = 3Q²/τ² exactly. The first `w` is drawn at construction.
+#[derive(Debug, Clone)]
+pub struct Quantization {
+    pub stream: Stream,
+    /// `Q / dt`.
+    pub gain: f64,
+    pub prev: f64,
+}
+
+impl Quantization {
+    pub fn new(seed: u64, q: f64, dt: f64) -> Result<Self, KernelError> {
+        check_dt(dt)?;
+        let mut stream = Stream::new(seed, TermId::Quantization);
+        let prev = stream.normal();
+        Ok(Self {
+            stream,
+            gain: q / dt,
+            prev,
+        })
+    }
+
+    /// One draw; `gain·(w − prev)`.
+    #[inline(always)]
+    pub fn step(&mut self) -> f64 {
+        let w = self.stream.normal();
+        let y = self.gain * (w - self.prev);
+        self.prev = w;
+        y
+    }
+}
+
+/// Angle random walk: white rate samples `y_k = (N/√dt)·w_k`; AVAR = N²/τ.
+#[derive(Debug, Clone)]
+pub struct Arw {
+    pub stream: Stream,
+    /// `N / √dt`.
+    pub gain: f64,
+}
+
+impl Arw {
+    pub fn new(seed: u64, n: f64, dt: f64) -> Result<Self, KernelError> {
+        check_dt(dt)?;
+        Ok(Self {
+            stream: Stream::new(seed, TermId::Arw),
+            gain: n / libm::sqrt(dt),
+        })
+    }
+
+    #[inline(always)]
+    pub fn step(&mut self) -> f64 {
+        self.gain * self.stream.normal()
+    }
+}
+
+/// Rate random walk, interval-averaged (exact for every m): with Brownian end points
+/// `b_{k+1} = b_k + K√dt·w1_k`, the interval mean is `(b_k + b_{k+1})/2 + K√(dt/12)·w2_k`.
+/// `b_0 = 0` (the walk starts at zero at turn-on).
+#[derive(Debug, Clone)]
+pub struct Rrw {
+    pub stream: Stream,
+    /// `K·√dt`.
+    pub step_gain: f64,
+    /// `K·√(dt/12)`.
+    pub bridge_gain: f64,
+    pub b: f64,
+}
+
+impl Rrw {
+    pub fn new(seed: u64, k: f64, dt: f64) -> Result<Self, KernelError> {
+        check_dt(dt)?;
+        Ok(Self {
+            stream: Stream::new(seed, TermId::Rrw),
+            step_gain: k * libm::sqrt(dt),
+            bridge_gain: k * libm::sqrt(dt / 12.0),
+            b: 0.0,
+        })
+    }
+
+    /// Draws `w1` then `w2`; `b' = b + step_gain·w1`, `y = 0.5·(b + b') + bridge_gain·w2`.
+    #[inline(always)]
+    pub fn step(&mut self) -> f64 {
+        let w1 = self.stream.normal();
+        let w2 = self.stream.normal();
+        let next = self.b + self.step_gain * w1;
+        let y = 0.5 * (self.b + next) + self.bridge_gain * w2;
+        self.b = next;
+        y
+    }
+}
+
+/// A GM section with its own stream, started stationary (`x_0 = σ·w_0`, first draw).
+#[derive(Debug, Clone)]
+pub struct GmTerm {
+    pub stream: Stream,
+    pub section: GmSection,
+}
+
+impl GmTerm {
+    pub fn new(seed: u64, id: TermId, sigma: f64, tc: f64, dt: f64) -> Result<Self, KernelError> {
+        let mut section = GmSection::new(sigma, tc, dt)?;
+        let mut stream = Stream::new(seed, id);
+        section.start_stationary(sigma, stream.normal());
+        Ok(Self { stream, section })
+    }
+
+    /// One draw; returns the new state `φ·x + drive·w`.
+    #[inline(always)]
+    pub fn step(&mut self) -> f64 {
+        let w = self.stream.normal();
+        self.section.step(w)
+    }
+}
+
+/// A sum of GM terms, added in order: `((x_0 + x_1) + x_2) + …` (no leading 0.0).
+#[derive(Debug, Clone)]
+pub struct GmSum {
+    pub terms: Vec<GmTerm>,
+}
+
+impl GmSum {
+    /// `None` for an empty sum.
+    #[inline(always)]
+    pub fn step(&mut self) -> Option<f64> {
+        let mut it = self.terms.iter_mut();
+        let mut acc = it.next()?.step();
+        for t in it {
+            acc += t.step();
+        }
+        Some(acc)
+    }
+}
+
+/// Correlation times of the bias-instability sections (placement rule §1.3c):
+/// `Tc_min = τ_lo/19`, `Tc_max = 6.3·τ_hi`, `Tc_j = Tc_min·10^(j/n)` for
+/// `j = 0..J`, `J = ceil(n·log10(Tc_max/Tc_min)) + 1`, so the last pole is at or above Tc_max
+/// and the floor is within 2 % over the whole `[τ_lo, τ_hi]`. (The reference's worked example
+/// counts one pole fewer, which leaves the top of the window short by up to one pole spacing.)
+pub fn bi_correlation_times(
+    tau_lo: f64,
+    tau_hi: f64,
+    per_decade: f64,
+) -> Result<Vec<f64>, KernelError> {
+    if !(tau_lo > 0.0 && tau_lo.is_finite()) {
+        return Err(KernelError::NotPositive("bias-instability window start"));
+    }
+    if !(tau_hi > tau_lo && tau_hi.is_finite()) {
+        return Err(KernelError::OutOfRange(
+            "bias-instability window must satisfy 0 < tau_lo < tau_hi",
+        ));
+    }
+    if !(per_decade > 0.0 && per_decade <= 100.0) {
+        return Err(KernelError::OutOfRange(
+            "bias-instability sections per decade must lie in (0, 100]",
+        ));
+    }
+    let tc_min = tau_lo / 19.0;
+    let tc_max = 6.3 * tau_hi;
+    let decades = libm::log10(tc_max / tc_min);
+    // Guard against 14.000000000000002 → 15 from rounding of log10.
+    let count = libm::ceil(per_decade * decades - 1e-9) as usize + 1;
+    if count > 10_000 {
+        return Err(KernelError::OutOfRange(
+            "bias-instability window needs more than 10000 sections",
+        ));
+    }
+    Ok((0..count)
+        .map(|j| tc_min * libm::pow(10.0, j as f64 / per_decade))
+        .collect())
+}
+
+/// Stationary σ of each bias-instability section: `s_j² = B²·ln10/(π n)`.
+pub fn bi_section_sigma(b: f64, per_decade: f64) -> f64 {
+    b * libm::sqrt(core::f64::consts::LN_10 / (core::f64::consts::PI * per_decade))
+}
+
+/// Bias instability B as a sum of GM sections (streams `TermId::BiSection(j)`).
+pub fn bias_instability(
+    seed: u64,
+    b: f64,
+    tau_lo: f64,
+    tau_hi: f64,
+    per_decade: f64,
+    dt: f64,
+) -> Result<GmSum, KernelError> {
+    let sigma = bi_section_sigma(b, per_decade);
+    let terms = bi_correlation_times(tau_lo, tau_hi, per_decade)?
+        .into_iter()
+        .enumerate()
+        .map(|(j, tc)| GmTerm::new(seed, TermId::BiSection(j as u32), sigma, tc, dt))
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(GmSum { terms })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn placement_covers_the_window() {
+        let tcs = bi_correlation_times(0.1, 1e4, 2.0).unwrap();
+        assert_eq!(tcs.len(), 16);
+        assert!((tcs[0] - 0.1 / 19.0).abs() < 1e-15);
+        assert!(*tcs.last().unwrap() >= 6.3e4);
+        let tcs = bi_correlation_times(1.9, 0.1 / 6.3 * 1e4, 2.0).unwrap();
+        // Exactly 4 decades: 8 spacings, 9 poles, no spurious extra pole.
+        assert_eq!(tcs.len(), 9);
+        assert!(bi_correlation_times(1.0, 1.0, 2.0).is_err());
+        assert!(bi_correlation_times(1.0, 2.0, 0.0).is_err());
+    }
+}

@@ -1,0 +1,146 @@
+//! The scene driver: runs a [`Simulator`] over a [`Scene`] (profiles, duration, rate).
+//!
+//! Sample `k` is at `t = k as f64 · dt`, `dt = 1/sample_rate`, `k = 0..round(duration·rate)`;
+//! ω and T_e are the profiles evaluated at `t` ([`crate::profile`]). Output is identical
+//! whatever the chunk sizes passed to [`SceneSim::fill`].
+
+use crate::model::{GyroModel, Scene};
+use crate::profile::{Ambient, Rate};
+use crate::simulator::{SimError, Simulator, Terms};
+
+/// One sample of a scene.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Sample {
+    pub t_s: f64,
+    pub rate_true_rad_s: f64,
+    pub temp_ambient_k: f64,
+    pub temp_gyro_k: f64,
+    pub u_v: f64,
+    pub saturated: bool,
+}
+
+/// A simulation of one scene and seed.
+#[derive(Debug, Clone)]
+pub struct SceneSim<'a> {
+    sim: Simulator,
+    rate: Rate<'a>,
+    ambient: Ambient<'a>,
+    dt: f64,
+    k: u64,
+    len: u64,
+}
+
+impl<'a> SceneSim<'a> {
+    /// `seed` overrides the scene's seed; `duration_s` its duration.
+    pub fn new(
+        model: &GyroModel,
+        scene: &'a Scene,
+        seed: Option<u64>,
+        duration_s: Option<f64>,
+    ) -> Result<Self, SimError> {
+        let fs = scene.sample_rate_hz;
+        if !(fs > 0.0 && fs.is_finite()) {
+            return Err(SimError::Invalid(format!(
+                "sample rate must be positive, got {fs} Hz"
+            )));
+        }
+        let duration = duration_s.unwrap_or(scene.duration_s);
+        if !(duration >= 0.0 && duration.is_finite()) {
+            return Err(SimError::Invalid(format!(
+                "duration must be finite and non-negative, got {duration} s"
+            )));
+        }
+        let n = (duration * fs).round();
+        if n >= 2f64.powi(53) {
+            return Err(SimError::Invalid(format!("{n} samples is too many")));
+        }
+        if scene.ambient.t_s.is_empty() || scene.ambient.t_s.len() != scene.ambient.temp_k.len() {
+            return Err(SimError::Invalid(
+                "ambient profile needs matching, non-empty time and temperature lists".into(),
+            ));
+        }
+        let dt = 1.0 / fs;
+        Ok(Self {
+            sim: Simulator::new(model, seed.unwrap_or(scene.seed), dt)?,
+            rate: Rate::new(&scene.rate),
+            ambient: Ambient::new(&scene.ambient),
+            dt,
+            k: 0,
+            len: n as u64,
+        })
+    }
+
+    /// Total number of samples of the run.
+    pub fn len(&self) -> u64 {
+        self.len
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    pub fn remaining(&self) -> u64 {
+        self.len - self.k
+    }
+
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    pub fn simulator(&self) -> &Simulator {
+        &self.sim
+    }
+
+    #[inline]
+    fn inputs(&mut self) -> (f64, f64, f64) {
+        let t = self.k as f64 * self.dt;
+        self.k += 1;
+        (t, self.rate.at(t), self.ambient.at(t))
+    }
+
+    fn sample(t: f64, w: f64, te: f64, o: crate::simulator::Output) -> Sample {
+        Sample {
+            t_s: t,
+            rate_true_rad_s: w,
+            temp_ambient_k: te,
+            temp_gyro_k: o.temp_gyro_k,
+            u_v: o.u_v,
+            saturated: o.saturated,
+        }
+    }
+
+    /// Fill `buf` with the next samples; returns how many were written (0 at the end).
+    pub fn fill(&mut self, buf: &mut [Sample]) -> usize {
+        let n = buf.len().min(self.remaining() as usize);
+        for s in &mut buf[..n] {
+            let (t, w, te) = self.inputs();
+            *s = Self::sample(t, w, te, self.sim.step(w, te));
+        }
+        n
+    }
+
+    /// Like [`SceneSim::fill`], with each term's contribution in `terms` (same length used:
+    /// the shorter of the two buffers).
+    pub fn fill_terms(&mut self, buf: &mut [Sample], terms: &mut [Terms]) -> usize {
+        let n = buf.len().min(terms.len()).min(self.remaining() as usize);
+        for (s, tm) in buf[..n].iter_mut().zip(&mut terms[..n]) {
+            let (t, w, te) = self.inputs();
+            let (o, x) = self.sim.step_terms(w, te);
+            *s = Self::sample(t, w, te, o);
+            *tm = x;
+        }
+        n
+    }
+}
+
+impl Iterator for SceneSim<'_> {
+    type Item = Sample;
+
+    fn next(&mut self) -> Option<Sample> {
+        if self.k >= self.len {
+            return None;
+        }
+        let (t, w, te) = self.inputs();
+        Some(Self::sample(t, w, te, self.sim.step(w, te)))
+    }
+}
