@@ -1,0 +1,324 @@
+//! The estimators of math-reference §2.1 on θ (NIST SP 1065 definitions).
+//!
+//! All sums of squares use four independent accumulators per chunk and fixed-size chunks
+//! combined in chunk order, so the result is bit-identical whatever the thread count.
+
+use std::vec::Vec;
+
+use super::theta::Phase;
+use super::{AnalysisError, Theta, max_m};
+
+/// Which deviation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Kind {
+    /// Fully overlapping Allan deviation (the default).
+    Oadev,
+    /// Non-overlapping Allan deviation.
+    Adev,
+    /// Modified Allan deviation.
+    Mdev,
+    /// Overlapping Hadamard deviation.
+    Ohdev,
+    /// Total deviation (SP 1065: reflection at both ends).
+    Totdev,
+}
+
+impl Kind {
+    pub fn name(self) -> &'static str {
+        match self {
+            Kind::Oadev => "oadev",
+            Kind::Adev => "adev",
+            Kind::Mdev => "mdev",
+            Kind::Ohdev => "ohdev",
+            Kind::Totdev => "totdev",
+        }
+    }
+}
+
+/// One estimate before confidence intervals.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RawPoint {
+    pub tau: f64,
+    pub m: usize,
+    /// Number of squared terms summed.
+    pub n: usize,
+    /// The variance (physical units²).
+    pub var: f64,
+}
+
+/// Stored angle sample: the differences are formed in the storage type (exact for i64,
+/// whose |θ| is bounded at build time) and converted to f64 afterwards.
+pub(crate) trait Ph: Copy + Send + Sync {
+    fn d2(a: Self, b: Self, c: Self) -> f64;
+    fn d3(a: Self, b: Self, c: Self, d: Self) -> f64;
+    /// 2p − v (TOTDEV reflection).
+    fn reflect(p: Self, v: Self) -> Self;
+    /// Window sums for MDEV: exact i128 for integers, f64 (periodically re-summed) otherwise.
+    type W: Copy + Send + Sync;
+    fn wsum(x: &[Self]) -> Self::W;
+    fn wstep(w: Self::W, add: Self, sub: Self) -> Self::W;
+    fn wd2(a: Self::W, b: Self::W, c: Self::W) -> f64;
+    const EXACT: bool;
+}
+
+impl Ph for f64 {
+    #[inline(always)]
+    fn d2(a: f64, b: f64, c: f64) -> f64 {
+        (c - b) - (b - a)
+    }
+    #[inline(always)]
+    fn d3(a: f64, b: f64, c: f64, d: f64) -> f64 {
+        (d - a) - 3.0 * (c - b)
+    }
+    #[inline(always)]
+    fn reflect(p: f64, v: f64) -> f64 {
+        p + (p - v)
+    }
+    type W = f64;
+    fn wsum(x: &[f64]) -> f64 {
+        x.iter().sum()
+    }
+    #[inline(always)]
+    fn wstep(w: f64, add: f64, sub: f64) -> f64 {
+        w + (add - sub)
+    }
+    #[inline(always)]
+    fn wd2(a: f64, b: f64, c: f64) -> f64 {
+        (c - b) - (b - a)
+    }
+    const EXACT: bool = false;
+}
+
+impl Ph for i64 {
+    #[inline(always)]
+    fn d2(a: i64, b: i64, c: i64) -> f64 {
+        (c - 2 * b + a) as f64
+    }
+    #[inline(always)]
+    fn d3(a: i64, b: i64, c: i64, d: i64) -> f64 {
+        (d - 3 * c + 3 * b - a) as f64
+    }
+    #[inline(always)]
+    fn reflect(p: i64, v: i64) -> i64 {
+        2 * p - v
+    }
+    type W = i128;
+    fn wsum(x: &[i64]) -> i128 {
+        x.iter().map(|&v| i128::from(v)).sum()
+    }
+    #[inline(always)]
+    fn wstep(w: i128, add: i64, sub: i64) -> i128 {
+        w + i128::from(add - sub)
+    }
+    #[inline(always)]
+    fn wd2(a: i128, b: i128, c: i128) -> f64 {
+        (c - 2 * b + a) as f64
+    }
+    const EXACT: bool = true;
+}
+
+/// Terms per chunk of the parallel sums (fixed: the summation order must not depend on
+/// the thread count).
+const CHUNK: usize = 1 << 18;
+
+/// Σ over k in 0..n of term(k)², chunked and combined in order.
+fn chunked_sum<F>(n: usize, threads: usize, f: F) -> f64
+where
+    F: Fn(usize, usize) -> f64 + Sync,
+{
+    let chunks = n.div_ceil(CHUNK);
+    let threads = threads.clamp(1, chunks.max(1));
+    let mut parts = vec![0.0f64; chunks];
+    if threads <= 1 || chunks < 2 {
+        for (c, p) in parts.iter_mut().enumerate() {
+            *p = f(c * CHUNK, ((c + 1) * CHUNK).min(n));
+        }
+    } else {
+        let per = chunks.div_ceil(threads);
+        std::thread::scope(|s| {
+            for (t, slot) in parts.chunks_mut(per).enumerate() {
+                let f = &f;
+                s.spawn(move || {
+                    for (i, p) in slot.iter_mut().enumerate() {
+                        let c = t * per + i;
+                        *p = f(c * CHUNK, ((c + 1) * CHUNK).min(n));
+                    }
+                });
+            }
+        });
+    }
+    parts.iter().sum()
+}
+
+/// Four-accumulator sum of squares of the overlapping second differences with lag m,
+/// k in lo..hi.
+#[inline(never)]
+fn ssq_d2<T: Ph>(x: &[T], m: usize, lo: usize, hi: usize) -> f64 {
+    let a = &x[lo..hi];
+    let b = &x[lo + m..hi + m];
+    let c = &x[lo + 2 * m..hi + 2 * m];
+    let mut acc = [0.0f64; 4];
+    let n4 = a.len() / 4 * 4;
+    let mut k = 0;
+    while k < n4 {
+        for (j, s) in acc.iter_mut().enumerate() {
+            let d = T::d2(a[k + j], b[k + j], c[k + j]);
+            *s += d * d;
+        }
+        k += 4;
+    }
+    for k in n4..a.len() {
+        let d = T::d2(a[k], b[k], c[k]);
+        acc[k % 4] += d * d;
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3])
+}
+
+#[inline(never)]
+fn ssq_d3<T: Ph>(x: &[T], m: usize, lo: usize, hi: usize) -> f64 {
+    let a = &x[lo..hi];
+    let b = &x[lo + m..hi + m];
+    let c = &x[lo + 2 * m..hi + 2 * m];
+    let d = &x[lo + 3 * m..hi + 3 * m];
+    let mut acc = [0.0f64; 4];
+    let n4 = a.len() / 4 * 4;
+    let mut k = 0;
+    while k < n4 {
+        for (j, s) in acc.iter_mut().enumerate() {
+            let v = T::d3(a[k + j], b[k + j], c[k + j], d[k + j]);
+            *s += v * v;
+        }
+        k += 4;
+    }
+    for k in n4..a.len() {
+        let v = T::d3(a[k], b[k], c[k], d[k]);
+        acc[k % 4] += v * v;
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3])
+}
+
+/// (Σ squares, terms) of one estimator at one m, in stored units (before scale²/m² factors).
+fn sum_for<T: Ph>(x: &[T], kind: Kind, m: usize, threads: usize) -> (f64, usize, f64) {
+    let nx = x.len();
+    let mf = m as f64;
+    match kind {
+        Kind::Oadev => {
+            let n = nx - 2 * m;
+            let s = chunked_sum(n, threads, |lo, hi| ssq_d2(x, m, lo, hi));
+            (s, n, 2.0 * mf * mf)
+        }
+        Kind::Adev => {
+            let j = (nx - 1) / m; // J = floor(N/m) intervals, J+1 points
+            let n = j - 1;
+            let mut acc = [0.0f64; 4];
+            for i in 0..n {
+                let d = T::d2(x[i * m], x[(i + 1) * m], x[(i + 2) * m]);
+                acc[i % 4] += d * d;
+            }
+            ((acc[0] + acc[1]) + (acc[2] + acc[3]), n, 2.0 * mf * mf)
+        }
+        Kind::Ohdev => {
+            let n = nx - 3 * m;
+            let s = chunked_sum(n, threads, |lo, hi| ssq_d3(x, m, lo, hi));
+            (s, n, 6.0 * mf * mf)
+        }
+        Kind::Mdev => {
+            let n = nx - 3 * m + 1;
+            (mdev_sum(x, m, n), n, 2.0 * mf.powi(4))
+        }
+        Kind::Totdev => {
+            let n = nx - 2;
+            (totdev_sum(x, m), n, 2.0 * mf * mf)
+        }
+    }
+}
+
+/// Σ_j (W_{j+2m} − 2W_{j+m} + W_j)², W_i = Σ_{l=i}^{i+m−1} θ_l, j in 0..n. Sliding sums;
+/// for f64 re-summed from scratch every m steps so rounding cannot accumulate over the record
+/// (the prefix-sum form loses ~N^1.5 ulps, math-reference §2.2 item 5).
+fn mdev_sum<T: Ph>(x: &[T], m: usize, n: usize) -> f64 {
+    let mut acc = [0.0f64; 4];
+    let mut w0 = T::wsum(&x[0..m]);
+    let mut w1 = T::wsum(&x[m..2 * m]);
+    let mut w2 = T::wsum(&x[2 * m..3 * m]);
+    for j in 0..n {
+        if j > 0 {
+            if !T::EXACT && j % m == 0 {
+                w0 = T::wsum(&x[j..j + m]);
+                w1 = T::wsum(&x[j + m..j + 2 * m]);
+                w2 = T::wsum(&x[j + 2 * m..j + 3 * m]);
+            } else {
+                w0 = T::wstep(w0, x[j + m - 1], x[j - 1]);
+                w1 = T::wstep(w1, x[j + 2 * m - 1], x[j + m - 1]);
+                w2 = T::wstep(w2, x[j + 3 * m - 1], x[j + 2 * m - 1]);
+            }
+        }
+        let v = T::wd2(w0, w1, w2);
+        acc[j % 4] += v * v;
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3])
+}
+
+/// TOTVAR numerator: Σ_{k=1}^{Nx−2} (x*_{k−m} − 2x_k + x*_{k+m})² with the SP 1065 odd
+/// reflections x*_{−j} = 2x_0 − x_j and x*_{Nx−1+j} = 2x_{Nx−1} − x_{Nx−1−j} (0-based).
+fn totdev_sum<T: Ph>(x: &[T], m: usize) -> f64 {
+    let nx = x.len();
+    let last = nx - 1;
+    let at = |i: isize| -> T {
+        if i < 0 {
+            T::reflect(x[0], x[(-i) as usize])
+        } else if i as usize > last {
+            T::reflect(x[last], x[2 * last - i as usize])
+        } else {
+            x[i as usize]
+        }
+    };
+    let mut acc = [0.0f64; 4];
+    for k in 1..last {
+        let d = if k >= m && k + m <= last {
+            T::d2(x[k - m], x[k], x[k + m])
+        } else {
+            T::d2(at(k as isize - m as isize), x[k], at((k + m) as isize))
+        };
+        acc[k % 4] += d * d;
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3])
+}
+
+/// Raw estimates of `kind` at each averaging factor in `ms`; `threads` = 0 for all cores.
+pub fn deviations(
+    theta: &Theta,
+    kind: Kind,
+    ms: &[usize],
+    threads: usize,
+) -> Result<Vec<RawPoint>, AnalysisError> {
+    let n_rate = theta.len_rate();
+    let limit = max_m(kind, n_rate);
+    let threads = if threads == 0 {
+        std::thread::available_parallelism().map_or(1, |n| n.get())
+    } else {
+        threads
+    };
+    let scale2 = theta.scale() * theta.scale();
+    let mut out = Vec::with_capacity(ms.len());
+    for &m in ms {
+        if m == 0 || m > limit {
+            return Err(AnalysisError::TauOutOfRange {
+                tau: m as f64 * theta.dt(),
+                m,
+                max_m: limit,
+            });
+        }
+        let (s, n, denom) = match theta.phase() {
+            Phase::F64(x) => sum_for(x, kind, m, threads),
+            Phase::I64(x) => sum_for(x, kind, m, threads),
+        };
+        out.push(RawPoint {
+            tau: m as f64 * theta.dt(),
+            m,
+            n,
+            var: scale2 * s / (denom * n as f64),
+        });
+    }
+    Ok(out)
+}
