@@ -1,5 +1,72 @@
 //! sagnac-compiler: the gyro spec language (YAML + a pest expression language), its checks,
 //! the IR in SI units, and diagnostics. Front-ends (CLI, proc macro, build.rs) are thin over it.
+//!
+//! ```no_run
+//! let checked = sagnac_compiler::compile_file("spec/vg910q.yaml".as_ref())
+//!     .map_err(|d| eprint!("{}", d.render_plain()))
+//!     .unwrap();
+//! let model = checked.ir.model();
+//! ```
 
-pub mod units;
 pub mod expr;
+pub mod units;
+
+pub mod check;
+pub mod diag;
+pub mod ir;
+pub mod lower;
+pub mod syntax;
+
+use std::path::Path;
+
+pub use diag::{Diagnostic, Diagnostics, Severity};
+pub use ir::Ir;
+
+/// A spec that passed every check: its IR and the warnings it drew (possibly none).
+#[derive(Debug, Clone)]
+pub struct Checked {
+    pub ir: Ir,
+    pub warnings: Diagnostics,
+}
+
+/// Read and check a spec file. CSV paths in it are relative to its directory. The file is
+/// named in messages as `path` is written.
+pub fn compile_file(path: &Path) -> Result<Checked, Diagnostics> {
+    let name = path.display().to_string();
+    let bytes = match std::fs::read(path) {
+        Ok(b) => b,
+        Err(e) => {
+            let mut d = Diagnostics::new();
+            d.push(Diagnostic::error(
+                name,
+                0..0,
+                format!("cannot read the spec file: {e}"),
+            ));
+            return Err(d);
+        }
+    };
+    let base = path.parent().unwrap_or(Path::new(""));
+    match String::from_utf8(bytes) {
+        Ok(src) => compile_str(&name, &src, base),
+        Err(e) => {
+            let at = e.utf8_error().valid_up_to();
+            let lossy = String::from_utf8_lossy(e.as_bytes()).into_owned();
+            let mut d = Diagnostics::new();
+            d.add_source(name.clone(), lossy);
+            d.push(
+                Diagnostic::error(name, at..at, "the spec file is not valid UTF-8")
+                    .with_note("spec files are UTF-8 text (YAML)"),
+            );
+            Err(d)
+        }
+    }
+}
+
+/// Check a spec given as text. `file_name` names it in messages; CSV paths are relative to
+/// `base_dir`.
+pub fn compile_str(file_name: &str, src: &str, base_dir: &Path) -> Result<Checked, Diagnostics> {
+    match check::check(file_name, src, base_dir) {
+        (Some(ir), warnings) => Ok(Checked { ir, warnings }),
+        (None, diags) => Err(diags),
+    }
+}

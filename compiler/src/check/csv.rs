@@ -1,0 +1,317 @@
+//! CSV profile tables: `t, value` columns picked by header name, units given in the spec.
+//! Errors point into the CSV file (its text is registered with the diagnostics) at the line
+//! and field that is wrong.
+
+use std::ops::Range;
+use std::path::{Path, PathBuf};
+
+use super::reader::{Ctx, Fields};
+use super::value::{Expect, dim_of, scalar_text};
+use crate::diag::Diagnostic;
+use crate::ir::Table;
+use crate::syntax::{Kind, Node};
+
+pub(crate) const CSV_KEYS: &[&str] = &["file", "time", "value", "time_unit", "unit"];
+
+/// Largest CSV we read (bytes); a profile table is small, this only guards memory.
+const MAX_CSV_BYTES: u64 = 256 << 20;
+
+/// Read `{file, time, value, time_unit, unit}`: a table of t (s) and values in `value_ex.unit`.
+/// `read` collects the path of every file opened.
+pub(crate) fn read_table(
+    ctx: &mut Ctx,
+    node: &Node,
+    path: &str,
+    owner: Range<usize>,
+    base_dir: &Path,
+    value_ex: &Expect,
+    read: &mut Vec<PathBuf>,
+) -> Option<Table> {
+    let f = Fields::read(ctx, node, path, owner, CSV_KEYS)?;
+    let file_node = f.req(ctx, "file", "profile.csv");
+    let rel = file_node.and_then(|n| text(ctx, n, &f.child("file")));
+    let time_col = f.opt("time").and_then(|n| text(ctx, n, &f.child("time")));
+    let value_col = f.opt("value").and_then(|n| text(ctx, n, &f.child("value")));
+    let time_unit = match f.opt("time_unit") {
+        Some(n) => unit_affine(
+            ctx,
+            n,
+            &f.child("time_unit"),
+            &Expect::new("time unit", "s", "s", super::value::Sign::Any),
+        ),
+        None => Some((1.0, 0.0)),
+    };
+    let value_unit = f
+        .req(ctx, "unit", value_ex.example)
+        .and_then(|n| unit_affine(ctx, n, &f.child("unit"), value_ex));
+    let (file_node, rel, time_unit, value_unit) = (file_node?, rel?, time_unit?, value_unit?);
+
+    let full = base_dir.join(&rel);
+    let shown = full.display().to_string();
+    let bytes = match std::fs::metadata(&full).and_then(|m| {
+        if m.len() > MAX_CSV_BYTES {
+            Err(std::io::Error::other(format!(
+                "larger than {MAX_CSV_BYTES} bytes"
+            )))
+        } else {
+            std::fs::read(&full)
+        }
+    }) {
+        Ok(b) => b,
+        Err(e) => {
+            ctx.error(
+                file_node.span.clone(),
+                format!("cannot read CSV file `{shown}`: {e}"),
+            )
+            .notes
+            .push(format!(
+                "CSV paths are relative to the spec's directory ({})",
+                base_dir.display()
+            ));
+            return None;
+        }
+    };
+    read.push(full);
+    let text = match String::from_utf8(bytes) {
+        Ok(t) => t,
+        Err(e) => {
+            let at = e.utf8_error().valid_up_to();
+            let lossy = String::from_utf8_lossy(e.as_bytes()).into_owned();
+            ctx.diags.add_source(shown.clone(), lossy);
+            ctx.diags.push(Diagnostic::error(
+                shown,
+                at..at,
+                "the CSV file is not valid UTF-8",
+            ));
+            return None;
+        }
+    };
+    let mut errs = Vec::new();
+    let table = parse_table(&text, time_col.as_deref(), value_col.as_deref(), &mut errs);
+    if !errs.is_empty() {
+        ctx.diags.add_source(shown.clone(), text);
+        for (span, msg) in errs {
+            ctx.diags.push(Diagnostic::error(shown.clone(), span, msg));
+        }
+        // Also point at the spec, so the user sees which profile uses the file.
+        ctx.error(
+            file_node.span.clone(),
+            format!("CSV file `{shown}` has errors (reported above)"),
+        );
+        return None;
+    }
+    let (t, v) = table?;
+    let (ts, to) = time_unit;
+    let (vs, vo) = value_unit;
+    Some(Table {
+        file: rel,
+        span: file_node.span.clone(),
+        t_s: t.iter().map(|x| x * ts + to).collect(),
+        values: v.iter().map(|x| x * vs + vo).collect(),
+    })
+}
+
+fn text(ctx: &mut Ctx, n: &Node, path: &str) -> Option<String> {
+    match &n.kind {
+        Kind::Str(s) if !s.is_empty() => Some(s.clone()),
+        _ => {
+            ctx.wrong_type(n, path, "a non-empty string");
+            None
+        }
+    }
+}
+
+/// A unit as (scale, offset) to SI, checked against the expected dimension. Affine units
+/// (`degC`) are allowed here: CSV temperatures are absolute.
+fn unit_affine(ctx: &mut Ctx, n: &Node, path: &str, ex: &Expect) -> Option<(f64, f64)> {
+    let (text, _) = scalar_text(ctx, n, path, "a unit like `deg/s`")?;
+    match crate::expr::parse_unit(&text) {
+        Ok(u) => {
+            let want = dim_of(ex.unit);
+            if u.dim() != want {
+                ctx.error(
+                    n.span.clone(),
+                    format!(
+                        "`{path}` must be a unit of {want}, found `{text}` ({})",
+                        u.dim()
+                    ),
+                )
+                .help
+                .push(format!("e.g. `{}`", ex.unit));
+                return None;
+            }
+            let offset = u.to_si(0.0);
+            Some((u.to_si(1.0) - offset, offset))
+        }
+        Err(e) => {
+            let d = ctx.error(n.span.clone(), format!("in `{path}`: {}", e.message));
+            if let Some(h) = e.hint {
+                d.help.push(h);
+            }
+            None
+        }
+    }
+}
+
+/// Split a CSV into (t, value) columns. Blank lines and `#` lines are skipped; the first other
+/// line is the header. Errors carry byte spans into `text`.
+fn parse_table(
+    text: &str,
+    time_col: Option<&str>,
+    value_col: Option<&str>,
+    errs: &mut Vec<(Range<usize>, String)>,
+) -> Option<(Vec<f64>, Vec<f64>)> {
+    let mut lines = lines_with_offsets(text).filter(|(_, l)| {
+        let t = l.trim();
+        !t.is_empty() && !t.starts_with('#')
+    });
+    let Some((hdr_at, header)) = lines.next() else {
+        errs.push((0..0, "the CSV file has no header line and no data".into()));
+        return None;
+    };
+    let names: Vec<(Range<usize>, &str)> = fields(hdr_at, header).collect();
+    let find =
+        |want: Option<&str>, default: usize, what: &str, errs: &mut Vec<_>| -> Option<usize> {
+            match want {
+                None if default < names.len() => Some(default),
+                None => {
+                    errs.push((
+                    hdr_at..hdr_at + header.len(),
+                    format!(
+                        "the CSV header has {} column(s); the {what} column defaults to column {}",
+                        names.len(),
+                        default + 1
+                    ),
+                ));
+                    None
+                }
+                Some(w) => match names.iter().position(|(_, n)| *n == w) {
+                    Some(i) => Some(i),
+                    None => {
+                        let list: Vec<&str> = names.iter().map(|(_, n)| *n).collect();
+                        errs.push((
+                            hdr_at..hdr_at + header.len(),
+                            format!(
+                                "no column named `{w}` in the CSV header (columns: {})",
+                                list.join(", ")
+                            ),
+                        ));
+                        None
+                    }
+                },
+            }
+        };
+    let ti = find(time_col, 0, "time", errs);
+    let vi = find(value_col, 1, "value", errs);
+    let (ti, vi) = (ti?, vi?);
+    let mut t = Vec::new();
+    let mut v = Vec::new();
+    for (at, line) in lines {
+        let row: Vec<(Range<usize>, &str)> = fields(at, line).collect();
+        let line_no = text[..at].matches('\n').count() + 1;
+        let mut get = |i: usize, what: &str| -> Option<f64> {
+            let Some((span, s)) = row.get(i) else {
+                errs.push((
+                    at..at + line.len(),
+                    format!(
+                        "line {line_no}: missing the {what} column ({} fields, need {})",
+                        row.len(),
+                        i + 1
+                    ),
+                ));
+                return None;
+            };
+            match s.parse::<f64>() {
+                Ok(x) if x.is_finite() => Some(x),
+                _ => {
+                    errs.push((
+                        span.clone(),
+                        format!("line {line_no}: {what} `{s}` is not a finite number"),
+                    ));
+                    None
+                }
+            }
+        };
+        let (tv, vv) = (get(ti, "time"), get(vi, "value"));
+        if let (Some(tv), Some(vv)) = (tv, vv) {
+            if let Some(&last) = t.last() {
+                if tv <= last {
+                    let span = row[ti].0.clone();
+                    errs.push((
+                        span,
+                        format!("line {line_no}: time {tv} does not increase (previous {last})"),
+                    ));
+                }
+            }
+            t.push(tv);
+            v.push(vv);
+        }
+        if errs.len() >= 20 {
+            errs.push((at..at, "too many CSV errors; stopping here".into()));
+            return None;
+        }
+    }
+    if t.is_empty() && errs.is_empty() {
+        errs.push((
+            hdr_at..hdr_at + header.len(),
+            "the CSV file has a header but no data rows".into(),
+        ));
+    }
+    errs.is_empty().then_some((t, v))
+}
+
+/// Lines with the byte offset of their start (without the line break).
+fn lines_with_offsets(text: &str) -> impl Iterator<Item = (usize, &str)> {
+    let mut at = 0;
+    text.split_inclusive('\n').map(move |l| {
+        let start = at;
+        at += l.len();
+        (start, l.trim_end_matches(['\n', '\r']))
+    })
+}
+
+/// Comma-separated fields, trimmed, with their byte spans.
+fn fields(line_at: usize, line: &str) -> impl Iterator<Item = (Range<usize>, &str)> {
+    let mut at = line_at;
+    line.split(',').map(move |f| {
+        let start = at;
+        at += f.len() + 1;
+        let lead = f.len() - f.trim_start().len();
+        let t = f.trim();
+        (start + lead..start + lead + t.len(), t)
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parses_header_and_rows() {
+        let mut e = Vec::new();
+        let (t, v) = parse_table(
+            "# c\nt_s, rate\n0, 1.5\n1,2\n\n2, -3\n",
+            None,
+            Some("rate"),
+            &mut e,
+        )
+        .unwrap();
+        assert!(e.is_empty());
+        assert_eq!(t, [0.0, 1.0, 2.0]);
+        assert_eq!(v, [1.5, 2.0, -3.0]);
+    }
+
+    #[test]
+    fn errors_point_at_fields_with_line_numbers() {
+        let src = "t,x\n0,1\n1,abc\n0,2\n";
+        let mut e = Vec::new();
+        assert!(parse_table(src, None, None, &mut e).is_none());
+        assert_eq!(e.len(), 2, "{e:?}");
+        assert_eq!(&src[e[0].0.clone()], "abc");
+        assert!(e[0].1.starts_with("line 3:"), "{e:?}");
+        assert!(e[1].1.contains("does not increase"), "{e:?}");
+        let mut e = Vec::new();
+        assert!(parse_table(src, Some("time"), None, &mut e).is_none());
+        assert!(e[0].1.contains("no column named `time`"), "{e:?}");
+    }
+}

@@ -1,0 +1,233 @@
+//! Cross-checks that need the whole model: the scale-factor excursion over the operating
+//! envelope, datasheet against model, sampling against the output filter, scene rates
+//! against the range.
+
+use super::reader::Ctx;
+use crate::ir::{AmbientProfile, Interval, Ir, Poly, Quantity, RateProfile};
+
+/// Largest |Ṫ| over which the ΔS_Ṫ term is checked: 10 K/min (a fast climatic chamber; an INS
+/// on a vehicle rarely sees more than a few K/min).
+pub const PLAUSIBLE_TDOT_K_S: f64 = 10.0 / 60.0;
+/// Largest relative change of the scale factor the model may imply anywhere in the envelope.
+pub const MAX_SF_EXCURSION: f64 = 0.10;
+/// Datasheet and model figures that differ by more than this (relative) draw a warning.
+pub const DATASHEET_TOLERANCE: f64 = 0.10;
+
+pub(crate) fn cross_check(ctx: &mut Ctx, ir: &Ir) {
+    scale_factor_envelope(ctx, ir);
+    datasheet_vs_model(ctx, ir);
+    scenes(ctx, ir);
+}
+
+/// Extremes (min, max) of a polynomial on [lo, hi]: endpoints and interior critical points.
+/// Exact for degree ≤ 3 (critical points of a cubic solve a quadratic).
+pub(crate) fn poly_extremes(p: &Poly, lo: f64, hi: f64) -> (f64, f64) {
+    let mut xs = vec![lo, hi];
+    let c = &p.coeffs;
+    // p'(x) = c1 + 2 c2 x + 3 c3 x²
+    let (a, b, k) = (
+        3.0 * c.get(3).copied().unwrap_or(0.0),
+        2.0 * c.get(2).copied().unwrap_or(0.0),
+        c.get(1).copied().unwrap_or(0.0),
+    );
+    if a != 0.0 {
+        let disc = b * b - 4.0 * a * k;
+        if disc >= 0.0 {
+            let s = disc.sqrt();
+            xs.push((-b + s) / (2.0 * a));
+            xs.push((-b - s) / (2.0 * a));
+        }
+    } else if b != 0.0 {
+        xs.push(-k / b);
+    }
+    xs.iter()
+        .filter(|x| x.is_finite() && **x >= lo && **x <= hi)
+        .map(|x| p.eval(*x))
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(mn, mx), v| {
+            (mn.min(v), mx.max(v))
+        })
+}
+
+/// S/S0 = (1 + ΔS_T(dT))·(1 + ΔS_Ṫ(Ṫ)) must stay positive and within ±10 % for T over the
+/// operating range (the calibrated range if no operating range is given) and |Ṫ| ≤ 10 K/min.
+fn scale_factor_envelope(ctx: &mut Ctx, ir: &Ir) {
+    let Some(th) = &ir.model.thermal else { return };
+    let range: &Interval = ir
+        .datasheet
+        .operating_temperature
+        .as_ref()
+        .unwrap_or(&th.calibrated_range);
+    let t_ref = th.reference.si;
+    let (t_lo, t_hi) = poly_extremes(&th.sf_t, range.lo - t_ref, range.hi - t_ref);
+    let (d_lo, d_hi) = poly_extremes(&th.sf_tdot, -PLAUSIBLE_TDOT_K_S, PLAUSIBLE_TDOT_K_S);
+    let (f1_lo, f1_hi, f2_lo, f2_hi) = (1.0 + t_lo, 1.0 + t_hi, 1.0 + d_lo, 1.0 + d_hi);
+    let corners = [f1_lo * f2_lo, f1_lo * f2_hi, f1_hi * f2_lo, f1_hi * f2_hi];
+    let (mn, mx) = corners
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(*v), b.max(*v))
+        });
+    let where_ = format!(
+        "over {} ({}) and |Tdot| ≤ 10 K/min",
+        if ir.datasheet.operating_temperature.is_some() {
+            "the operating temperature range"
+        } else {
+            "the calibrated range"
+        },
+        range.text
+    );
+    let culprit = if (t_lo.abs().max(t_hi.abs())) >= (d_lo.abs().max(d_hi.abs())) {
+        &th.sf_t
+    } else {
+        &th.sf_tdot
+    };
+    let span = if culprit.span.is_empty() {
+        th.sf_t.span.clone()
+    } else {
+        culprit.span.clone()
+    };
+    if f1_lo <= 0.0 || f2_lo <= 0.0 {
+        ctx.error(
+            span,
+            format!("the scale-factor polynomials make S ≤ 0 {where_}"),
+        )
+        .notes
+        .push(format!(
+            "S/S0 reaches {mn:.4} (eq. 7: S = S0·(1 + ΔS_T)·(1 + ΔS_Ṫ))"
+        ));
+    } else if (mn - 1.0).abs() > MAX_SF_EXCURSION || (mx - 1.0).abs() > MAX_SF_EXCURSION {
+        ctx.error(
+            span,
+            format!("the scale-factor polynomials move S by more than 10 % {where_}"),
+        )
+        .notes
+        .push(format!(
+            "S/S0 ranges over {mn:.4} .. {mx:.4}; coefficients are relative: 50 ppm/K, not 50 %/K"
+        ));
+    }
+}
+
+fn rel_diff(a: f64, b: f64) -> f64 {
+    if a == b {
+        0.0
+    } else {
+        (a - b).abs() / a.abs().max(b.abs())
+    }
+}
+
+fn compare(
+    ctx: &mut Ctx,
+    what: &str,
+    ds: &Option<Quantity>,
+    model: Option<&Quantity>,
+    model_key: &str,
+) {
+    let Some(ds) = ds else { return };
+    let m = model.map_or(0.0, |q| q.si);
+    if rel_diff(ds.si, m) <= DATASHEET_TOLERANCE {
+        return;
+    }
+    let (span, found) = match model {
+        Some(q) => (q.span.clone(), format!("`{}`", q.text)),
+        None => (ds.span.clone(), "absent (0)".to_owned()),
+    };
+    ctx.warning(
+        span,
+        format!(
+            "the model's {what} ({model_key}: {found}) differs from the datasheet's `{}` by more than 10 %",
+            ds.text
+        ),
+    )
+    .labels
+    .push((ds.span.clone(), "datasheet value".into()));
+}
+
+fn datasheet_vs_model(ctx: &mut Ctx, ir: &Ir) {
+    let (d, m) = (&ir.datasheet, &ir.model);
+    compare(ctx, "ARW", &d.arw, m.noise.arw.as_ref(), "model.noise.arw");
+    compare(
+        ctx,
+        "turn-on bias",
+        &d.bias_drift,
+        m.turn_on.bias.as_ref(),
+        "model.turn_on.bias",
+    );
+    compare(
+        ctx,
+        "turn-on scale-factor error",
+        &d.sf_stability,
+        m.turn_on.scale_factor.as_ref(),
+        "model.turn_on.scale_factor",
+    );
+}
+
+fn scenes(ctx: &mut Ctx, ir: &Ir) {
+    let range = ir.datasheet.range.si;
+    for s in &ir.scenes {
+        if let Some(filter) = &ir.model.output.filter {
+            if s.sample_rate.si < 2.0 * filter.si {
+                ctx.warning(
+                    s.sample_rate.span.clone(),
+                    format!(
+                        "scene `{}` samples at {} , below twice the output filter's bandwidth ({})",
+                        s.name, s.sample_rate.text, filter.text
+                    ),
+                )
+                .notes
+                .push(
+                    "the filtered output aliases; sample at ≥ 2× the bandwidth or lower the filter"
+                        .into(),
+                );
+            }
+        }
+        let peak = match &s.rate {
+            RateProfile::Static | RateProfile::Table(_) => None,
+            RateProfile::Constant(q) => Some((q.si.abs(), q.span.clone())),
+            RateProfile::Steps { rates, .. } => rates
+                .iter()
+                .map(|q| (q.si.abs(), q.span.clone()))
+                .max_by(|a, b| a.0.total_cmp(&b.0)),
+            RateProfile::Sinusoid { offset, components } => Some((
+                offset.si.abs() + components.iter().map(|c| c.amplitude.si).sum::<f64>(),
+                components
+                    .first()
+                    .map_or(offset.span.clone(), |c| c.amplitude.span.clone()),
+            )),
+        };
+        let peak = peak.or_else(|| match &s.rate {
+            RateProfile::Table(t) => t
+                .values
+                .iter()
+                .map(|v| v.abs())
+                .max_by(f64::total_cmp)
+                .map(|v| (v, t.span.clone())),
+            _ => None,
+        });
+        if let Some((p, span)) = peak {
+            // A tiny margin so that a step at exactly the range does not warn.
+            if p > range * (1.0 + 1e-12) {
+                ctx.warning(
+                    span,
+                    format!(
+                        "scene `{}` reaches {:.6} deg/s, beyond the datasheet range `{}`: the output saturates",
+                        s.name,
+                        p.to_degrees(),
+                        ir.datasheet.range.text
+                    ),
+                );
+            }
+        }
+        if let (Some(th), AmbientProfile::Constant(q)) = (&ir.model.thermal, &s.ambient) {
+            let r = &th.calibrated_range;
+            if q.si < r.lo || q.si > r.hi {
+                ctx.warning(
+                    q.span.clone(),
+                    format!(
+                        "scene `{}`: ambient `{}` is outside the calibrated range `{}`",
+                        s.name, q.text, r.text
+                    ),
+                );
+            }
+        }
+    }
+}

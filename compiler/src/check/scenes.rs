@@ -1,0 +1,541 @@
+//! Scenes: sampling, the angular-rate profile, the ambient-temperature profile, the seed.
+
+use std::ops::Range;
+use std::path::{Path, PathBuf};
+
+use super::csv::read_table;
+use super::reader::{Ctx, Fields};
+use super::value::{Expect, Sign, quantity};
+use crate::ir::{AmbientProfile, Model, Quantity, RateProfile, Scene, SineComponent};
+use crate::syntax::{Kind, Node};
+
+const SCENE_KEYS: &[&str] = &["sample_rate", "duration", "rate", "ambient", "seed"];
+const SAMPLE_RATE: Expect = Expect::new("sample rate", "Hz", "100 Hz", Sign::Pos);
+const DURATION: Expect = Expect::new("duration", "s", "24 h", Sign::Pos);
+const RATE: Expect = Expect::new("angular rate", "rad/s", "10 deg/s", Sign::Any);
+const AMPLITUDE: Expect = Expect::new("amplitude", "rad/s", "100 deg/s", Sign::NonNeg);
+const FREQUENCY: Expect = Expect::new("frequency", "Hz", "0.1 Hz", Sign::Pos);
+const PHASE: Expect = Expect::new("phase", "rad", "90 deg", Sign::Any);
+const DWELL: Expect = Expect::new("dwell time", "s", "10 min", Sign::Pos);
+const TEMP: Expect = Expect::new("temperature", "K", "20 degC", Sign::Pos);
+const TEMP_RATE: Expect = Expect::new("temperature rate", "K/s", "1 K/min", Sign::Any);
+const TIME: Expect = Expect::new("time", "s", "1 h", Sign::NonNeg);
+const SOAK: Expect = Expect::new("soak time", "s", "2 h", Sign::Pos);
+
+/// Largest number of samples a scene may have: sample indices must stay exact in f64.
+const MAX_SAMPLES: f64 = 9.007_199_254_740_992e15; // 2^53
+/// Largest number of expanded steps / breakpoints a profile may lower to (memory guard).
+pub(crate) const MAX_BREAKPOINTS: f64 = 1e7;
+
+/// Check the `scenes:` mapping; returns the scenes in file order and the CSV files read.
+pub(crate) fn check_scenes(
+    ctx: &mut Ctx,
+    node: &Node,
+    owner: Range<usize>,
+    base_dir: &Path,
+    model: &Model,
+) -> Option<(Vec<Scene>, Vec<PathBuf>)> {
+    let Kind::Map(entries) = &node.kind else {
+        ctx.wrong_type(node, "scenes", "a mapping from scene names to scenes");
+        return None;
+    };
+    if entries.is_empty() {
+        ctx.error(owner, "`scenes` is empty; remove it or add a scene");
+        return None;
+    }
+    let mut out = Vec::new();
+    let mut read = Vec::new();
+    let mut ok = true;
+    for (i, (k, v)) in entries.iter().enumerate() {
+        let name = k.key_text();
+        if let Some((first, _)) = entries[..i].iter().find(|(k0, _)| k0.key_text() == name) {
+            ctx.error(k.span.clone(), format!("duplicate scene `{name}`"))
+                .labels
+                .push((first.span.clone(), "first defined here".into()));
+            ok = false;
+            continue;
+        }
+        match check_scene(ctx, &name, k.span.clone(), v, base_dir, model, &mut read) {
+            Some(s) => out.push(s),
+            None => ok = false,
+        }
+    }
+    ok.then_some((out, read))
+}
+
+fn check_scene(
+    ctx: &mut Ctx,
+    name: &str,
+    key_span: Range<usize>,
+    node: &Node,
+    base_dir: &Path,
+    model: &Model,
+    read: &mut Vec<PathBuf>,
+) -> Option<Scene> {
+    let path = format!("scenes.{name}");
+    let f = Fields::read(ctx, node, &path, key_span.clone(), SCENE_KEYS)?;
+    let fs = f
+        .req(ctx, "sample_rate", SAMPLE_RATE.example)
+        .and_then(|n| quantity(ctx, n, &f.child("sample_rate"), &SAMPLE_RATE));
+    let duration = f
+        .req(ctx, "duration", DURATION.example)
+        .and_then(|n| quantity(ctx, n, &f.child("duration"), &DURATION));
+    let samples_ok = match (&fs, &duration) {
+        (Some(fs), Some(d)) => check_samples(ctx, fs, d, &path),
+        _ => false,
+    };
+    let rate = match f.get("rate") {
+        Some((k, n)) if n.kind != Kind::Null => rate_profile(
+            ctx,
+            n,
+            &f.child("rate"),
+            k.span.clone(),
+            base_dir,
+            duration.as_ref(),
+            read,
+        ),
+        _ => Some(RateProfile::Static),
+    };
+    let ambient = match f.get("ambient") {
+        Some((k, n)) if n.kind != Kind::Null => ambient_profile(
+            ctx,
+            n,
+            &f.child("ambient"),
+            k.span.clone(),
+            base_dir,
+            duration.as_ref(),
+            read,
+        ),
+        _ => Some(default_ambient(model)),
+    };
+    let seed = match f.opt("seed") {
+        None => Some(0),
+        Some(n) => match n.kind {
+            Kind::Int(i) if (0..=i128::from(u64::MAX)).contains(&i) => Some(i as u64),
+            _ => {
+                ctx.wrong_type(n, &f.child("seed"), "an integer from 0 to 2^64-1");
+                None
+            }
+        },
+    };
+    if !samples_ok {
+        return None;
+    }
+    Some(Scene {
+        name: name.to_owned(),
+        span: key_span,
+        sample_rate: fs?,
+        duration: duration?,
+        rate: rate?,
+        ambient: ambient?,
+        seed: seed?,
+    })
+}
+
+/// Without an `ambient:` key the gyro sits at the thermal reference (25 degC without a
+/// thermal model, where the ambient does not matter).
+fn default_ambient(model: &Model) -> AmbientProfile {
+    let t = model.thermal.as_ref().map_or(298.15, |t| t.reference.si);
+    AmbientProfile::Constant(Quantity::default_value(t))
+}
+
+fn check_samples(ctx: &mut Ctx, fs: &Quantity, d: &Quantity, path: &str) -> bool {
+    let n = (fs.si * d.si).floor();
+    if n < 2.0 {
+        ctx.error(
+            fs.span.clone(),
+            format!(
+                "`{path}`: {} over {} gives {n} sample(s); a scene needs at least 2",
+                fs.text, d.text
+            ),
+        )
+        .labels
+        .push((d.span.clone(), "duration".into()));
+        return false;
+    }
+    if !(n < MAX_SAMPLES) {
+        ctx.error(
+            fs.span.clone(),
+            format!("`{path}`: {n:e} samples is more than 2^53; shorten the scene"),
+        );
+        return false;
+    }
+    true
+}
+
+/// The single key of a `{kind: {...}}` mapping, or `None` after reporting.
+fn one_of<'n>(
+    ctx: &mut Ctx,
+    node: &'n Node,
+    path: &str,
+    owner: Range<usize>,
+    kinds: &[&str],
+) -> Option<(&'n Node, &'n Node)> {
+    let f = Fields::read(ctx, node, path, owner.clone(), kinds)?;
+    let entries = f.entries();
+    if entries.len() != 1 {
+        let d = ctx.error(
+            owner,
+            format!(
+                "`{path}` must name exactly one profile kind, found {}",
+                entries.len()
+            ),
+        );
+        d.help.push(format!("one of: {}", kinds.join(", ")));
+        return None;
+    }
+    Some(entries[0])
+}
+
+fn rate_profile(
+    ctx: &mut Ctx,
+    node: &Node,
+    path: &str,
+    owner: Range<usize>,
+    base_dir: &Path,
+    duration: Option<&Quantity>,
+    read: &mut Vec<PathBuf>,
+) -> Option<RateProfile> {
+    match &node.kind {
+        Kind::Str(s) if s.trim() == "static" => return Some(RateProfile::Static),
+        Kind::Map(_) => {}
+        _ => return quantity(ctx, node, path, &RATE).map(RateProfile::Constant),
+    }
+    let kinds = ["static", "constant", "steps", "sinusoid", "csv"];
+    let (k, v) = one_of(ctx, node, path, owner, &kinds)?;
+    let sub = format!("{path}.{}", k.key_text());
+    match k.key_text().as_str() {
+        "static" => Some(RateProfile::Static),
+        "constant" => quantity(ctx, v, &sub, &RATE).map(RateProfile::Constant),
+        "steps" => {
+            let f = Fields::read(ctx, v, &sub, k.span.clone(), &["dwell", "rates"])?;
+            let dwell = f
+                .req(ctx, "dwell", DWELL.example)
+                .and_then(|n| quantity(ctx, n, &f.child("dwell"), &DWELL));
+            let rates = f
+                .req(ctx, "rates", "[0 deg/s, 10 deg/s, -10 deg/s]")
+                .and_then(|n| quantity_list(ctx, n, &f.child("rates"), &RATE));
+            let (dwell, rates) = (dwell?, rates?);
+            if let Some(d) = duration {
+                let n = (d.si / dwell.si).ceil();
+                if n > MAX_BREAKPOINTS {
+                    ctx.error(
+                        dwell.span.clone(),
+                        format!(
+                            "{n:e} steps of {} over {}: too many (at most {MAX_BREAKPOINTS:e})",
+                            dwell.text, d.text
+                        ),
+                    );
+                    return None;
+                }
+            }
+            Some(RateProfile::Steps { dwell, rates })
+        }
+        "sinusoid" => {
+            let f = Fields::read(ctx, v, &sub, k.span.clone(), &["offset", "components"])?;
+            let offset = match f.opt("offset") {
+                Some(n) => quantity(ctx, n, &f.child("offset"), &RATE),
+                None => Some(Quantity::default_value(0.0)),
+            };
+            let comps = f
+                .req(
+                    ctx,
+                    "components",
+                    "[{amplitude: 100 deg/s, frequency: 0.1 Hz}]",
+                )
+                .and_then(|n| sine_components(ctx, n, &f.child("components")));
+            Some(RateProfile::Sinusoid {
+                offset: offset?,
+                components: comps?,
+            })
+        }
+        "csv" => {
+            read_table(ctx, v, &sub, k.span.clone(), base_dir, &RATE, read).map(RateProfile::Table)
+        }
+        _ => None,
+    }
+}
+
+fn quantity_list(ctx: &mut Ctx, node: &Node, path: &str, ex: &Expect) -> Option<Vec<Quantity>> {
+    let Kind::Seq(items) = &node.kind else {
+        ctx.wrong_type(node, path, &format!("a list like `[{}]`", ex.example));
+        return None;
+    };
+    if items.is_empty() {
+        ctx.error(node.span.clone(), format!("`{path}` is empty"));
+        return None;
+    }
+    let mut out = Vec::new();
+    let mut ok = true;
+    for (i, it) in items.iter().enumerate() {
+        match quantity(ctx, it, &format!("{path}[{i}]"), ex) {
+            Some(q) => out.push(q),
+            None => ok = false,
+        }
+    }
+    ok.then_some(out)
+}
+
+fn sine_components(ctx: &mut Ctx, node: &Node, path: &str) -> Option<Vec<SineComponent>> {
+    let Kind::Seq(items) = &node.kind else {
+        ctx.wrong_type(node, path, "a list of `{amplitude, frequency, phase}`");
+        return None;
+    };
+    if items.is_empty() {
+        ctx.error(node.span.clone(), format!("`{path}` is empty"));
+        return None;
+    }
+    let mut out = Vec::new();
+    let mut ok = true;
+    for (i, it) in items.iter().enumerate() {
+        let p = format!("{path}[{i}]");
+        let Some(f) = Fields::read(
+            ctx,
+            it,
+            &p,
+            it.span.clone(),
+            &["amplitude", "frequency", "phase"],
+        ) else {
+            ok = false;
+            continue;
+        };
+        let a = f
+            .req(ctx, "amplitude", AMPLITUDE.example)
+            .and_then(|n| quantity(ctx, n, &f.child("amplitude"), &AMPLITUDE));
+        let fr = f
+            .req(ctx, "frequency", FREQUENCY.example)
+            .and_then(|n| quantity(ctx, n, &f.child("frequency"), &FREQUENCY));
+        let ph = match f.opt("phase") {
+            Some(n) => quantity(ctx, n, &f.child("phase"), &PHASE),
+            None => Some(Quantity::default_value(0.0)),
+        };
+        match (a, fr, ph) {
+            (Some(amplitude), Some(frequency), Some(phase)) => out.push(SineComponent {
+                amplitude,
+                frequency,
+                phase,
+            }),
+            _ => ok = false,
+        }
+    }
+    ok.then_some(out)
+}
+
+fn ambient_profile(
+    ctx: &mut Ctx,
+    node: &Node,
+    path: &str,
+    owner: Range<usize>,
+    base_dir: &Path,
+    duration: Option<&Quantity>,
+    read: &mut Vec<PathBuf>,
+) -> Option<AmbientProfile> {
+    if !matches!(node.kind, Kind::Map(_)) {
+        return quantity(ctx, node, path, &TEMP).map(AmbientProfile::Constant);
+    }
+    let kinds = ["constant", "ramp", "soak_cycle", "csv"];
+    let (k, v) = one_of(ctx, node, path, owner, &kinds)?;
+    let sub = format!("{path}.{}", k.key_text());
+    match k.key_text().as_str() {
+        "constant" => quantity(ctx, v, &sub, &TEMP).map(AmbientProfile::Constant),
+        "ramp" => ramp(ctx, v, &sub, k.span.clone()),
+        "soak_cycle" => soak_cycle(ctx, v, &sub, k.span.clone(), duration),
+        "csv" => read_table(ctx, v, &sub, k.span.clone(), base_dir, &TEMP, read)
+            .map(AmbientProfile::Table),
+        _ => None,
+    }
+}
+
+fn ramp(ctx: &mut Ctx, node: &Node, path: &str, owner: Range<usize>) -> Option<AmbientProfile> {
+    let f = Fields::read(
+        ctx,
+        node,
+        path,
+        owner.clone(),
+        &["from", "to", "rate", "over", "start"],
+    )?;
+    let from = f
+        .req(ctx, "from", "15 degC")
+        .and_then(|n| quantity(ctx, n, &f.child("from"), &TEMP));
+    let to = f
+        .req(ctx, "to", "35 degC")
+        .and_then(|n| quantity(ctx, n, &f.child("to"), &TEMP));
+    let start = match f.opt("start") {
+        Some(n) => quantity(ctx, n, &f.child("start"), &TIME),
+        None => Some(Quantity::default_value(0.0)),
+    };
+    let rate = f
+        .opt("rate")
+        .map(|n| quantity(ctx, n, &f.child("rate"), &TEMP_RATE));
+    let over = f.opt("over").map(|n| {
+        quantity(
+            ctx,
+            n,
+            &f.child("over"),
+            &Expect::new("ramp time", "s", "2 h", Sign::Pos),
+        )
+    });
+    let (from, to, start) = (from?, to?, start?);
+    let over = match (rate, over) {
+        (Some(_), Some(_)) => {
+            ctx.error(owner, format!("`{path}` takes `rate` or `over`, not both"));
+            return None;
+        }
+        (None, None) => {
+            ctx.error(
+                owner,
+                format!("`{path}` needs `rate` (e.g. `1 K/min`) or `over` (e.g. `2 h`)"),
+            );
+            return None;
+        }
+        (None, Some(over)) => over?,
+        (Some(rate), None) => {
+            let rate = rate?;
+            let dt = to.si - from.si;
+            if rate.si == 0.0 || dt == 0.0 {
+                ctx.error(
+                    rate.span.clone(),
+                    format!("`{path}`: a ramp needs a non-zero rate and `from` ≠ `to`"),
+                );
+                return None;
+            }
+            if rate.si.signum() != dt.signum() {
+                ctx.error(
+                    rate.span.clone(),
+                    format!(
+                        "`{path}`: rate `{}` goes the wrong way from `{}` to `{}`",
+                        rate.text, from.text, to.text
+                    ),
+                )
+                .help
+                .push("give the rate's magnitude, or flip its sign".into());
+                return None;
+            }
+            Quantity {
+                si: dt / rate.si,
+                span: rate.span.clone(),
+                text: format!("({} - {}) / {}", to.text, from.text, rate.text),
+            }
+        }
+    };
+    Some(AmbientProfile::Ramp {
+        from,
+        to,
+        start,
+        over,
+    })
+}
+
+fn soak_cycle(
+    ctx: &mut Ctx,
+    node: &Node,
+    path: &str,
+    owner: Range<usize>,
+    duration: Option<&Quantity>,
+) -> Option<AmbientProfile> {
+    let f = Fields::read(
+        ctx,
+        node,
+        path,
+        owner.clone(),
+        &["low", "high", "soak", "ramps", "start"],
+    )?;
+    let low = f
+        .req(ctx, "low", "-40 degC")
+        .and_then(|n| quantity(ctx, n, &f.child("low"), &TEMP));
+    let high = f
+        .req(ctx, "high", "60 degC")
+        .and_then(|n| quantity(ctx, n, &f.child("high"), &TEMP));
+    let soak = f
+        .req(ctx, "soak", SOAK.example)
+        .and_then(|n| quantity(ctx, n, &f.child("soak"), &SOAK));
+    let ramps = f
+        .req(ctx, "ramps", "[1 K/min, -1 K/min, 2 K/min, -2 K/min]")
+        .and_then(|n| quantity_list(ctx, n, &f.child("ramps"), &TEMP_RATE));
+    let start = match f.opt("start") {
+        None => Some(None),
+        Some(n) => match &n.kind {
+            Kind::Str(s) if s == "low" || s == "high" => Some(Some((s == "high", n.span.clone()))),
+            _ => {
+                ctx.wrong_type(n, &f.child("start"), "`low` or `high`");
+                None
+            }
+        },
+    };
+    let (low, high, soak, ramps, start) = (low?, high?, soak?, ramps?, start?);
+    if low.si >= high.si {
+        ctx.error(
+            high.span.clone(),
+            format!(
+                "`{path}`: `high` ({}) must be above `low` ({})",
+                high.text, low.text
+            ),
+        )
+        .labels
+        .push((low.span.clone(), "low".into()));
+        return None;
+    }
+    let mut ok = true;
+    // From the low soak the next ramp rises, so the rates' signs must alternate +, -, +, ...
+    let first_up = ramps[0].si > 0.0;
+    for (i, r) in ramps.iter().enumerate() {
+        let want_up = first_up == (i % 2 == 0);
+        if r.si == 0.0 || (r.si > 0.0) != want_up {
+            let d = ctx.error(
+                r.span.clone(),
+                format!(
+                    "`{path}.ramps[{i}]` must be {} (ramps alternate between the extremes), found `{}`",
+                    if want_up { "positive" } else { "negative" },
+                    r.text
+                ),
+            );
+            d.help
+                .push("e.g. `[1 K/min, -1 K/min, 2 K/min, -2 K/min]`".into());
+            ok = false;
+        }
+    }
+    if ramps.len() % 2 == 1 && ramps.len() > 1 {
+        ctx.error(
+            ramps[ramps.len() - 1].span.clone(),
+            format!("`{path}.ramps` has an odd number of ramps; the cycle could not repeat"),
+        )
+        .help
+        .push("give rising and falling ramps in pairs".into());
+        ok = false;
+    }
+    if let Some((starts_high, span)) = start {
+        if starts_high == first_up {
+            ctx.error(
+                span,
+                format!(
+                    "`{path}` starts at `{}` but the first ramp `{}` goes {}",
+                    if starts_high { "high" } else { "low" },
+                    ramps[0].text,
+                    if first_up { "up" } else { "down" }
+                ),
+            );
+            ok = false;
+        }
+    }
+    if let (true, Some(d)) = (ok, duration) {
+        let span_k = high.si - low.si;
+        let cycle: f64 = ramps.iter().map(|r| soak.si + span_k / r.si.abs()).sum();
+        let n = (d.si / cycle).ceil() * ramps.len() as f64 * 2.0;
+        if n > MAX_BREAKPOINTS {
+            ctx.error(
+                soak.span.clone(),
+                format!(
+                    "`{path}` lowers to {n:e} breakpoints over {}; too many",
+                    d.text
+                ),
+            );
+            ok = false;
+        }
+    }
+    ok.then_some(AmbientProfile::SoakCycle {
+        low,
+        high,
+        soak,
+        ramps,
+    })
+}

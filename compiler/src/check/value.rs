@@ -1,0 +1,446 @@
+//! Values with units: the bridge from YAML scalars to the expression language (`expr`), and the
+//! dimension/sign checks every quantity goes through. This is the only checker module that
+//! knows the expression language's types.
+
+use std::ops::Range;
+
+use super::reader::Ctx;
+use crate::ir::{Interval, Poly, Quantity};
+use crate::syntax::{Kind, Node};
+
+use crate::expr::{self, ExprError as PErr, Quantity as Qv, Value as Parsed, Var};
+use crate::units::Dimension as Dim;
+
+fn parse_text(text: &str) -> Result<Parsed, PErr> {
+    expr::parse_value(text)
+}
+
+/// Which signs a value may take.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Sign {
+    Any,
+    /// ≥ 0 (noise intensities: 0 means "term absent").
+    NonNeg,
+    /// > 0.
+    Pos,
+}
+
+/// What a key expects: its name in messages, its SI unit (parseable), a typical value.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Expect {
+    pub what: &'static str,
+    pub unit: &'static str,
+    pub example: &'static str,
+    pub sign: Sign,
+}
+
+impl Expect {
+    pub const fn new(
+        what: &'static str,
+        unit: &'static str,
+        example: &'static str,
+        sign: Sign,
+    ) -> Self {
+        Expect {
+            what,
+            unit,
+            example,
+            sign,
+        }
+    }
+}
+
+/// Well-known dimensions, to tell the user what the value they wrote looks like.
+const KNOWN: &[(&str, &str, &str)] = &[
+    ("rad", "an angle (like a quantization)", "0.14 arcsec"),
+    ("rad/s", "an angular rate or a bias", "10 deg/h"),
+    ("rad/sqrt(s)", "an angle random walk", "0.04 deg/sqrt(h)"),
+    ("rad/s/sqrt(s)", "a rate random walk", "1.25 deg/h/sqrt(h)"),
+    ("rad/s/s", "a rate ramp", "0.5 deg/h/h"),
+    ("s", "a time", "600 s"),
+    ("Hz", "a frequency", "450 Hz"),
+    ("K", "a temperature", "25 degC"),
+    ("K/s", "a temperature rate", "1 K/min"),
+    ("V", "a voltage", "1 mV"),
+    ("V/(rad/s)", "a scale factor", "7 mV/(deg/s)"),
+    ("1", "a plain number or ratio", "0.1 %"),
+];
+
+/// The dimension of an SI unit string (a programming error if it does not parse).
+pub(crate) fn dim_of(unit: &str) -> Dim {
+    expr::dim_of(unit).unwrap_or_else(|e| panic!("internal unit table: `{unit}`: {}", e.message))
+}
+
+fn describe_dim(d: &Dim) -> Option<(&'static str, &'static str)> {
+    KNOWN
+        .iter()
+        .find(|(u, _, _)| dim_of(u) == *d)
+        .map(|(_, what, ex)| (*what, *ex))
+}
+
+/// The text of a scalar node and the byte offset of that text in the file (past any quote),
+/// or `None` after reporting a non-scalar.
+pub(crate) fn scalar_text(
+    ctx: &mut Ctx,
+    node: &Node,
+    path: &str,
+    expected: &str,
+) -> Option<(String, usize)> {
+    match &node.kind {
+        Kind::Str(s) => {
+            let start = node.span.start;
+            let quoted = matches!(ctx.src.as_bytes().get(start), Some(b'"' | b'\''));
+            Some((s.clone(), start + usize::from(quoted)))
+        }
+        // Plain numbers: take the text as written, so `1e-3` reads as the user wrote it.
+        Kind::Int(_) | Kind::Float(_) => {
+            let text = ctx
+                .src
+                .get(node.span.clone())
+                .filter(|t| !t.is_empty())
+                .map_or_else(|| node_number_text(&node.kind), str::to_owned);
+            Some((text, node.span.start))
+        }
+        _ => {
+            ctx.wrong_type(node, path, expected);
+            None
+        }
+    }
+}
+
+fn node_number_text(k: &Kind) -> String {
+    match k {
+        Kind::Int(i) => i.to_string(),
+        Kind::Float(f) => f.to_string(),
+        _ => String::new(),
+    }
+}
+
+/// Parse a node's text; map an expression error to the file and report it.
+pub(crate) fn parse_node(
+    ctx: &mut Ctx,
+    node: &Node,
+    path: &str,
+    expected: &str,
+) -> Option<(Parsed, String)> {
+    let (text, base) = scalar_text(ctx, node, path, expected)?;
+    match parse_text(&text) {
+        Ok(p) => Some((p, text)),
+        Err(e) => {
+            report_expr_error(ctx, node, base, &text, path, e);
+            None
+        }
+    }
+}
+
+fn report_expr_error(ctx: &mut Ctx, node: &Node, base: usize, text: &str, path: &str, e: PErr) {
+    // Offsets inside the text map to the file only for plain/simple-quoted text of the same
+    // length; otherwise (escapes, folding) underline the whole value.
+    let end = node.span.end.max(base);
+    let span = if base + text.len() <= end {
+        (base + e.span.start.min(text.len()))..(base + e.span.end.min(text.len()))
+    } else {
+        node.span.clone()
+    };
+    let d = ctx.error(span, format!("in `{path}`: {}", e.message));
+    if let Some(h) = e.hint {
+        d.help.push(h);
+    }
+}
+
+/// A single quantity with the expected dimension and sign.
+pub(crate) fn quantity(ctx: &mut Ctx, node: &Node, path: &str, ex: &Expect) -> Option<Quantity> {
+    let expected = format!("a quantity like `{}`", ex.example);
+    let (parsed, text) = parse_node(ctx, node, path, &expected)?;
+    let q = match parsed {
+        Parsed::Quantity(q) => q,
+        Parsed::Polynomial(ref p) if p.is_constant() => Qv {
+            value: p.constant_term(),
+            dim: p.dim,
+            absolute_temperature: false,
+        },
+        Parsed::Range(..) => {
+            ctx.error(
+                node.span.clone(),
+                format!("`{path}` takes one value, found a range"),
+            )
+            .help
+            .push(format!("write e.g. `{}`", ex.example));
+            return None;
+        }
+        Parsed::Polynomial(_) => {
+            ctx.error(
+                node.span.clone(),
+                format!("`{path}` takes one value, found a polynomial in dT or Tdot"),
+            )
+            .help
+            .push(format!("write e.g. `{}`", ex.example));
+            return None;
+        }
+    };
+    let q = check_qv(ctx, node.span.clone(), &text, path, ex, q)?;
+    Some(Quantity {
+        si: q,
+        span: node.span.clone(),
+        text,
+    })
+}
+
+/// Dimension, finiteness and sign of one parsed quantity; returns its SI value.
+pub(crate) fn check_qv(
+    ctx: &mut Ctx,
+    span: Range<usize>,
+    text: &str,
+    path: &str,
+    ex: &Expect,
+    q: Qv,
+) -> Option<f64> {
+    let want = dim_of(ex.unit);
+    if q.dim != want {
+        dimension_error(ctx, span, text, path, ex, &want, &q.dim);
+        return None;
+    }
+    if !q.value.is_finite() {
+        ctx.error(span, format!("`{path}` is not a finite number: `{text}`"));
+        return None;
+    }
+    let bad = match ex.sign {
+        Sign::Any => None,
+        Sign::NonNeg if q.value < 0.0 => Some("must not be negative"),
+        Sign::Pos if q.value <= 0.0 => Some("must be positive"),
+        _ => None,
+    };
+    if let Some(why) = bad {
+        let d = ctx.error(span, format!("{} `{path}` {why}, found `{text}`", ex.what));
+        if ex.sign == Sign::NonNeg {
+            d.help.push("0 means the term is absent".into());
+        }
+        return None;
+    }
+    Some(q.value)
+}
+
+fn dimension_error(
+    ctx: &mut Ctx,
+    span: Range<usize>,
+    text: &str,
+    path: &str,
+    ex: &Expect,
+    want: &Dim,
+    found: &Dim,
+) {
+    let mut msg = format!(
+        "{} `{path}` expects {}, found {}",
+        ex.what,
+        dim_text(want),
+        dim_text(found)
+    );
+    let found_desc = describe_dim(found);
+    if let Some((what, _)) = found_desc {
+        msg.push_str(&format!(": `{text}` is {what}"));
+    }
+    let d = ctx.error(span, msg);
+    d.help
+        .push(format!("{} reads like `{}`", article(ex.what), ex.example));
+}
+
+fn article(what: &str) -> String {
+    // "an ARW", "an RRW", "an angle", but "a bias", "a scale factor".
+    let first = what.chars().next().unwrap_or('x');
+    let acronym = what
+        .split_whitespace()
+        .next()
+        .is_some_and(|w| w.len() > 1 && w.chars().all(|c| c.is_ascii_uppercase()));
+    let an = if acronym {
+        "AEFHILMNORSX".contains(first)
+    } else {
+        "aeiouAEIOU".contains(first)
+    };
+    format!("{} {what}", if an { "an" } else { "a" })
+}
+
+/// A range `lo .. hi` of the expected dimension, lo < hi.
+pub(crate) fn interval(ctx: &mut Ctx, node: &Node, path: &str, ex: &Expect) -> Option<Interval> {
+    let expected = format!("a range like `{}`", ex.example);
+    let (parsed, text) = parse_node(ctx, node, path, &expected)?;
+    let Parsed::Range(lo, hi) = parsed else {
+        ctx.error(
+            node.span.clone(),
+            format!("`{path}` expects a range `lo .. hi`"),
+        )
+        .help
+        .push(format!("write e.g. `{}`", ex.example));
+        return None;
+    };
+    let lo = check_qv(ctx, node.span.clone(), &text, path, ex, lo);
+    let hi = check_qv(ctx, node.span.clone(), &text, path, ex, hi);
+    let (lo, hi) = (lo?, hi?);
+    if lo >= hi {
+        ctx.error(
+            node.span.clone(),
+            format!("inverted range in `{path}`: `{text}` has lo ≥ hi"),
+        )
+        .help
+        .push("write the lower end first".into());
+        return None;
+    }
+    Some(Interval {
+        lo,
+        hi,
+        span: node.span.clone(),
+        text,
+    })
+}
+
+/// What a polynomial key expects.
+pub(crate) struct PolyExpect {
+    pub what: &'static str,
+    /// The variable it may use: `dT` or `Tdot`.
+    pub var: &'static str,
+    /// SI unit of coefficient i (its length is the maximum degree + 1).
+    pub coef_units: &'static [&'static str],
+    pub example: &'static str,
+}
+
+/// A polynomial in `pe.var`, either an expression string or a YAML list of coefficients.
+pub(crate) fn poly(ctx: &mut Ctx, node: &Node, path: &str, pe: &PolyExpect) -> Option<Poly> {
+    let max_deg = pe.coef_units.len() - 1;
+    let mut coeffs = vec![0.0; pe.coef_units.len()];
+    if let Kind::Seq(items) = &node.kind {
+        if items.len() > coeffs.len() {
+            ctx.error(
+                items[coeffs.len()].span.clone(),
+                format!(
+                    "`{path}` has {} coefficients; the model allows degree {max_deg} ({} coefficients) in {}",
+                    items.len(),
+                    coeffs.len(),
+                    pe.var
+                ),
+            );
+            return None;
+        }
+        let mut ok = true;
+        for (i, item) in items.iter().enumerate() {
+            let sub = format!("{path}[{i}]");
+            // A bare 0 is a zero coefficient whatever its unit.
+            if matches!(item.kind, Kind::Int(0)) || item.kind == Kind::Float(0.0) {
+                continue;
+            }
+            let ex = Expect::new(pe.what, pe.coef_units[i], pe.example, Sign::Any);
+            match quantity(ctx, item, &sub, &ex) {
+                Some(q) => coeffs[i] = q.si,
+                None => ok = false,
+            }
+        }
+        let text = ctx
+            .src
+            .get(node.span.start..items.last().map_or(node.span.end, |l| l.span.end))
+            .unwrap_or("")
+            .to_owned();
+        return ok.then(|| Poly {
+            coeffs,
+            span: node.span.clone(),
+            text,
+        });
+    }
+    let expected = format!(
+        "a polynomial like `{}` or a list of coefficients",
+        pe.example
+    );
+    let (parsed, text) = parse_node(ctx, node, path, &expected)?;
+    let span = node.span.clone();
+    let p = match parsed.as_polynomial() {
+        Some(p) => p,
+        None => {
+            ctx.error(
+                span,
+                format!(
+                    "`{path}` expects a polynomial in {}, found {}",
+                    pe.var,
+                    parsed.kind()
+                ),
+            )
+            .help
+            .push(format!("write e.g. `{}`", pe.example));
+            return None;
+        }
+    };
+    let want = dim_of(pe.coef_units[0]);
+    if p.dim != want {
+        let d = ctx.error(
+            span,
+            format!(
+                "{} `{path}` must be {} in value, found {}",
+                pe.what,
+                dim_text(&want),
+                dim_text(&p.dim)
+            ),
+        );
+        d.help.push(format!("write e.g. `{}`", pe.example));
+        return None;
+    }
+    let (var, other) = if pe.var == "dT" {
+        (Var::DT, Var::Tdot)
+    } else {
+        (Var::Tdot, Var::DT)
+    };
+    if p.degree_in(other) > 0 {
+        ctx.error(
+            span,
+            format!(
+                "`{path}` is a polynomial in `{}`, but it uses `{}`",
+                pe.var,
+                other.name()
+            ),
+        )
+        .help
+        .push(if var == Var::DT {
+            "temperature-rate terms go in the `_tdot` polynomial".to_owned()
+        } else {
+            "temperature terms go in the `_t` polynomial".to_owned()
+        });
+        return None;
+    }
+    let deg = p.degree_in(var) as usize;
+    if deg > max_deg {
+        ctx.error(
+            span,
+            format!(
+                "`{path}` has degree {deg} in {}; the model allows degree {max_deg} at most",
+                pe.var
+            ),
+        )
+        .notes
+        .push("eq. 7-8: b_T and ΔS_T are cubic in dT, b_Ṫ and ΔS_Ṫ linear in Tdot".into());
+        return None;
+    }
+    for (i, c) in p
+        .coefficients(var)
+        .unwrap_or_default()
+        .into_iter()
+        .enumerate()
+    {
+        if !c.is_finite() {
+            ctx.error(
+                node.span.clone(),
+                format!("`{path}` has a non-finite coefficient"),
+            );
+            return None;
+        }
+        coeffs[i] = c;
+    }
+    Some(Poly {
+        coeffs,
+        span: node.span.clone(),
+        text,
+    })
+}
+
+/// A dimension as users read it: `angle/√time` rather than `angle/time^(1/2)`.
+pub(crate) fn dim_text(d: &Dim) -> String {
+    let mut s = d.to_string();
+    for b in ["angle", "time", "temperature", "voltage"] {
+        s = s.replace(&format!("{b}^(1/2)"), &format!("√{b}"));
+    }
+    s
+}

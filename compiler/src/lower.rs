@@ -1,0 +1,201 @@
+//! IR → the runtime's plain model (`sagnac_runtime::model`): drop spans, expand profiles.
+//!
+//! Rate steps are expanded over the scene's duration; every ambient profile becomes
+//! piecewise-linear breakpoints (held at the ends), which the runtime's ramp-invariant thermal
+//! lag integrates exactly.
+
+use sagnac_runtime::model as rt;
+
+use crate::ir::{AmbientProfile, Ir, Poly, RateProfile, Scene};
+
+fn q(x: &Option<crate::ir::Quantity>) -> f64 {
+    x.as_ref().map_or(0.0, |q| q.si)
+}
+
+fn arr<const N: usize>(p: &Poly) -> [f64; N] {
+    let mut out = [0.0; N];
+    for (o, c) in out.iter_mut().zip(&p.coeffs) {
+        *o = *c;
+    }
+    out
+}
+
+impl Ir {
+    /// The gyro model in SI, as the runtime's generic model and code generation consume it.
+    pub fn model(&self) -> rt::GyroModel {
+        let m = &self.model;
+        let n = &m.noise;
+        let (bi, generator) = match &n.bias_instability {
+            Some(b) => (
+                b.value.si,
+                rt::BiGenerator {
+                    tau_lo_s: b.window.lo,
+                    tau_hi_s: b.window.hi,
+                    sections_per_decade: b.sections_per_decade.si,
+                },
+            ),
+            None => (
+                0.0,
+                rt::BiGenerator {
+                    tau_lo_s: 0.1,
+                    tau_hi_s: 1e4,
+                    sections_per_decade: 2.0,
+                },
+            ),
+        };
+        rt::GyroModel {
+            name: self.gyro.clone(),
+            range_rad_s: self.datasheet.range.si,
+            scale_factor_v_per_rad_s: self.datasheet.scale_factor.si,
+            noise: rt::Noise {
+                quantization_rad: q(&n.quantization),
+                arw_rad_per_sqrt_s: q(&n.arw),
+                bias_instability_rad_s: bi,
+                bias_instability_generator: generator,
+                rrw_rad_per_s_sqrt_s: q(&n.rrw),
+                rate_ramp_rad_s2: q(&n.rate_ramp),
+                gauss_markov: n
+                    .gauss_markov
+                    .iter()
+                    .map(|g| rt::GaussMarkov {
+                        sigma_rad_s: g.sigma.si,
+                        tau_s: g.correlation_time.si,
+                    })
+                    .collect(),
+            },
+            turn_on: rt::TurnOn {
+                bias_rad_s: q(&m.turn_on.bias),
+                scale_factor: q(&m.turn_on.scale_factor),
+            },
+            thermal: m.thermal.as_ref().map(|t| rt::Thermal {
+                tau_warmup_s: t.warmup_time_constant.si,
+                t_ref_k: t.reference.si,
+                bias_t: arr(&t.bias_t),
+                bias_tdot: arr(&t.bias_tdot),
+                sf_t: arr(&t.sf_t),
+                sf_tdot: arr(&t.sf_tdot),
+                calibrated_k: (t.calibrated_range.lo, t.calibrated_range.hi),
+            }),
+            output: rt::OutputChain {
+                saturate: m.output.saturation,
+                filter_hz: m.output.filter.as_ref().map(|f| f.si),
+                adc_lsb_v: m.output.adc_resolution.as_ref().map(|a| a.si),
+            },
+        }
+    }
+
+    /// The named scene, lowered; `None` if the spec has no such scene.
+    pub fn scene(&self, name: &str) -> Option<rt::Scene> {
+        self.scenes.iter().find(|s| s.name == name).map(lower_scene)
+    }
+
+    /// Scene names in file order.
+    pub fn scene_names(&self) -> impl Iterator<Item = &str> {
+        self.scenes.iter().map(|s| s.name.as_str())
+    }
+}
+
+/// Lower one scene. The checker bounds the expansion (steps, breakpoints) so this is cheap.
+pub fn lower_scene(s: &Scene) -> rt::Scene {
+    rt::Scene {
+        name: s.name.clone(),
+        sample_rate_hz: s.sample_rate.si,
+        duration_s: s.duration.si,
+        rate: lower_rate(&s.rate, s.duration.si),
+        ambient: lower_ambient(&s.ambient, s.duration.si),
+        seed: s.seed,
+    }
+}
+
+fn lower_rate(r: &RateProfile, duration: f64) -> rt::RateProfile {
+    match r {
+        RateProfile::Static => rt::RateProfile::Static,
+        RateProfile::Constant(q) => rt::RateProfile::Constant(q.si),
+        RateProfile::Steps { dwell, rates } => {
+            // Step i starts at i·dwell (computed, not accumulated) and the list repeats.
+            let n = ((duration / dwell.si).ceil() as usize).max(1);
+            let start_s = (0..n).map(|i| i as f64 * dwell.si).collect();
+            let rates_rad_s = (0..n).map(|i| rates[i % rates.len()].si).collect();
+            rt::RateProfile::Steps {
+                start_s,
+                rates_rad_s,
+            }
+        }
+        RateProfile::Sinusoid { offset, components } => rt::RateProfile::Sinusoid {
+            offset_rad_s: offset.si,
+            components: components
+                .iter()
+                .map(|c| rt::SineComponent {
+                    amplitude_rad_s: c.amplitude.si,
+                    frequency_hz: c.frequency.si,
+                    phase_rad: c.phase.si,
+                })
+                .collect(),
+        },
+        RateProfile::Table(t) => rt::RateProfile::Table {
+            t_s: t.t_s.clone(),
+            rate_rad_s: t.values.clone(),
+        },
+    }
+}
+
+fn lower_ambient(a: &AmbientProfile, duration: f64) -> rt::AmbientProfile {
+    let (t_s, temp_k) = match a {
+        AmbientProfile::Constant(q) => (vec![0.0], vec![q.si]),
+        AmbientProfile::Ramp {
+            from,
+            to,
+            start,
+            over,
+        } => {
+            let mut t = vec![0.0];
+            let mut v = vec![from.si];
+            if start.si > 0.0 {
+                t.push(start.si);
+                v.push(from.si);
+            }
+            t.push(start.si + over.si);
+            v.push(to.si);
+            (t, v)
+        }
+        AmbientProfile::SoakCycle {
+            low,
+            high,
+            soak,
+            ramps,
+        } => soak_breakpoints(low.si, high.si, soak.si, ramps, duration),
+        AmbientProfile::Table(t) => (t.t_s.clone(), t.values.clone()),
+    };
+    rt::AmbientProfile { t_s, temp_k }
+}
+
+/// Soak at the starting extreme, ramp at `ramps[i]` to the other, soak, ... until the curve
+/// covers `duration` (the last breakpoint may lie beyond it).
+fn soak_breakpoints(
+    low: f64,
+    high: f64,
+    soak: f64,
+    ramps: &[crate::ir::Quantity],
+    duration: f64,
+) -> (Vec<f64>, Vec<f64>) {
+    let mut at = if ramps[0].si > 0.0 { low } else { high };
+    let mut t = vec![0.0];
+    let mut v = vec![at];
+    let mut now = 0.0;
+    let mut i = 0usize;
+    while now < duration {
+        now += soak;
+        t.push(now);
+        v.push(at);
+        if now >= duration {
+            break;
+        }
+        let r = ramps[i % ramps.len()].si;
+        at = if r > 0.0 { high } else { low };
+        now += (high - low) / r.abs();
+        t.push(now);
+        v.push(at);
+        i += 1;
+    }
+    (t, v)
+}
