@@ -131,7 +131,7 @@ mod tests {
         let r = 1.0 / 60.0;
         let mut est = TdotEstimator::new(TdotConfig::default(), dt).unwrap();
         let mut last = 0.0;
-        for k in 0..200_00u32 {
+        for k in 0..20_000u32 {
             last = est.push(250.0 + r * (k as f64 * dt));
             if k < 120 * 100 - 1 {
                 assert!(!est.ready());
