@@ -29,8 +29,14 @@ fn greenhall_matches_reference_table() {
         let a = rel_std_pct(edf_greenhall(alpha, 2, m, m, 1, nx));
         let b = rel_std_pct(edf_greenhall(alpha, 2, m, m, m, nx));
         let tol = |v: f64| 0.005 * v + 0.006;
-        assert!((a - non_ov).abs() < tol(non_ov), "non-ov α {alpha} m {m}: {a:.3} vs {non_ov}");
-        assert!((b - ov).abs() < tol(ov), "ov α {alpha} m {m}: {b:.3} vs {ov}");
+        assert!(
+            (a - non_ov).abs() < tol(non_ov),
+            "non-ov α {alpha} m {m}: {a:.3} vs {non_ov}"
+        );
+        assert!(
+            (b - ov).abs() < tol(ov),
+            "ov α {alpha} m {m}: {b:.3} vs {ov}"
+        );
     }
 }
 
@@ -52,7 +58,10 @@ fn table5_matches_reference_table() {
     ];
     for (alpha, m, v) in rows {
         let a = rel_std_pct(edf_table5_oadev(alpha, m, nx));
-        assert!((a - v).abs() < 0.005 * v + 0.006, "α {alpha} m {m}: {a:.3} vs {v}");
+        assert!(
+            (a - v).abs() < 0.005 * v + 0.006,
+            "α {alpha} m {m}: {a:.3} vs {v}"
+        );
     }
 }
 
@@ -67,7 +76,10 @@ fn greenhall_variant_b_agrees_with_table5() {
         for m in [64usize, 256, 1024] {
             let g = edf_greenhall(alpha, 2, m, m, m, nx);
             let t = edf_table5_oadev(alpha, m, nx);
-            assert!((g / t - 1.0).abs() < 0.01, "α {alpha} m {m}: Greenhall {g} Table5 {t}");
+            assert!(
+                (g / t - 1.0).abs() < 0.01,
+                "α {alpha} m {m}: Greenhall {g} Table5 {t}"
+            );
         }
     }
 }
@@ -83,7 +95,13 @@ fn white_angle_closed_form_and_domain() {
     let got = edf_greenhall(2, 2, m, m, m, nx);
     assert!((got / expect - 1.0).abs() < 1e-12, "{got} {expect}");
     // Every estimator returns a positive finite ν for every α and every legal m.
-    for kind in [Kind::Oadev, Kind::Adev, Kind::Mdev, Kind::Ohdev, Kind::Totdev] {
+    for kind in [
+        Kind::Oadev,
+        Kind::Adev,
+        Kind::Mdev,
+        Kind::Ohdev,
+        Kind::Totdev,
+    ] {
         for alpha in -4..=2 {
             for m in [1usize, 2, 3, 100, 333] {
                 let nu = edf(kind, alpha, m, 1000);

@@ -5,7 +5,13 @@ use sagnac_runtime::analysis::{
     max_m, resolve_taus,
 };
 
-const KINDS: [Kind; 5] = [Kind::Oadev, Kind::Adev, Kind::Mdev, Kind::Ohdev, Kind::Totdev];
+const KINDS: [Kind; 5] = [
+    Kind::Oadev,
+    Kind::Adev,
+    Kind::Mdev,
+    Kind::Ohdev,
+    Kind::Totdev,
+];
 
 /// Deterministic white noise (splitmix64 + Box–Muller), enough for identities.
 fn white(n: usize, seed: u64) -> Vec<f64> {
@@ -31,7 +37,10 @@ fn constant_input_gives_zero_everywhere() {
     let y = vec![7.25; 1000];
     let theta = Theta::from_rate(&y, 0.01).unwrap();
     for kind in KINDS {
-        let opts = AllanOptions { kind, ..Default::default() };
+        let opts = AllanOptions {
+            kind,
+            ..Default::default()
+        };
         for p in allan(&theta, &opts).unwrap() {
             assert_eq!(p.dev, 0.0, "{kind:?} m {}", p.m);
             assert_eq!((p.dev_lo, p.dev_hi), (0.0, 0.0));
@@ -40,7 +49,10 @@ fn constant_input_gives_zero_everywhere() {
     // Integer constant: the exact path gives exact zeros too.
     let theta = Theta::from_codes(&[123_456; 999], 1.0, 1.0).unwrap();
     for kind in KINDS {
-        let opts = AllanOptions { kind, ..Default::default() };
+        let opts = AllanOptions {
+            kind,
+            ..Default::default()
+        };
         assert!(allan(&theta, &opts).unwrap().iter().all(|p| p.dev == 0.0));
     }
 }
@@ -67,7 +79,12 @@ fn linear_rate_ramp() {
     let theta_max = 0.3 * 4000f64.powi(2) / 8.0;
     for h in deviations(&theta, Kind::Ohdev, &ms, 1).unwrap() {
         let bound = 8.0 * f64::EPSILON * theta_max / (6f64.sqrt() * h.m as f64);
-        assert!(h.var.sqrt() <= bound, "m {}: {} > {bound}", h.m, h.var.sqrt());
+        assert!(
+            h.var.sqrt() <= bound,
+            "m {}: {} > {bound}",
+            h.m,
+            h.var.sqrt()
+        );
     }
 }
 
@@ -150,7 +167,10 @@ fn small_nu_intervals() {
     let p = 1.0 - sagnac_runtime::analysis::ONE_SIGMA;
     for (nu, lo, hi) in [(1.0, 0.709, 5.00), (2.0, 0.737, 2.41), (3.0, 0.761, 1.90)] {
         let (l, h) = ci_factors(nu, p);
-        assert!((l - lo).abs() < 5e-4 && (h / hi - 1.0).abs() < 2e-3, "nu {nu}: {l} {h}");
+        assert!(
+            (l - lo).abs() < 5e-4 && (h / hi - 1.0).abs() < 2e-3,
+            "nu {nu}: {l} {h}"
+        );
     }
     // At the end of the record the interval is that wide: ν between 1 and 3.
     let n = 1001;
@@ -162,7 +182,11 @@ fn small_nu_intervals() {
             ..Default::default()
         };
         let pt = allan(&theta, &opts).unwrap()[0];
-        assert!(pt.edf > 0.5 && pt.edf < 3.5, "alpha {alpha}: edf {}", pt.edf);
+        assert!(
+            pt.edf > 0.5 && pt.edf < 3.5,
+            "alpha {alpha}: edf {}",
+            pt.edf
+        );
         assert!(pt.dev_hi / pt.dev > 1.8, "alpha {alpha}");
     }
 }
@@ -180,7 +204,9 @@ fn nan_is_an_error_naming_the_index() {
         Theta::from_rate(&y, 1.0),
         Err(AnalysisError::NonFinite { index: 37, .. })
     ));
-    let f: Vec<f32> = (0..10).map(|i| if i == 4 { f32::NAN } else { 1.0 }).collect();
+    let f: Vec<f32> = (0..10)
+        .map(|i| if i == 4 { f32::NAN } else { 1.0 })
+        .collect();
     assert!(matches!(
         Theta::from_rate_f32(&f, 1.0, 1.0),
         Err(AnalysisError::NonFinite { index: 4, .. })
@@ -202,6 +228,12 @@ fn all_taus_refused_with_estimate() {
     assert_eq!(ms.len(), 500);
     let d = resolve_taus(&TauSet::Decade, 1001, 1.0, Kind::Oadev).unwrap();
     assert_eq!(d, vec![1, 2, 4, 10, 20, 40, 100, 200, 400]);
-    let s = resolve_taus(&TauSet::Seconds(vec![0.1, 0.0104, 0.1]), 1001, 0.001, Kind::Oadev).unwrap();
+    let s = resolve_taus(
+        &TauSet::Seconds(vec![0.1, 0.0104, 0.1]),
+        1001,
+        0.001,
+        Kind::Oadev,
+    )
+    .unwrap();
     assert_eq!(s, vec![10, 100]);
 }
