@@ -141,7 +141,9 @@ impl Value {
     pub fn as_polynomial(&self) -> Option<Polynomial> {
         match self {
             Value::Polynomial(p) => Some(p.clone()),
-            Value::Quantity(q) if !q.absolute_temperature => Some(Polynomial::constant(q.value, q.dim)),
+            Value::Quantity(q) if !q.absolute_temperature => {
+                Some(Polynomial::constant(q.value, q.dim))
+            }
             _ => None,
         }
     }
@@ -240,7 +242,11 @@ impl Polynomial {
         let vars = Var::DT
             .dim()
             .checked_pow(Rational::checked_new(i64::from(i), 1)?)?
-            .checked_mul(&Var::Tdot.dim().checked_pow(Rational::checked_new(i64::from(j), 1)?)?)?;
+            .checked_mul(
+                &Var::Tdot
+                    .dim()
+                    .checked_pow(Rational::checked_new(i64::from(j), 1)?)?,
+            )?;
         self.dim.checked_div(&vars)
     }
 
@@ -294,7 +300,11 @@ impl Polynomial {
                         var.name(),
                         q.dim
                     ),
-                    hint: Some(format!("write it in {}, e.g. `1 {}`", want.si_unit(), want.si_unit())),
+                    hint: Some(format!(
+                        "write it in {}, e.g. `1 {}`",
+                        want.si_unit(),
+                        want.si_unit()
+                    )),
                 });
             }
             if q.value != 0.0 {
@@ -330,7 +340,7 @@ impl fmt::Display for Quantity {
     /// SI form (`1.1635528346628863e-5 rad/s^(1/2)`), or `-40 degC` for absolute temperatures.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         if self.absolute_temperature {
-            write!(f, "{} degC", fmt_num(self.value - CELSIUS_OFFSET))
+            write!(f, "{} degC", celsius_text(self.value))
         } else {
             f.write_str(&fmt_with_unit(self.value, self.dim))
         }
@@ -386,19 +396,27 @@ pub fn parse_value(src: &str) -> Result<Value, ExprError> {
         .next()
         .ok_or_else(|| err(0..src.len(), "empty expression"))?;
     let mut inner = top.into_inner();
-    let first = inner.next().ok_or_else(|| err(0..src.len(), "empty expression"))?;
+    let first = inner
+        .next()
+        .ok_or_else(|| err(0..src.len(), "empty expression"))?;
     let lo = eval_expr(first, src, 0)?;
     match inner.next() {
         Some(op) if op.as_rule() == Rule::range_op => {
-            let second = inner
-                .next()
-                .ok_or_else(|| err(op.as_span().end()..src.len(), "a range needs an upper bound"))?;
+            let second = inner.next().ok_or_else(|| {
+                err(
+                    op.as_span().end()..src.len(),
+                    "a range needs an upper bound",
+                )
+            })?;
             let hi = eval_expr(second, src, 0)?;
             let (a, b) = (range_bound(&lo)?, range_bound(&hi)?);
             if a.dim != b.dim {
                 return Err(err_hint(
                     lo.span.start..hi.span.end,
-                    format!("the bounds of a range differ in dimension: {} and {}", a.dim, b.dim),
+                    format!(
+                        "the bounds of a range differ in dimension: {} and {}",
+                        a.dim, b.dim
+                    ),
                     "write both bounds in units of the same kind, e.g. `-40 degC .. 60 degC`",
                 ));
             }
@@ -417,7 +435,7 @@ pub fn parse_unit(src: &str) -> Result<Unit, ExprError> {
         .next()
         .ok_or_else(|| err(0..src.len(), "empty unit"))?;
     match top.into_inner().next() {
-        Some(p) if p.as_rule() == Rule::unit => eval_unit(p, src, true),
+        Some(p) if matches!(p.as_rule(), Rule::unit | Rule::unit_inv) => eval_unit(p, src, true),
         _ => Ok(Unit::one()),
     }
 }
@@ -443,7 +461,7 @@ fn range_bound(e: &Ev) -> Result<Quantity, ExprError> {
 fn finish(e: Ev) -> Value {
     if let Some(c) = e.celsius {
         return Value::Quantity(Quantity {
-            value: c + CELSIUS_OFFSET,
+            value: c.kelvin(),
             dim: Dimension::TEMPERATURE,
             absolute_temperature: true,
         });
@@ -471,10 +489,13 @@ fn prescan(src: &str) -> Result<(), ExprError> {
                     return Err(too_deep(i..i + 1));
                 }
             }
-            ')' => {
-                if open.pop().is_none() {
-                    return Err(err_hint(i..i + 1, "unmatched `)`", "remove it or add a `(` before it"));
-                }
+            // The guard pops the matching `(`; only an unmatched `)` enters the arm.
+            ')' if open.pop().is_none() => {
+                return Err(err_hint(
+                    i..i + 1,
+                    "unmatched `)`",
+                    "remove it or add a `(` before it",
+                ));
             }
             _ => {}
         }
@@ -486,7 +507,10 @@ fn prescan(src: &str) -> Result<(), ExprError> {
 }
 
 fn too_deep(span: Range<usize>) -> ExprError {
-    err(span, format!("expression nested more than {MAX_DEPTH} levels deep"))
+    err(
+        span,
+        format!("expression nested more than {MAX_DEPTH} levels deep"),
+    )
 }
 
 /// Turns pest's error into a message naming what was expected and what was found.
@@ -496,10 +520,23 @@ fn syntax_error(src: &str, e: &pest::error::Error<Rule>, unit_mode: bool) -> Exp
         pest::error::InputLocation::Span((s, _)) => s,
     }
     .min(src.len());
-    let mut wants: Vec<&str> = Vec::new();
+    // What was expected, in a fixed order; unit rules tried after a number read as "a unit".
+    const VALUE: &str = "a number, unit or variable";
+    const ORDER: [&str; 9] = [
+        VALUE,
+        "a unit",
+        "`(`",
+        "an operator",
+        "`^`",
+        "an exponent such as `2`, `-1` or `(1/2)`",
+        "`)`",
+        "`..`",
+        "end of input",
+    ];
+    let mut seen = [false; ORDER.len()];
     if let pest::error::ErrorVariant::ParsingError { positives, .. } = &e.variant {
         for r in positives {
-            let w = match r {
+            let i = match r {
                 Rule::number
                 | Rule::quantity
                 | Rule::call
@@ -508,37 +545,46 @@ fn syntax_error(src: &str, e: &pest::error::Error<Rule>, unit_mode: bool) -> Exp
                 | Rule::bare_unit
                 | Rule::neg
                 | Rule::pos
-                | Rule::expr => "a number, unit or variable",
-                Rule::unit | Rule::unit_factor | Rule::unit_name | Rule::unit_sqrt | Rule::unit_one
-                | Rule::unit_group | Rule::sqrt_kw => {
-                    if unit_mode {
-                        "a unit"
-                    } else {
-                        "a number, unit or variable"
-                    }
-                }
-                Rule::lparen => "`(`",
-                Rule::rparen => "`)`",
+                | Rule::expr => usize::from(unit_mode),
+                Rule::unit
+                | Rule::unit_factor
+                | Rule::unit_name
+                | Rule::unit_sqrt
+                | Rule::unit_one
+                | Rule::unit_inv
+                | Rule::unit_group
+                | Rule::sqrt_kw => 1,
+                Rule::lparen => 2,
                 Rule::add | Rule::sub | Rule::mul | Rule::div | Rule::unit_mul | Rule::unit_div => {
-                    "an operator"
+                    3
                 }
-                Rule::power | Rule::unit_pow => "`^`",
-                Rule::exponent | Rule::exp_number | Rule::exp_ratio | Rule::exp_sign | Rule::int => {
-                    "an exponent such as `2`, `-1` or `(1/2)`"
-                }
-                Rule::range_op => "`..`",
-                Rule::EOI => "end of input",
+                Rule::power | Rule::unit_pow => 4,
+                Rule::exponent
+                | Rule::exp_number
+                | Rule::exp_ratio
+                | Rule::exp_sign
+                | Rule::int => 5,
+                Rule::rparen => 6,
+                Rule::range_op => 7,
+                Rule::EOI => 8,
                 _ => continue,
             };
-            if !wants.contains(&w) {
-                wants.push(w);
-            }
+            seen[i] = true;
         }
     }
-    // `(` is implied when a value is expected.
-    if wants.contains(&"a number, unit or variable") || wants.contains(&"a unit") {
-        wants.retain(|w| *w != "`(`");
+    // A value subsumes a unit, and either implies `(`.
+    if seen[0] {
+        seen[1] = false;
     }
+    if seen[0] || seen[1] {
+        seen[2] = false;
+    }
+    let wants: Vec<&str> = ORDER
+        .iter()
+        .zip(seen)
+        .filter(|(_, s)| *s)
+        .map(|(w, _)| *w)
+        .collect();
     let rest = &src[pos..];
     let found_len = match rest.chars().next() {
         None => 0,
@@ -573,6 +619,114 @@ fn syntax_error(src: &str, e: &pest::error::Error<Rule>, unit_mode: bool) -> Exp
 // ---------------------------------------------------------------------------------------
 // Evaluation
 
+/// A plain `c degC`, kept as the written decimal so that `-40 degC` is exactly the double
+/// nearest to 233.15 K (f64 `-40.0 + 273.15` is not).
+#[derive(Clone, Copy, Debug)]
+struct Celsius {
+    value: f64,
+    exact: Option<Decimal>,
+}
+
+impl Celsius {
+    fn neg(self) -> Celsius {
+        Celsius {
+            value: -self.value,
+            exact: self.exact.map(|d| Decimal { m: -d.m, e: d.e }),
+        }
+    }
+
+    fn kelvin(self) -> f64 {
+        self.exact
+            .and_then(|d| d.add(Decimal::CELSIUS_OFFSET))
+            .and_then(Decimal::to_f64)
+            .unwrap_or(self.value + CELSIUS_OFFSET)
+    }
+}
+
+/// An exact decimal `m · 10^e`, for the Celsius offset only.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Decimal {
+    m: i128,
+    e: i32,
+}
+
+impl Decimal {
+    const CELSIUS_OFFSET: Decimal = Decimal { m: 27315, e: -2 };
+
+    /// Parses `[-]digits[.digits][e[±]digits]`; `None` if it does not fit.
+    fn parse(s: &str) -> Option<Decimal> {
+        let (neg, s) = match s.strip_prefix('-') {
+            Some(rest) => (true, rest),
+            None => (false, s.strip_prefix('+').unwrap_or(s)),
+        };
+        let (mant, exp) = match s.find(['e', 'E']) {
+            Some(i) => (&s[..i], s[i + 1..].parse::<i32>().ok()?),
+            None => (s, 0),
+        };
+        let (int, frac) = mant.split_once('.').unwrap_or((mant, ""));
+        let digits = format!("{int}{frac}");
+        if digits.is_empty() || digits.len() > 36 || !digits.bytes().all(|b| b.is_ascii_digit()) {
+            return None;
+        }
+        let m: i128 = digits.parse().ok()?;
+        let e = exp.checked_sub(i32::try_from(frac.len()).ok()?)?;
+        Some(Decimal {
+            m: if neg { -m } else { m },
+            e,
+        })
+    }
+
+    fn add(self, o: Decimal) -> Option<Decimal> {
+        let e = self.e.min(o.e);
+        let scale = |d: Decimal| -> Option<i128> {
+            d.m.checked_mul(10i128.checked_pow(u32::try_from(d.e - e).ok()?)?)
+        };
+        Some(Decimal {
+            m: scale(self)?.checked_add(scale(o)?)?,
+            e,
+        })
+    }
+
+    fn to_f64(self) -> Option<f64> {
+        format!("{}e{}", self.m, self.e).parse().ok()
+    }
+
+    /// Plain decimal notation when short, else `me<e>`; parses back to the same decimal.
+    fn render(self) -> String {
+        let (mut m, mut e) = (self.m, self.e);
+        while m != 0 && m % 10 == 0 {
+            m /= 10;
+            e += 1;
+        }
+        if m == 0 {
+            return "0".into();
+        }
+        let sign = if m < 0 { "-" } else { "" };
+        let digits = m.unsigned_abs().to_string();
+        match e {
+            0..=6 => format!("{sign}{digits}{}", "0".repeat(e as usize)),
+            -30..=-1 => {
+                let point = e.unsigned_abs() as usize;
+                if digits.len() > point {
+                    let (a, b) = digits.split_at(digits.len() - point);
+                    format!("{sign}{a}.{b}")
+                } else {
+                    format!("{sign}0.{}{digits}", "0".repeat(point - digits.len()))
+                }
+            }
+            _ => format!("{sign}{digits}e{e}"),
+        }
+    }
+}
+
+/// `value_k` (an absolute temperature in K) in degC, exactly in decimal where possible.
+fn celsius_text(value_k: f64) -> String {
+    Decimal::parse(&format!("{value_k:e}"))
+        .and_then(|d| d.add(Decimal { m: -27315, e: -2 }))
+        .map(Decimal::render)
+        .unwrap_or_else(|| fmt_num(value_k - CELSIUS_OFFSET))
+}
+
 /// An evaluated sub-expression.
 #[derive(Clone, Debug)]
 struct Ev {
@@ -580,7 +734,7 @@ struct Ev {
     /// Mentions dT or Tdot (decides polynomial vs quantity, and what may be divided by).
     has_var: bool,
     /// `Some(c)` for a plain `c degC` (possibly negated); `poly` then holds it in K.
-    celsius: Option<f64>,
+    celsius: Option<Celsius>,
     span: Range<usize>,
 }
 
@@ -622,36 +776,51 @@ static PRATT: LazyLock<PrattParser<Rule>> = LazyLock::new(|| {
         .op(Op::postfix(Rule::power))
 });
 
+/// The pair's byte range without the trailing whitespace pest's implicit `WHITESPACE`
+/// leaves inside a rule.
 fn span_of(p: &Pair<'_, Rule>) -> Range<usize> {
-    p.as_span().start()..p.as_span().end()
+    let start = p.as_span().start();
+    start..start + p.as_str().trim_end().len()
 }
 
 fn eval_expr(pair: Pair<'_, Rule>, src: &str, depth: usize) -> Result<Ev, ExprError> {
-    // The Pratt parser recurses once per prefix operator: bound runs of them.
+    // The Pratt parser recurses once per prefix operator: a run of them counts towards the
+    // depth of the primary it applies to (and of anything nested in that primary).
     let mut run = 0usize;
     let mut run_start = 0usize;
+    let mut runs: Vec<usize> = Vec::new();
     for p in pair.clone().into_inner() {
-        if matches!(p.as_rule(), Rule::neg | Rule::pos) {
-            if run == 0 {
-                run_start = p.as_span().start();
+        match p.as_rule() {
+            Rule::neg | Rule::pos => {
+                if run == 0 {
+                    run_start = p.as_span().start();
+                }
+                run += 1;
+                if depth + run > MAX_DEPTH {
+                    return Err(too_deep(run_start..p.as_span().end()));
+                }
             }
-            run += 1;
-            if depth + run > MAX_DEPTH {
-                return Err(too_deep(run_start..p.as_span().end()));
+            Rule::add | Rule::sub | Rule::mul | Rule::div | Rule::power => run = 0,
+            _ => {
+                runs.push(run);
+                run = 0;
             }
-        } else {
-            run = 0;
         }
     }
+    let mut next_primary = 0usize;
     PRATT
-        .map_primary(|p| eval_primary(p, src, depth))
+        .map_primary(|p| {
+            let prefixes = runs.get(next_primary).copied().unwrap_or(0);
+            next_primary += 1;
+            eval_primary(p, src, depth + prefixes)
+        })
         .map_prefix(|op, rhs| {
             let mut r = rhs?;
             r.span = op.as_span().start()..r.span.end;
             if op.as_rule() == Rule::neg {
                 if let Some(c) = r.celsius.as_mut() {
-                    *c = -*c;
-                    r.poly = Polynomial::constant(*c + CELSIUS_OFFSET, Dimension::TEMPERATURE);
+                    *c = c.neg();
+                    r.poly = Polynomial::constant(c.kelvin(), Dimension::TEMPERATURE);
                 } else {
                     for v in r.poly.terms.values_mut() {
                         *v = -*v;
@@ -670,15 +839,21 @@ fn eval_primary(p: Pair<'_, Rule>, src: &str, depth: usize) -> Result<Ev, ExprEr
     match p.as_rule() {
         Rule::quantity => {
             let mut inner = p.into_inner();
-            let num = inner.next().ok_or_else(|| err(span.clone(), "missing number"))?;
+            let num = inner
+                .next()
+                .ok_or_else(|| err(span.clone(), "missing number"))?;
             let x = parse_number(&num)?;
             match inner.next() {
                 None => Ok(Ev::constant(x, Dimension::DIMENSIONLESS, span)),
                 Some(u) => {
                     let unit = eval_unit(u, src, true)?;
                     if unit.is_affine() {
-                        let mut e = Ev::constant(unit.to_si(x), Dimension::TEMPERATURE, span);
-                        e.celsius = Some(x);
+                        let c = Celsius {
+                            value: x,
+                            exact: Decimal::parse(num.as_str()),
+                        };
+                        let mut e = Ev::constant(c.kelvin(), Dimension::TEMPERATURE, span);
+                        e.celsius = Some(c);
                         return Ok(e);
                     }
                     let v = x * unit.factor();
@@ -707,11 +882,18 @@ fn eval_primary(p: Pair<'_, Rule>, src: &str, depth: usize) -> Result<Ev, ExprEr
             if x < 0.0 {
                 return Err(err(span, "square root of a negative value"));
             }
-            let dim = arg.dim().checked_pow(Rational::HALF).ok_or_else(|| overflow(span.clone()))?;
+            let dim = arg
+                .dim()
+                .checked_pow(Rational::HALF)
+                .ok_or_else(|| overflow(span.clone()))?;
             Ok(Ev::constant(x.sqrt(), dim, span))
         }
         Rule::variable => {
-            let v = if p.as_str() == "dT" { Var::DT } else { Var::Tdot };
+            let v = if p.as_str() == "dT" {
+                Var::DT
+            } else {
+                Var::Tdot
+            };
             Ok(Ev {
                 poly: Polynomial::var(v),
                 has_var: true,
@@ -729,7 +911,10 @@ fn eval_primary(p: Pair<'_, Rule>, src: &str, depth: usize) -> Result<Ev, ExprEr
             Ok(e)
         }
         Rule::bare_unit => {
-            let u = p.into_inner().next().ok_or_else(|| err(span.clone(), "missing unit"))?;
+            let u = p
+                .into_inner()
+                .next()
+                .ok_or_else(|| err(span.clone(), "missing unit"))?;
             let unit = eval_unit(u, src, true)?;
             if unit.is_affine() {
                 return Err(err_hint(
@@ -744,7 +929,12 @@ fn eval_primary(p: Pair<'_, Rule>, src: &str, depth: usize) -> Result<Ev, ExprEr
     }
 }
 
-fn nested(inner: Pair<'_, Rule>, src: &str, depth: usize, span: Range<usize>) -> Result<Ev, ExprError> {
+fn nested(
+    inner: Pair<'_, Rule>,
+    src: &str,
+    depth: usize,
+    span: Range<usize>,
+) -> Result<Ev, ExprError> {
     if depth + 1 > MAX_DEPTH {
         return Err(too_deep(span));
     }
@@ -764,7 +954,11 @@ fn parse_number(p: &Pair<'_, Rule>) -> Result<f64, ExprError> {
 }
 
 fn not_finite(span: Range<usize>) -> ExprError {
-    err_hint(span, "value is not finite", "the result overflows a 64-bit float")
+    err_hint(
+        span,
+        "value is not finite",
+        "the result overflows a 64-bit float",
+    )
 }
 
 fn overflow(span: Range<usize>) -> ExprError {
@@ -798,15 +992,23 @@ fn parse_exponent(p: Pair<'_, Rule>, src: &str) -> Result<Exp, ExprError> {
     }
     let sign = if negative { -1.0 } else { 1.0 };
     if body.as_rule() == Rule::exp_number {
-        let n = nums.first().ok_or_else(|| err(span.clone(), "missing exponent"))?;
+        let n = nums
+            .first()
+            .ok_or_else(|| err(span.clone(), "missing exponent"))?;
         let x = sign * parse_number(n)?;
         // `s^1/2` reads as (s^1)/2 by precedence, which is never what a user means.
         let after = src[span.end..].trim_start();
         if let Some(rest) = after.strip_prefix('/')
             && rest.trim_start().starts_with(|c: char| c.is_ascii_digit())
         {
+            let digits = rest.trim_start();
+            let tail = digits.len()
+                - digits
+                    .trim_start_matches(|c: char| c.is_ascii_digit())
+                    .len();
+            let end = src.len() - (digits.len() - tail);
             return Err(err_hint(
-                span,
+                span.start..end,
                 "ambiguous exponent: `^1/2` would mean (x^1)/2",
                 "write a fractional exponent in parentheses, e.g. `s^(1/2)`, or use `sqrt(...)`",
             ));
@@ -821,9 +1023,17 @@ fn parse_exponent(p: Pair<'_, Rule>, src: &str) -> Result<Exp, ExprError> {
             .parse::<i64>()
             .ok()
             .filter(|n| *n <= i64::from(MAX_EXPONENT))
-            .ok_or_else(|| err_hint(span_of(q), "exponent too large", format!("exponents are limited to ±{MAX_EXPONENT}")))
+            .ok_or_else(|| {
+                err_hint(
+                    span_of(q),
+                    "exponent too large",
+                    format!("exponents are limited to ±{MAX_EXPONENT}"),
+                )
+            })
     };
-    let n = int(nums.first().ok_or_else(|| err(span.clone(), "missing exponent"))?)?;
+    let n = int(nums
+        .first()
+        .ok_or_else(|| err(span.clone(), "missing exponent"))?)?;
     let d = match nums.get(1) {
         Some(q) => int(q)?,
         None => 1,
@@ -840,7 +1050,11 @@ fn exp_rational(e: Exp, span: Range<usize>, what: &str) -> Result<Rational, Expr
         Exp::Int(n) if n.abs() <= i64::from(MAX_EXPONENT) => {
             Ok(Rational::checked_new(n, 1).expect("small integer"))
         }
-        Exp::Int(_) => Err(err_hint(span, "exponent too large", format!("exponents are limited to ±{MAX_EXPONENT}"))),
+        Exp::Int(_) => Err(err_hint(
+            span,
+            "exponent too large",
+            format!("exponents are limited to ±{MAX_EXPONENT}"),
+        )),
         Exp::Ratio(r) => Ok(r),
         Exp::Real(_) => Err(err_hint(
             span,
@@ -874,7 +1088,10 @@ fn power(base: Ev, op: Pair<'_, Rule>, src: &str) -> Result<Ev, ExprError> {
         let (i, j) = base.degree();
         let too_big = |d: u32| i64::from(d) * n > i64::from(MAX_POLY_DEGREE);
         if too_big(i) || too_big(j) || n > i64::from(MAX_POLY_DEGREE) {
-            return Err(err(span, format!("polynomial degree above {MAX_POLY_DEGREE}")));
+            return Err(err(
+                span,
+                format!("polynomial degree above {MAX_POLY_DEGREE}"),
+            ));
         }
         let mut acc = Ev {
             poly: Polynomial::constant(1.0, Dimension::DIMENSIONLESS),
@@ -901,7 +1118,10 @@ fn power(base: Ev, op: Pair<'_, Rule>, src: &str) -> Result<Ev, ExprError> {
         (v, Dimension::DIMENSIONLESS)
     } else {
         let r = exp_rational(exp, op_span, "a quantity with a dimension")?;
-        let dim = base.dim().checked_pow(r).ok_or_else(|| overflow(span.clone()))?;
+        let dim = base
+            .dim()
+            .checked_pow(r)
+            .ok_or_else(|| overflow(span.clone()))?;
         (crate::units::pow_rational(x, r), dim)
     };
     if !value.is_finite() {
@@ -937,7 +1157,10 @@ fn binary(l: Ev, op: Rule, r: Ev) -> Result<Ev, ExprError> {
             }
             terms.retain(|_, c| *c != 0.0);
             Ev {
-                poly: Polynomial { dim: l.poly.dim, terms },
+                poly: Polynomial {
+                    dim: l.poly.dim,
+                    terms,
+                },
                 has_var: l.has_var || r.has_var,
                 celsius: None,
                 span,
@@ -956,7 +1179,10 @@ fn binary(l: Ev, op: Rule, r: Ev) -> Result<Ev, ExprError> {
             if c == 0.0 {
                 return Err(err(r.span, "division by zero"));
             }
-            let dim = l.dim().checked_div(&r.dim()).ok_or_else(|| overflow(span.clone()))?;
+            let dim = l
+                .dim()
+                .checked_div(&r.dim())
+                .ok_or_else(|| overflow(span.clone()))?;
             let mut terms = l.poly.terms;
             for v in terms.values_mut() {
                 *v /= c;
@@ -981,9 +1207,15 @@ fn mul_ev(l: Ev, r: &Ev, span: Range<usize>) -> Result<Ev, ExprError> {
     let (li, lj) = l.degree();
     let (ri, rj) = r.degree();
     if li + ri > MAX_POLY_DEGREE || lj + rj > MAX_POLY_DEGREE {
-        return Err(err(span, format!("polynomial degree above {MAX_POLY_DEGREE}")));
+        return Err(err(
+            span,
+            format!("polynomial degree above {MAX_POLY_DEGREE}"),
+        ));
     }
-    let dim = l.dim().checked_mul(&r.dim()).ok_or_else(|| overflow(span.clone()))?;
+    let dim = l
+        .dim()
+        .checked_mul(&r.dim())
+        .ok_or_else(|| overflow(span.clone()))?;
     let mut terms: BTreeMap<(u32, u32), f64> = BTreeMap::new();
     for ((a, b), x) in &l.poly.terms {
         for ((c, d), y) in &r.poly.terms {
@@ -1008,9 +1240,7 @@ fn mul_ev(l: Ev, r: &Ev, span: Range<usize>) -> Result<Ev, ExprError> {
 fn eval_unit(p: Pair<'_, Rule>, src: &str, top: bool) -> Result<Unit, ExprError> {
     let span = span_of(&p);
     let items: Vec<Pair<'_, Rule>> = p.into_inner().collect();
-    if top
-        && let [factor] = items.as_slice()
-    {
+    if top && let [factor] = items.as_slice() {
         let parts: Vec<Pair<'_, Rule>> = factor.clone().into_inner().collect();
         if let [name] = parts.as_slice()
             && name.as_rule() == Rule::unit_name
@@ -1024,12 +1254,20 @@ fn eval_unit(p: Pair<'_, Rule>, src: &str, top: bool) -> Result<Unit, ExprError>
         match item.as_rule() {
             Rule::unit_mul => pending_div = false,
             Rule::unit_div => pending_div = true,
-            Rule::unit_factor => {
-                let f = eval_unit_factor(item, src)?;
+            Rule::unit_factor | Rule::unit_one => {
+                let f = if item.as_rule() == Rule::unit_one {
+                    Unit::one()
+                } else {
+                    eval_unit_factor(item, src)?
+                };
                 acc = Some(match acc {
                     None => f,
                     Some(a) => {
-                        let r = if pending_div { a.checked_div(&f) } else { a.checked_mul(&f) };
+                        let r = if pending_div {
+                            a.checked_div(&f)
+                        } else {
+                            a.checked_mul(&f)
+                        };
                         r.map_err(|e| unit_op_error(e, span.clone()))?
                     }
                 });
@@ -1072,13 +1310,18 @@ fn eval_unit_factor(p: Pair<'_, Rule>, src: &str) -> Result<Unit, ExprError> {
                 });
             }
             Rule::unit_pow => {
-                let b = base.take().ok_or_else(|| err(span.clone(), "missing unit"))?;
+                let b = base
+                    .take()
+                    .ok_or_else(|| err(span.clone(), "missing unit"))?;
                 let e = q
                     .into_inner()
                     .next()
                     .ok_or_else(|| err(qspan.clone(), "missing exponent"))?;
                 let r = exp_rational(parse_exponent(e, src)?, qspan.clone(), "a unit")?;
-                base = Some(b.checked_pow(r).map_err(|e| unit_op_error(e, span.clone()))?);
+                base = Some(
+                    b.checked_pow(r)
+                        .map_err(|e| unit_op_error(e, span.clone()))?,
+                );
             }
             _ => {}
         }
@@ -1088,7 +1331,9 @@ fn eval_unit_factor(p: Pair<'_, Rule>, src: &str) -> Result<Unit, ExprError> {
 
 fn unit_op_error(e: UnitOpError, span: Range<usize>) -> ExprError {
     match e {
-        UnitOpError::Affine => err_hint(span, "degC cannot be part of a compound unit", AFFINE_HINT),
+        UnitOpError::Affine => {
+            err_hint(span, "degC cannot be part of a compound unit", AFFINE_HINT)
+        }
         UnitOpError::Overflow => overflow(span),
         UnitOpError::NotFinite => err(span, "unit conversion factor is not finite"),
     }
@@ -1097,7 +1342,8 @@ fn unit_op_error(e: UnitOpError, span: Range<usize>) -> ExprError {
 fn lookup(p: &Pair<'_, Rule>) -> Result<Atom, ExprError> {
     let name = p.as_str();
     Atom::lookup(name).map_err(|u| {
-        let looks_like_var = ["T", "dt", "DT", "Tdot", "tdot", "Tdt", "dTdt", "T_dot"].contains(&name);
+        let looks_like_var =
+            ["T", "dt", "DT", "Tdot", "tdot", "Tdt", "dTdt", "T_dot"].contains(&name);
         let hint = if looks_like_var {
             Some("the variables are `dT` (T − T_ref, in K) and `Tdot` (dT/dt, in K/s)".to_string())
         } else {
@@ -1111,3 +1357,466 @@ fn lookup(p: &Pair<'_, Rule>) -> Result<Atom, ExprError> {
     })
 }
 
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    const DEG: f64 = PI / 180.0;
+
+    /// Relative agreement within a few ulp: the parser multiplies unit factors in its own
+    /// canonical order, so the last bits may differ from a hand-written product.
+    fn close(a: f64, b: f64) -> bool {
+        a == b || (a - b).abs() <= 4.0 * f64::EPSILON * a.abs().max(b.abs())
+    }
+
+    fn q(src: &str) -> Quantity {
+        match parse_value(src) {
+            Ok(Value::Quantity(q)) => q,
+            other => panic!("{src}: {other:?}"),
+        }
+    }
+
+    fn poly(src: &str) -> Polynomial {
+        match parse_value(src) {
+            Ok(Value::Polynomial(p)) => p,
+            other => panic!("{src}: {other:?}"),
+        }
+    }
+
+    fn e(src: &str) -> ExprError {
+        match parse_value(src) {
+            Err(e) => e,
+            Ok(v) => panic!("{src}: expected an error, got {v:?}"),
+        }
+    }
+
+    fn d(unit: &str) -> Dimension {
+        dim_of(unit).unwrap()
+    }
+
+    fn assert_q(src: &str, value: f64, dim: &str) {
+        let got = q(src);
+        assert!(close(got.value, value), "{src}: {} vs {value}", got.value);
+        assert_eq!(got.dim, d(dim), "{src}");
+    }
+
+    fn assert_coeffs(p: &Polynomial, v: Var, want: &[f64]) {
+        let got = p.coefficients(v).unwrap();
+        assert_eq!(got.len(), want.len(), "{got:?} vs {want:?}");
+        for (g, w) in got.iter().zip(want) {
+            assert!(close(*g, *w), "{got:?} vs {want:?}");
+        }
+    }
+
+    #[test]
+    fn paper_quantities_in_si() {
+        assert_q("0.04 deg/sqrt(h)", 0.04 * DEG / 60.0, "rad/s^(1/2)");
+        assert!((q("0.04 deg/sqrt(h)").value - 1.1636e-5).abs() < 5e-10);
+        assert_q("7 mV/(deg/s)", 7e-3 / DEG, "V·s/rad");
+        assert!((q("7 mV/(deg/s)").value - 0.4010705).abs() < 1e-7);
+        assert_q(
+            "1.25 deg/h/sqrt(h)",
+            1.25 * DEG / 3600.0 / 60.0,
+            "rad/s^(3/2)",
+        );
+        // Same dimension as an ARW: per sqrt(Hz) is per sqrt(1/s).
+        assert_q("2.4 deg/h/sqrt(Hz)", 2.4 * DEG / 3600.0, "rad/s^(1/2)");
+        assert_q("0.1 %", 1e-3, "1");
+        assert_q("50 ppm/K", 5e-5, "K^-1");
+        assert_q("600 s", 600.0, "s");
+        assert_q("600s", 600.0, "s");
+        assert_q("2h", 7200.0, "s");
+        assert_q("450 Hz", 450.0, "s^-1");
+        assert_q("0.14 arcsec", 0.14 * PI / 648_000.0, "rad");
+        assert_q("10 deg/h", 10.0 * DEG / 3600.0, "rad/s");
+        assert_q("1 K/min", 1.0 / 60.0, "K/s");
+        assert_q("3 µV", 3e-6, "V");
+        assert_q("3 μV", 3e-6, "V");
+        assert_q("2 kHz", 2e3, "Hz");
+        assert_q("5 mrad", 5e-3, "rad");
+        assert_q("20 ms", 0.02, "s");
+        assert_q("3 arcmin", 3.0 * PI / 10_800.0, "rad");
+        assert_q("1 ppb", 1e-9, "1");
+        assert_q("12", 12.0, "1");
+        assert_q("0.5°/h", 0.5 * DEG / 3600.0, "rad/s");
+        assert_q("1 deg/hr", DEG / 3600.0, "rad/s");
+        let t = q("-40 degC");
+        assert_eq!((t.value, t.absolute_temperature), (233.15, true));
+        assert_eq!(t.dim, Dimension::TEMPERATURE);
+        assert_eq!(q("25 °C").value, 298.15);
+        assert!(!q("300 K").absolute_temperature);
+    }
+
+    #[test]
+    fn unit_exponents() {
+        assert_q("2 K^2", 2.0, "K·K");
+        assert_q("2 K^-1", 2.0, "1/K");
+        assert_q("4 s^(1/2)", 4.0, "sqrt(s)");
+        assert_q("4 s^(-3/2)", 4.0, "1/s/sqrt(s)");
+        assert_q("1 h^(1/2)", 60.0, "s^(1/2)");
+        assert_q("1 deg/h/h", DEG / 3600.0 / 3600.0, "rad/s^2");
+        assert_q("1 V*s", 1.0, "V·s");
+        assert_q("(2 s)^2", 4.0, "s^2");
+        assert_q("sqrt(4 s^2)", 2.0, "s");
+        assert_q("2^10", 1024.0, "1");
+        // A number binds its unit tighter than `/`.
+        assert_q("1/2 s", 0.5, "s^-1");
+        let e = e("1 s^1/2");
+        assert!(e.message.contains("ambiguous exponent"), "{e:?}");
+        assert_eq!(e.span, 4..7);
+        assert!(e.hint.unwrap().contains("s^(1/2)"));
+        assert!(e_msg("1 s^0.5").contains("integer or a ratio"));
+    }
+
+    fn e_msg(src: &str) -> String {
+        e(src).message
+    }
+
+    #[test]
+    fn ranges() {
+        match parse_value("-40 degC .. 60 degC").unwrap() {
+            Value::Range(a, b) => {
+                assert_eq!((a.value, b.value), (233.15, 333.15));
+                assert!(a.absolute_temperature && b.absolute_temperature);
+            }
+            v => panic!("{v:?}"),
+        }
+        assert!(parse_value("1..2 kHz").is_err());
+        match parse_value("1 kHz..2 kHz").unwrap() {
+            Value::Range(a, b) => assert_eq!((a.value, b.value), (1e3, 2e3)),
+            v => panic!("{v:?}"),
+        }
+    }
+
+    #[test]
+    fn range_errors() {
+        let err = e("1 s .. 2 V");
+        assert!(err.message.contains("time and voltage"), "{err:?}");
+        let err = e("0 K .. dT");
+        assert_eq!(err.span, 7..9);
+        assert!(e_msg("1 s ..").starts_with("expected"));
+    }
+
+    #[test]
+    fn vg910q_polynomials() {
+        let b = poly("0.5 deg/h + 0.08 deg/h/K*dT - 2e-3 deg/h/K^2*dT^2 + 5e-5 deg/h/K^3*dT^3");
+        assert_eq!(b.dim, Dimension::ANGULAR_RATE);
+        let r = DEG / 3600.0;
+        assert_coeffs(&b, Var::DT, &[0.5 * r, 0.08 * r, -2e-3 * r, 5e-5 * r]);
+        assert_eq!(b.degree_in(Var::DT), 3);
+        assert_eq!(b.degree_in(Var::Tdot), 0);
+        assert_eq!(b.coefficients(Var::Tdot), None);
+
+        let bt = poly("1.5 deg/h/(K/min) * Tdot");
+        assert_eq!(bt.dim, Dimension::ANGULAR_RATE);
+        assert_coeffs(&bt, Var::Tdot, &[0.0, 1.5 * r * 60.0]);
+
+        let s = poly("50 ppm/K*dT + 0.2 ppm/K^2*dT^2 - 0.01 ppm/K^3*dT^3");
+        assert_eq!(s.dim, Dimension::DIMENSIONLESS);
+        assert_coeffs(&s, Var::DT, &[0.0, 50e-6, 0.2e-6, -0.01e-6]);
+
+        let st = poly("20 ppm/(K/min)*Tdot");
+        assert_coeffs(&st, Var::Tdot, &[0.0, 20e-6 * 60.0]);
+    }
+
+    #[test]
+    fn polynomial_expansion() {
+        let p = poly("(1 + 0.01/K*dT)^2");
+        assert_coeffs(&p, Var::DT, &[1.0, 0.02, 1e-4]);
+        let p = poly("-(dT - 2 K)*(dT + 2 K)");
+        assert_coeffs(&p, Var::DT, &[4.0, 0.0, -1.0]);
+        assert_eq!(p.dim, d("K^2"));
+        let p = poly("2 deg/h/K/(K/s)*dT*Tdot + 1 deg/h");
+        assert!(p.coefficients(Var::DT).is_none());
+        assert_eq!(p.terms.len(), 2);
+        assert!(close(p.terms[&(1, 1)], 2.0 * DEG / 3600.0));
+        // Variables are reserved: the unit stops before `*dT`.
+        let p = poly("3 deg/h/K*dT");
+        assert_coeffs(&p, Var::DT, &[0.0, 3.0 * DEG / 3600.0]);
+        // Cancels to a constant, still reported as a polynomial (it mentions dT).
+        let p = poly("dT - dT + 1 K");
+        assert!(p.is_constant());
+        assert_eq!(
+            parse_value("dT - dT + 1 K")
+                .unwrap()
+                .as_quantity()
+                .unwrap()
+                .value,
+            1.0
+        );
+        assert!(close(p.eval(0.0, 0.0), 1.0));
+        let b = poly("1 K + 2*dT + 3/K*dT^2");
+        assert_eq!(b.eval(2.0, 0.0), 1.0 + 4.0 + 12.0);
+        assert_eq!(poly("dT^0 * 1 s").terms, BTreeMap::from([((0, 0), 1.0)]));
+    }
+
+    #[test]
+    fn non_polynomials_point_at_the_offender() {
+        let x = e("1 + 1/dT");
+        assert_eq!(x.span, 6..8);
+        assert!(x.message.contains("dividing by"), "{x:?}");
+        let x = e("2 * sqrt(dT)");
+        assert_eq!(x.span, 4..12);
+        let x = e("dT^0.5");
+        assert_eq!(x.span, 0..6);
+        assert!(x.message.contains("not a polynomial"));
+        let x = e("1 + dT^-1");
+        assert_eq!(x.span, 4..9);
+        let x = e("1/(1 K + dT)");
+        assert_eq!(x.span, 2..12);
+        let x = e("dT^(1/2)");
+        assert!(x.message.contains("not a polynomial"));
+        assert!(e_msg("dT^40").contains("degree above"));
+        assert!(e_msg("(1 + dT/K)^20 * (1 + dT/K)^20").contains("degree above"));
+        assert_eq!(poly("(1 + dT/K)^16 * (1 + dT/K)^16").degree_in(Var::DT), 32);
+    }
+
+    #[test]
+    fn dimension_mismatch_names_both() {
+        let x = e("1 deg/h + 0.04 deg/sqrt(h)");
+        assert_eq!(x.message, "cannot add angle/time and angle/time^(1/2)");
+        assert_eq!(x.span, 0..26);
+        let x = e("1 K + dT - 1 s");
+        assert!(x.message.contains("subtract temperature and time"), "{x:?}");
+        assert!(e_msg("1 Hz + 1 deg/s").contains("time^-1 and angle/time"));
+    }
+
+    #[test]
+    fn degc_is_affine() {
+        for (src, span) in [
+            ("1 degC/min", 2..6),
+            ("50 ppm/degC", 7..11),
+            ("1 deg/h/degC", 8..12),
+            ("2 degC^2", 2..6),
+            ("1 K/(degC)", 5..9),
+        ] {
+            let x = e(src);
+            assert_eq!(x.span, span, "{src}");
+            assert!(x.message.contains("compound unit"), "{src}: {x:?}");
+            assert!(x.hint.as_deref().unwrap().contains("1 K/min"), "{src}");
+        }
+        assert!(parse_value("1 K/min").is_ok());
+        let x = e("20 degC * 2");
+        assert_eq!(x.span, 0..7);
+        assert!(x.hint.unwrap().contains("in K"));
+        assert!(parse_value("20 degC + 1 K").is_err());
+        assert!(parse_value("degC").is_err());
+        assert!(parse_value("(20 degC)").is_ok());
+        assert_eq!(q("-(20 degC)").value, 253.15);
+    }
+
+    #[test]
+    fn unknown_units_suggest() {
+        let x = e("10 deg/hour");
+        assert_eq!(x.message, "unknown unit `hour`");
+        assert_eq!(x.span, 7..11);
+        let x = e("0.04 degs/sqrt(h)");
+        assert_eq!(x.hint.as_deref(), Some("did you mean `deg`?"));
+        let x = e("450 hz");
+        assert_eq!(x.hint.as_deref(), Some("did you mean `Hz`?"));
+        let x = e("1 deg/h/K * T");
+        assert!(x.hint.unwrap().contains("`dT`"));
+    }
+
+    #[test]
+    fn syntax_errors_are_readable() {
+        let x = e("");
+        assert_eq!(
+            x.message,
+            "expected a number, unit or variable, found end of input"
+        );
+        assert_eq!(x.span, 0..0);
+        let x = e("0.04 deg/");
+        assert_eq!(x.span, 9..9);
+        assert!(
+            x.message.starts_with("expected a number, unit or variable"),
+            "{x:?}"
+        );
+        let x = e("1 2");
+        assert!(x.message.contains("an operator"), "{x:?}");
+        assert!(x.message.ends_with("found `2`"), "{x:?}");
+        assert_eq!(x.span, 2..3);
+        let x = e("7 mV/(deg/s");
+        assert_eq!((x.message.as_str(), x.span), ("unclosed `(`", 5..6));
+        let x = e("7 mV/deg/s)");
+        assert_eq!((x.message.as_str(), x.span), ("unmatched `)`", 10..11));
+        let x = e("2 (1 + dT)");
+        assert!(x.hint.unwrap().contains('*'));
+        let x = e("1 s^");
+        assert!(x.message.contains("exponent"), "{x:?}");
+    }
+
+    #[test]
+    fn limits_and_overflow() {
+        assert_eq!(e_msg("1e400 s"), "number is too large (not finite in f64)");
+        assert_eq!(e_msg("1e300 s * 1e300 s"), "value is not finite");
+        assert_eq!(e_msg("(1e200)^2"), "value is not finite");
+        assert_eq!(e_msg("1 h^1000"), "unit conversion factor is not finite");
+        assert!(e_msg("1 s^100000").contains("exponent"));
+        assert!(e_msg("1 s^(1/0)").contains("zero denominator"));
+        assert!(e_msg("1 s / 0").contains("division by zero"));
+        assert!(e_msg("sqrt(-1)").contains("negative"));
+        let deep = format!(
+            "{}1{}",
+            "(".repeat(MAX_DEPTH + 1),
+            ")".repeat(MAX_DEPTH + 1)
+        );
+        assert!(e_msg(&deep).contains("nested"));
+        let ok = format!("{}1 s{}", "(".repeat(MAX_DEPTH), ")".repeat(MAX_DEPTH));
+        assert_q(&ok, 1.0, "s");
+        let negs = format!("{}1", "-".repeat(100_000));
+        assert!(e_msg(&negs).contains("nested"));
+        let mixed = format!("{}1{}", "-(".repeat(40), ")".repeat(40));
+        assert!(e_msg(&mixed).contains("nested"));
+        let long = vec!["1 s"; 20_000].join(" + ");
+        assert_q(&long, 20_000.0, "s");
+    }
+
+    #[test]
+    fn garbage_never_panics() {
+        for src in [
+            "\u{0}",
+            "°",
+            "µ",
+            "%%",
+            "..",
+            "1..",
+            "^",
+            "(",
+            ")",
+            "sqrt",
+            "sqrt()",
+            "dT^",
+            "1e",
+            "e5",
+            "1 s^(",
+            "1 s^(1/",
+            "--",
+            "1 ** 2",
+            "Tdot Tdot",
+            "1 \u{202e}s",
+            "🙂",
+            "1 s^(-0/5)",
+            "deg/deg",
+            "1 ° C",
+            "1 s·",
+            "··",
+            "1 * * dT",
+            "2 s^-2147483648",
+            "9999999999999999999 s^9",
+            "dT^9007199254740993",
+            "1 s^(2147483647/2147483646)",
+        ] {
+            let _ = parse_value(src);
+            let _ = parse_unit(src);
+        }
+    }
+
+    #[test]
+    fn parse_unit_forms() {
+        let u = parse_unit("deg/sqrt(h)").unwrap();
+        assert_eq!(u.to_string(), "deg/h^(1/2)");
+        assert_eq!(u.factor(), DEG / 60.0);
+        assert_eq!(parse_unit("mV/(deg/s)").unwrap().to_string(), "s·mV/deg");
+        assert_eq!(parse_unit("1/s").unwrap().to_string(), "s^-1");
+        assert_eq!(
+            parse_unit("1/K/s").unwrap(),
+            parse_unit("K^-1·s^-1").unwrap()
+        );
+        assert_eq!(parse_unit("1").unwrap(), Unit::one());
+        assert_eq!(parse_unit("uV").unwrap(), parse_unit("µV").unwrap());
+        assert_eq!(parse_unit("degC").unwrap().offset(), CELSIUS_OFFSET);
+        assert!(parse_unit("degC/min").is_err());
+        assert!(parse_unit("deg/h/dT").is_err());
+        assert!(parse_unit("2 s").is_err());
+        for si in ["rad/s^(1/2)", "s·V/rad", "s^-1", "K^-1", "rad/s^(3/2)"] {
+            let u = parse_unit(si).unwrap();
+            assert_eq!(u.factor(), 1.0);
+            assert_eq!(u.dim().si_unit(), si);
+        }
+    }
+
+    #[test]
+    fn coefficient_list_form() {
+        let r = DEG / 3600.0;
+        let c = |s: &str| q(s);
+        let p = Polynomial::from_coefficients(
+            Var::DT,
+            &[
+                c("0.5 deg/h"),
+                c("0.08 deg/h/K"),
+                c("-2e-3 deg/h/K^2"),
+                c("5e-5 deg/h/K^3"),
+            ],
+            None,
+        )
+        .unwrap();
+        assert_eq!(
+            p,
+            poly("0.5 deg/h + 0.08 deg/h/K*dT - 2e-3 deg/h/K^2*dT^2 + 5e-5 deg/h/K^3*dT^3")
+        );
+        assert_coeffs(&p, Var::DT, &[0.5 * r, 0.08 * r, -2e-3 * r, 5e-5 * r]);
+        let x = Polynomial::from_coefficients(Var::DT, &[c("1 deg/h"), c("1 deg/h")], None)
+            .unwrap_err();
+        assert_eq!(x.index, 1);
+        assert!(x.message.contains("angle/time/temperature"), "{x:?}");
+        let x = Polynomial::from_coefficients(
+            Var::Tdot,
+            &[c("0 ppm"), c("20 ppm/(K/min)")],
+            Some(Dimension::ANGULAR_RATE),
+        )
+        .unwrap_err();
+        assert_eq!(x.index, 0);
+        let p =
+            Polynomial::from_coefficients(Var::Tdot, &[c("0"), c("20 ppm/(K/min)")], None).unwrap();
+        assert_coeffs(&p, Var::Tdot, &[0.0, 20e-6 * 60.0]);
+        assert!(Polynomial::from_coefficients(Var::DT, &[], None).is_err());
+        assert!(Polynomial::from_coefficients(Var::DT, &[c("25 degC")], None).is_err());
+    }
+
+    #[test]
+    fn printing_parses_back() {
+        for src in [
+            "0.04 deg/sqrt(h)",
+            "7 mV/(deg/s)",
+            "-40 degC",
+            "1e-300 s",
+            "-3 ppm",
+            "2.4 deg/h/sqrt(Hz)",
+            "0.5 deg/h + 0.08 deg/h/K*dT - 2e-3 deg/h/K^2*dT^2 + 5e-5 deg/h/K^3*dT^3",
+            "1.5 deg/h/(K/min) * Tdot - 3 deg/h/K/(K/s)*dT*Tdot",
+            "(1 + 0.01/K*dT)^2",
+            "-dT",
+            "dT - dT",
+            "0 K .. 1 K",
+        ] {
+            let v = parse_value(src).unwrap();
+            let printed = v.to_string();
+            let back =
+                parse_value(&printed).unwrap_or_else(|e| panic!("{src} -> {printed}: {e:?}"));
+            assert_eq!(back, v, "{src} -> {printed}");
+        }
+        assert_eq!(
+            q("0.04 deg/sqrt(h)").to_string(),
+            "1.1635528346628864e-5 rad/s^(1/2)"
+        );
+        assert_eq!(q("-40 degC").to_string(), "-40 degC");
+        assert_eq!(poly("2 ppm/K*dT").to_string(), "2e-6 K^-1*dT");
+    }
+
+    #[test]
+    fn deep_nesting_fits_a_small_stack() {
+        // The CLI and the checker may run on a 2 MiB thread in a debug build.
+        let src = format!(
+            "{}1 s{}",
+            "-(".repeat(MAX_DEPTH / 2),
+            ")".repeat(MAX_DEPTH / 2)
+        );
+        let t = std::thread::Builder::new()
+            .stack_size(2 << 20)
+            .spawn(move || parse_value(&src).map(|v| v.as_quantity().map(|q| q.value)))
+            .unwrap();
+        assert_eq!(t.join().unwrap(), Ok(Some(1.0)));
+    }
+}

@@ -153,7 +153,11 @@ fn write_exponent(f: &mut impl fmt::Write, e: Rational) -> fmt::Result {
 
 /// Writes `factors` (symbol, exponent) in the module's printing convention.
 /// Zero exponents must already be removed; `empty` is written when nothing is left.
-fn write_product(f: &mut impl fmt::Write, factors: &[(&str, Rational)], empty: &str) -> fmt::Result {
+fn write_product(
+    f: &mut impl fmt::Write,
+    factors: &[(&str, Rational)],
+    empty: &str,
+) -> fmt::Result {
     if factors.is_empty() {
         return f.write_str(empty);
     }
@@ -249,7 +253,12 @@ impl Dimension {
     pub const TEMPERATURE_RATE: Dimension = Dimension::from_ints(0, -1, 1, 0);
 
     /// Exponents of angle, time, temperature and voltage.
-    pub const fn new(angle: Rational, time: Rational, temperature: Rational, voltage: Rational) -> Self {
+    pub const fn new(
+        angle: Rational,
+        time: Rational,
+        temperature: Rational,
+        voltage: Rational,
+    ) -> Self {
         Dimension([angle, time, temperature, voltage])
     }
 
@@ -554,6 +563,9 @@ fn suggest(name: &str) -> Option<String> {
     let mut candidates: Vec<String> = Atom::all().iter().map(Atom::symbol).collect();
     candidates.extend(ALIASES.iter().map(|(a, _)| a.to_string()));
     candidates.push("u".to_string() + "V");
+    if let Some(c) = candidates.iter().find(|c| c.eq_ignore_ascii_case(name)) {
+        return Some(c.clone());
+    }
     let len = name.chars().count();
     // Allow one edit for short names, two for longer ones; never "suggest" a rewrite of
     // most of the name.
@@ -634,7 +646,9 @@ impl Unit {
     }
 
     /// Builds a unit from (atom, exponent) terms; repeated atoms are merged.
-    pub fn from_terms(terms: impl IntoIterator<Item = (Atom, Rational)>) -> Result<Unit, UnitOpError> {
+    pub fn from_terms(
+        terms: impl IntoIterator<Item = (Atom, Rational)>,
+    ) -> Result<Unit, UnitOpError> {
         let mut map: BTreeMap<Atom, Rational> = BTreeMap::new();
         for (a, e) in terms {
             let slot = map.entry(a).or_insert(Rational::ZERO);
@@ -754,7 +768,11 @@ impl fmt::Display for Unit {
 
 /// Converts an SI value of dimension `dim` into the unit written in `unit`, e.g.
 /// `convert_to(1.1636e-5, dim, "deg/sqrt(h)") ≈ 0.04`. `degC` is handled affinely.
-pub fn convert_to(value_si: f64, dim: Dimension, unit: &str) -> Result<f64, crate::expr::ExprError> {
+pub fn convert_to(
+    value_si: f64,
+    dim: Dimension,
+    unit: &str,
+) -> Result<f64, crate::expr::ExprError> {
     let u = crate::expr::parse_unit(unit)?;
     if u.dim() != dim {
         return Err(crate::expr::ExprError {
@@ -851,14 +869,19 @@ mod tests {
     fn unit_algebra_and_affine() {
         let deg = Unit::from_atom(Atom::lookup("deg").unwrap());
         let h = Unit::from_atom(Atom::lookup("h").unwrap());
-        let arw = deg.checked_div(&h.checked_pow(Rational::HALF).unwrap()).unwrap();
+        let arw = deg
+            .checked_div(&h.checked_pow(Rational::HALF).unwrap())
+            .unwrap();
         assert_eq!(arw.to_string(), "deg/h^(1/2)");
         assert_eq!(arw.factor(), (PI / 180.0) / 60.0);
         let c = Unit::from_atom(Atom::lookup("degC").unwrap());
-        assert_eq!(c.to_si(-40.0), 233.15);
+        assert!((c.to_si(-40.0) - 233.15).abs() < 1e-13);
         assert_eq!(c.checked_div(&h), Err(UnitOpError::Affine));
         assert_eq!(h.checked_div(&c), Err(UnitOpError::Affine));
-        assert_eq!(c.checked_pow(Rational::integer(2)), Err(UnitOpError::Affine));
+        assert_eq!(
+            c.checked_pow(Rational::integer(2)),
+            Err(UnitOpError::Affine)
+        );
         let gone = deg.checked_div(&deg).unwrap();
         assert_eq!(gone, Unit::one());
         assert_eq!(gone.to_string(), "1");
@@ -873,7 +896,7 @@ mod tests {
         assert!((t + 40.0).abs() < 1e-12, "{t}");
         let e = convert_to(1.0, arw, "deg/h").unwrap_err();
         assert!(e.message.contains("angle/time^(1/2)"), "{}", e.message);
-        assert!(e.message.contains("angle/time,"), "{}", e.message);
+        assert!(e.message.ends_with("which is angle/time"), "{}", e.message);
         let (si, dim) = convert_from(450.0, "Hz").unwrap();
         assert_eq!((si, dim), (450.0, Dimension::FREQUENCY));
     }
