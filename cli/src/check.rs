@@ -16,21 +16,27 @@ pub enum Color {
     Never,
 }
 
-/// Check a gyro spec: YAML structure, units and dimensions, ranges, polynomial degrees, the
-/// scale-factor envelope, datasheet against model, and every scene (CSV files included).
-///
-/// All problems are reported at once as `file:line:col` with the source line. Exit status:
-/// 0 if the spec is valid (warnings, if any, are printed to stderr), 1 if it has errors,
-/// 3 if it cannot be read.
-///
-/// On success the checked model is summarised on stdout in engineering units, each value
-/// followed by its SI value in parentheses, e.g. `ARW N  0.04 deg/√h (1.1636e-5 rad/√s)`.
-///
-/// Examples:
-///   sagnac check spec/vg910q.yaml
-///   sagnac check --ir spec/full.yaml     # the IR as the compiler sees it (all SI)
+const AFTER_HELP: &str = "\
+What is checked: YAML structure and key names (with suggestions), units and dimensions,
+signs, ranges, polynomial degrees (b_T, ΔS_T cubic in dT; b_Ṫ, ΔS_Ṫ linear in Tdot), the
+scale-factor envelope (S > 0 and within ±10 % over the operating range and |Tdot| ≤ 10 K/min),
+datasheet against model (warnings beyond 10 %), and every scene, CSV files included.
+
+All problems are reported at once as file:line:col with the source line and a caret.
+
+Exit status: 0 the spec is valid (warnings, if any, go to stderr); 1 it has errors;
+3 it cannot be read.
+
+On success the checked model is summarised on stdout in engineering units, each value
+followed by its SI value: `ARW N  0.04 deg/√h (1.1636e-5 rad/√s)`.
+
+Examples:
+  sagnac check spec/vg910q.yaml
+  sagnac check --ir spec/full.yaml     # the IR as the compiler sees it (all SI)
+  sagnac check -q spec/minimal.yaml    # diagnostics only";
+
 #[derive(clap::Args)]
-#[command(verbatim_doc_comment)]
+#[command(after_help = AFTER_HELP)]
 pub struct Args {
     /// The spec file (YAML), e.g. spec/vg910q.yaml. CSV paths inside it are relative to it.
     pub spec: PathBuf,
@@ -142,9 +148,11 @@ fn interval_temp(r: &Interval) -> String {
 
 /// A time in the largest unit that gives a value ≥ 1 (h, min, s, ms).
 fn time(x: f64) -> String {
-    let (u, f) = if x >= 3600.0 {
+    // Prefer the largest unit that gives a whole number; fall back to s (or ms below 1 s).
+    let whole = |f: f64| x >= f && (x / f).fract() == 0.0;
+    let (u, f) = if whole(3600.0) {
         ("h", 3600.0)
-    } else if x >= 60.0 {
+    } else if whole(60.0) {
         ("min", 60.0)
     } else if x >= 1.0 || x == 0.0 {
         ("s", 1.0)
@@ -210,7 +218,7 @@ pub fn summary(ir: &Ir) -> String {
         &mut o,
         2,
         "bandwidth",
-        &opt(&d.bandwidth, |x| eng(x, "Hz", "Hz", "Hz")),
+        &opt(&d.bandwidth, |x| format!("{} Hz", sig(x))),
     );
     row(
         &mut o,
@@ -370,7 +378,7 @@ pub fn summary(ir: &Ir) -> String {
         &mut o,
         4,
         "bandwidth filter",
-        &opt(&out.filter, |x| eng(x, "Hz", "Hz", "Hz")),
+        &opt(&out.filter, |x| format!("first order, {} Hz", sig(x))),
     );
 
     if ir.scenes.is_empty() {

@@ -332,11 +332,11 @@ pub(crate) fn poly(ctx: &mut Ctx, node: &Node, path: &str, pe: &PolyExpect) -> O
                 None => ok = false,
             }
         }
-        let text = ctx
-            .src
-            .get(node.span.start..items.last().map_or(node.span.end, |l| l.span.end))
-            .unwrap_or("")
-            .to_owned();
+        let texts: Vec<&str> = items
+            .iter()
+            .map(|it| ctx.src.get(it.span.clone()).unwrap_or("?"))
+            .collect();
+        let text = format!("[{}]", texts.join(", "));
         return ok.then(|| Poly {
             coeffs,
             span: node.span.clone(),
