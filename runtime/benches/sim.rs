@@ -74,6 +74,14 @@ fn bench(c: &mut Criterion) {
             })
         });
     }
+    let model = vg910q_like(true);
+    g.bench_function("q_n_k_bi16_thermal_2_threads", |b| {
+        let mut sim = Simulator::new(&model, 1, 0.01).unwrap();
+        b.iter(|| {
+            sim.fill_parallel(&rate, &temp, &mut out, 2).unwrap();
+            black_box(&out);
+        })
+    });
     g.finish();
 }
 

@@ -94,6 +94,13 @@ pub struct Terms {
 /// The generic simulator of one run (one seed).
 #[derive(Debug, Clone)]
 pub struct Simulator {
+    core: Core,
+    gens: Gens,
+}
+
+/// Everything but the random generators (so the noise source can be borrowed separately).
+#[derive(Debug, Clone)]
+struct Core {
     dt: f64,
     k: u64,
     s0: f64,
@@ -102,15 +109,131 @@ pub struct Simulator {
     turn_on_bias: Option<f64>,
     turn_on_sf: Option<f64>,
     thermal: Option<(Lag, ThermalCoeffs)>,
-    q: Option<Quantization>,
-    n: Option<Arw>,
-    rrw: Option<Rrw>,
     ramp: Option<f64>,
-    bi: Option<GmSum>,
-    gm: Option<GmSum>,
     filter: Option<Bandwidth>,
     adc_lsb: Option<f64>,
 }
+
+/// The random noise generators, each with its own stream.
+#[derive(Debug, Clone)]
+struct Gens {
+    q: Option<Quantization>,
+    n: Option<Arw>,
+    rrw: Option<Rrw>,
+    bi: Option<GmSum>,
+    gm: Option<GmSum>,
+}
+
+/// Where a sample's random terms come from: live generators, or buffers filled ahead
+/// (possibly on other threads). `None`: the term is absent.
+trait NoiseSrc {
+    fn q(&mut self) -> Option<f64>;
+    fn arw(&mut self) -> Option<f64>;
+    fn rrw(&mut self) -> Option<f64>;
+    fn bi(&mut self) -> Option<f64>;
+    fn gm(&mut self) -> Option<f64>;
+}
+
+impl NoiseSrc for Gens {
+    #[inline(always)]
+    fn q(&mut self) -> Option<f64> {
+        self.q.as_mut().map(Quantization::step)
+    }
+    #[inline(always)]
+    fn arw(&mut self) -> Option<f64> {
+        self.n.as_mut().map(Arw::step)
+    }
+    #[inline(always)]
+    fn rrw(&mut self) -> Option<f64> {
+        self.rrw.as_mut().map(Rrw::step)
+    }
+    #[inline(always)]
+    fn bi(&mut self) -> Option<f64> {
+        self.bi.as_mut().and_then(GmSum::step)
+    }
+    #[inline(always)]
+    fn gm(&mut self) -> Option<f64> {
+        self.gm.as_mut().and_then(GmSum::step)
+    }
+}
+
+/// One chunk of pre-generated samples per random unit (Q, N, K, each BI section, each GM).
+#[derive(Default)]
+struct Buffers {
+    q: Option<Vec<f64>>,
+    arw: Option<Vec<f64>>,
+    rrw: Option<Vec<f64>>,
+    bi: Vec<Vec<f64>>,
+    gm: Vec<Vec<f64>>,
+}
+
+struct BufSrc<'a> {
+    b: &'a Buffers,
+    i: usize,
+}
+
+/// Left fold over the units' buffers at index i, in unit order: the same arithmetic as
+/// [`GmSum::step`].
+#[inline(always)]
+fn fold_at(units: &[Vec<f64>], i: usize) -> Option<f64> {
+    let (first, rest) = units.split_first()?;
+    let mut acc = first[i];
+    for u in rest {
+        acc += u[i];
+    }
+    Some(acc)
+}
+
+impl NoiseSrc for BufSrc<'_> {
+    #[inline(always)]
+    fn q(&mut self) -> Option<f64> {
+        self.b.q.as_ref().map(|v| v[self.i])
+    }
+    #[inline(always)]
+    fn arw(&mut self) -> Option<f64> {
+        self.b.arw.as_ref().map(|v| v[self.i])
+    }
+    #[inline(always)]
+    fn rrw(&mut self) -> Option<f64> {
+        self.b.rrw.as_ref().map(|v| v[self.i])
+    }
+    #[inline(always)]
+    fn bi(&mut self) -> Option<f64> {
+        fold_at(&self.b.bi, self.i)
+    }
+    #[inline(always)]
+    fn gm(&mut self) -> Option<f64> {
+        fold_at(&self.b.gm, self.i)
+    }
+}
+
+/// A random unit that can be advanced on any thread.
+trait Unit: Send {
+    fn next(&mut self) -> f64;
+}
+impl Unit for Quantization {
+    fn next(&mut self) -> f64 {
+        self.step()
+    }
+}
+impl Unit for Arw {
+    fn next(&mut self) -> f64 {
+        self.step()
+    }
+}
+impl Unit for Rrw {
+    fn next(&mut self) -> f64 {
+        self.step()
+    }
+}
+impl Unit for GmTerm {
+    fn next(&mut self) -> f64 {
+        self.step()
+    }
+}
+
+/// Samples per chunk of the parallel path (bounds its buffer memory: units × 16384 × 8 B).
+const PAR_CHUNK: usize = 1 << 14;
 
 fn positive(x: f64) -> bool {
     x > 0.0 && x.is_finite()
@@ -229,57 +352,65 @@ impl Simulator {
             )));
         }
         Ok(Self {
-            dt,
-            k: 0,
-            s0,
-            u_max: s0.abs() * model.range_rad_s,
-            saturate: out.saturate,
-            turn_on_bias,
-            turn_on_sf,
-            thermal,
-            q,
-            n,
-            rrw,
-            ramp,
-            bi,
-            gm,
-            filter,
-            adc_lsb: out.adc_lsb_v,
+            core: Core {
+                dt,
+                k: 0,
+                s0,
+                u_max: s0.abs() * model.range_rad_s,
+                saturate: out.saturate,
+                turn_on_bias,
+                turn_on_sf,
+                thermal,
+                ramp,
+                filter,
+                adc_lsb: out.adc_lsb_v,
+            },
+            gens: Gens { q, n, rrw, bi, gm },
         })
     }
 
     pub fn dt(&self) -> f64 {
-        self.dt
+        self.core.dt
     }
 
     /// Index of the next sample.
     pub fn index(&self) -> u64 {
-        self.k
+        self.core.k
     }
 
     /// Output range `S0·range`, V.
     pub fn u_max(&self) -> f64 {
-        self.u_max
+        self.core.u_max
     }
 
     /// The turn-on draws of this run: (bias rad/s, relative SF); 0.0 when absent.
     pub fn turn_on(&self) -> (f64, f64) {
         (
-            self.turn_on_bias.unwrap_or(0.0),
-            self.turn_on_sf.unwrap_or(0.0),
+            self.core.turn_on_bias.unwrap_or(0.0),
+            self.core.turn_on_sf.unwrap_or(0.0),
         )
     }
 
     /// Simulate one sample.
     #[inline]
     pub fn step(&mut self, rate_true_rad_s: f64, temp_ambient_k: f64) -> Output {
-        self.advance::<false>(rate_true_rad_s, temp_ambient_k, &mut Terms::default())
+        self.core.advance::<false, _>(
+            &mut self.gens,
+            rate_true_rad_s,
+            temp_ambient_k,
+            &mut Terms::default(),
+        )
     }
 
     /// Simulate one sample and report each term's contribution.
     pub fn step_terms(&mut self, rate_true_rad_s: f64, temp_ambient_k: f64) -> (Output, Terms) {
         let mut terms = Terms::default();
-        let out = self.advance::<true>(rate_true_rad_s, temp_ambient_k, &mut terms);
+        let out = self.core.advance::<true, _>(
+            &mut self.gens,
+            rate_true_rad_s,
+            temp_ambient_k,
+            &mut terms,
+        );
         (out, terms)
     }
 
@@ -301,13 +432,123 @@ impl Simulator {
         }
         let mut scratch = Terms::default();
         for ((o, &w), &te) in out.iter_mut().zip(rate).zip(temp_ambient_k) {
-            *o = self.advance::<false>(w, te, &mut scratch);
+            *o = self
+                .core
+                .advance::<false, _>(&mut self.gens, w, te, &mut scratch);
         }
         Ok(())
     }
 
+    /// [`Simulator::fill`] with the random units (Q, N, K, each BI section, each GM term)
+    /// generated on up to `threads` threads, chunk by chunk, into per-unit buffers; the
+    /// samples are then combined serially in the documented order. Each unit draws only
+    /// from its own stream, so the output is bit-identical to `fill` for any thread count.
+    pub fn fill_parallel(
+        &mut self,
+        rate: &[f64],
+        temp_ambient_k: &[f64],
+        out: &mut [Output],
+        threads: usize,
+    ) -> Result<(), SimError> {
+        if rate.len() != out.len() || temp_ambient_k.len() != out.len() {
+            return Err(SimError::Invalid(format!(
+                "batch lengths differ: rate {}, temperature {}, output {}",
+                rate.len(),
+                temp_ambient_k.len(),
+                out.len()
+            )));
+        }
+        let threads = threads.max(1);
+        let chunk = PAR_CHUNK.min(out.len());
+        let g = &self.gens;
+        let mut bufs = Buffers {
+            q: g.q.as_ref().map(|_| vec![0.0; chunk]),
+            arw: g.n.as_ref().map(|_| vec![0.0; chunk]),
+            rrw: g.rrw.as_ref().map(|_| vec![0.0; chunk]),
+            bi: vec![vec![0.0; chunk]; g.bi.as_ref().map_or(0, |s| s.terms.len())],
+            gm: vec![vec![0.0; chunk]; g.gm.as_ref().map_or(0, |s| s.terms.len())],
+        };
+        let mut scratch = Terms::default();
+        let mut start = 0;
+        while start < out.len() {
+            let n = chunk.min(out.len() - start);
+            generate(&mut self.gens, &mut bufs, n, threads);
+            for i in 0..n {
+                let j = start + i;
+                let mut src = BufSrc { b: &bufs, i };
+                out[j] = self.core.advance::<false, _>(
+                    &mut src,
+                    rate[j],
+                    temp_ambient_k[j],
+                    &mut scratch,
+                );
+            }
+            start += n;
+        }
+        Ok(())
+    }
+}
+
+/// Fill the first `n` values of every unit's buffer, units spread round-robin over threads.
+fn generate(gens: &mut Gens, bufs: &mut Buffers, n: usize, threads: usize) {
+    let mut jobs: Vec<(&mut dyn Unit, &mut [f64])> = Vec::new();
+    if let (Some(g), Some(b)) = (gens.q.as_mut(), bufs.q.as_mut()) {
+        jobs.push((g, &mut b[..n]));
+    }
+    if let (Some(g), Some(b)) = (gens.n.as_mut(), bufs.arw.as_mut()) {
+        jobs.push((g, &mut b[..n]));
+    }
+    if let (Some(g), Some(b)) = (gens.rrw.as_mut(), bufs.rrw.as_mut()) {
+        jobs.push((g, &mut b[..n]));
+    }
+    for (sum, b) in [
+        (gens.bi.as_mut(), &mut bufs.bi),
+        (gens.gm.as_mut(), &mut bufs.gm),
+    ] {
+        if let Some(sum) = sum {
+            for (t, buf) in sum.terms.iter_mut().zip(b.iter_mut()) {
+                jobs.push((t, &mut buf[..n]));
+            }
+        }
+    }
+    let run = |group: Vec<(&mut dyn Unit, &mut [f64])>| {
+        for (unit, buf) in group {
+            for x in buf.iter_mut() {
+                *x = unit.next();
+            }
+        }
+    };
+    let threads = threads.min(jobs.len()).max(1);
+    if threads == 1 {
+        run(jobs);
+        return;
+    }
+    let mut groups: Vec<Vec<(&mut dyn Unit, &mut [f64])>> =
+        (0..threads).map(|_| Vec::new()).collect();
+    for (i, job) in jobs.into_iter().enumerate() {
+        groups[i % threads].push(job);
+    }
+    std::thread::scope(|s| {
+        let mut groups = groups.into_iter();
+        let here = groups.next();
+        for g in groups {
+            s.spawn(move || run(g));
+        }
+        if let Some(g) = here {
+            run(g);
+        }
+    });
+}
+
+impl Core {
     #[inline(always)]
-    fn advance<const TERMS: bool>(&mut self, omega: f64, te: f64, terms: &mut Terms) -> Output {
+    fn advance<const TERMS: bool, S: NoiseSrc>(
+        &mut self,
+        src: &mut S,
+        omega: f64,
+        te: f64,
+        terms: &mut Terms,
+    ) -> Output {
         let t = self.k as f64 * self.dt;
         self.k += 1;
 
@@ -322,22 +563,19 @@ impl Simulator {
 
         // 2. noise, fixed order
         let mut n: Option<f64> = None;
-        if let Some(g) = &mut self.q {
-            let y = g.step();
+        if let Some(y) = src.q() {
             n = add(n, Some(y));
             if TERMS {
                 terms.quantization = y;
             }
         }
-        if let Some(g) = &mut self.n {
-            let y = g.step();
+        if let Some(y) = src.arw() {
             n = add(n, Some(y));
             if TERMS {
                 terms.arw = y;
             }
         }
-        if let Some(g) = &mut self.rrw {
-            let y = g.step();
+        if let Some(y) = src.rrw() {
             n = add(n, Some(y));
             if TERMS {
                 terms.rrw = y;
@@ -350,18 +588,16 @@ impl Simulator {
                 terms.ramp = y;
             }
         }
-        if let Some(g) = &mut self.bi {
-            let y = g.step();
-            n = add(n, y);
+        if let Some(y) = src.bi() {
+            n = add(n, Some(y));
             if TERMS {
-                terms.bias_instability = y.unwrap_or(0.0);
+                terms.bias_instability = y;
             }
         }
-        if let Some(g) = &mut self.gm {
-            let y = g.step();
-            n = add(n, y);
+        if let Some(y) = src.gm() {
+            n = add(n, Some(y));
             if TERMS {
-                terms.gauss_markov = y.unwrap_or(0.0);
+                terms.gauss_markov = y;
             }
         }
 

@@ -107,6 +107,36 @@ fn batch_equals_step() {
     assert!(b.fill(&rate[..3], &temp[..2], &mut batched[..3]).is_err());
 }
 
+/// The parallel batch path gives the serial bits for 1, 2 and 3 threads, across chunk
+/// boundaries of its internal buffers (40 000 samples = 2.4 internal chunks).
+#[test]
+fn thread_count_does_not_change_samples() {
+    let model = full_model();
+    let n = 40_000;
+    let rate: Vec<f64> = (0..n).map(|k| 0.1 * (k as f64 * 1e-3).sin()).collect();
+    let temp: Vec<f64> = (0..n).map(|k| 280.0 + k as f64 * 1e-4).collect();
+    let mut serial = vec![Output::default(); n];
+    Simulator::new(&model, 4, 0.01)
+        .unwrap()
+        .fill(&rate, &temp, &mut serial)
+        .unwrap();
+    for threads in [1, 2, 3] {
+        let mut sim = Simulator::new(&model, 4, 0.01).unwrap();
+        let mut par = vec![Output::default(); n];
+        // Two calls: the split point must not matter either.
+        sim.fill_parallel(&rate[..777], &temp[..777], &mut par[..777], threads)
+            .unwrap();
+        sim.fill_parallel(&rate[777..], &temp[777..], &mut par[777..], threads)
+            .unwrap();
+        let same = serial.iter().zip(&par).all(|(a, b)| {
+            a.u_v.to_bits() == b.u_v.to_bits()
+                && a.temp_gyro_k.to_bits() == b.temp_gyro_k.to_bits()
+                && a.saturated == b.saturated
+        });
+        assert!(same, "{threads} threads");
+    }
+}
+
 #[test]
 fn same_seed_same_run_other_seed_other_run() {
     let model = full_model();
