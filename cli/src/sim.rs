@@ -286,11 +286,13 @@ fn run_inner(args: &Args) -> Result<(), (u8, String)> {
         let mut samples = vec![Sample::default(); CHUNK];
         let mut terms = vec![Terms::default(); if args.terms { CHUNK } else { 0 }];
         let mut values = Vec::with_capacity(columns.len());
+        // Output is bit-identical for any thread count (one random stream per term).
+        let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
         loop {
             let n = if args.terms {
                 sim.fill_terms(&mut samples, &mut terms)
             } else {
-                sim.fill(&mut samples)
+                sim.fill_parallel(&mut samples, threads)
             };
             if n == 0 {
                 break;

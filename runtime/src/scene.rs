@@ -4,6 +4,8 @@
 //! ω and T_e are the profiles evaluated at `t` ([`crate::profile`]). Output is identical
 //! whatever the chunk sizes passed to [`SceneSim::fill`].
 
+use std::vec::Vec;
+
 use crate::model::{GyroModel, Scene};
 use crate::profile::{Ambient, Rate};
 use crate::simulator::{SimError, Simulator, Terms};
@@ -115,6 +117,30 @@ impl<'a> SceneSim<'a> {
         for s in &mut buf[..n] {
             let (t, w, te) = self.inputs();
             *s = Self::sample(t, w, te, self.sim.step(w, te));
+        }
+        n
+    }
+
+    /// [`SceneSim::fill`] with the random units generated on up to `threads` threads
+    /// ([`Simulator::fill_parallel`]); bit-identical to `fill`.
+    pub fn fill_parallel(&mut self, buf: &mut [Sample], threads: usize) -> usize {
+        let n = buf.len().min(self.remaining() as usize);
+        let mut t = Vec::with_capacity(n);
+        let mut w = Vec::with_capacity(n);
+        let mut te = Vec::with_capacity(n);
+        for _ in 0..n {
+            let (a, b, c) = self.inputs();
+            t.push(a);
+            w.push(b);
+            te.push(c);
+        }
+        let mut out = vec![crate::simulator::Output::default(); n];
+        // Lengths are equal by construction, so this cannot fail.
+        if self.sim.fill_parallel(&w, &te, &mut out, threads).is_err() {
+            return 0;
+        }
+        for (i, s) in buf[..n].iter_mut().enumerate() {
+            *s = Self::sample(t[i], w[i], te[i], out[i]);
         }
         n
     }

@@ -21,6 +21,18 @@
 //!    `u_max = S0·range` ([`saturate`]; flagged, only if the model saturates), ADC rounding
 //!    ([`adc`]).
 //!
+//! # For generated code
+//!
+//! Build the same kernels with the same arguments (constants may be folded, but compute
+//! them with these constructors so the bits agree): [`Stream::new`]`(seed, TermId::…)`,
+//! [`Quantization::new`], [`Arw::new`], [`Rrw::new`], [`crate::noise::bias_instability`]
+//! (or [`GmTerm::new`] per section with [`crate::noise::bi_correlation_times`] and
+//! [`crate::noise::bi_section_sigma`]), [`GmTerm::new`] with `TermId::GaussMarkov(i)` for the
+//! i-th model GM term (index in the model's list, even if an earlier one has σ = 0),
+//! [`Lag::new`], [`ThermalCoeffs::new`], [`Bandwidth::new`]; `u_max = |S0|·range`.
+//! Constructors draw their start values (Q's first `w`, each GM's stationary `x_0`) from
+//! their own streams; nothing else is drawn outside `step`.
+//!
 //! No fused multiply-add anywhere; the turn-on draws `b_on = σ_b·w`, `s_on = σ_s·w` are the
 //! first normals of their streams, drawn at construction (absent when σ = 0).
 

@@ -77,7 +77,18 @@ fn chunk_size_does_not_change_samples() {
         }
         assert_eq!(bits(&got), bits(&whole), "chunk {chunk}");
     }
-    // The terms path yields the same samples too.
+    // The parallel path, in uneven chunks, and the terms path yield the same samples too.
+    let mut sim = SceneSim::new(&model, &scene, None, None).unwrap();
+    let mut got = Vec::new();
+    let mut buf = vec![Sample::default(); 20_001];
+    loop {
+        let n = sim.fill_parallel(&mut buf, 2);
+        if n == 0 {
+            break;
+        }
+        got.extend_from_slice(&buf[..n]);
+    }
+    assert_eq!(bits(&got), bits(&whole));
     let mut sim = SceneSim::new(&model, &scene, None, None).unwrap();
     let mut buf = vec![Sample::default(); 30_000];
     let mut terms = vec![Terms::default(); 30_000];
