@@ -199,3 +199,79 @@ fn soak_breakpoints(
     }
     (t, v)
 }
+
+#[cfg(test)]
+mod tests {
+    use std::path::Path;
+
+    use super::*;
+
+    fn vg910q() -> Ir {
+        let dir = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../spec"));
+        let src = std::fs::read_to_string(dir.join("vg910q.yaml")).unwrap();
+        crate::compile_str("vg910q.yaml", &src, dir).unwrap().ir
+    }
+
+    #[test]
+    fn model_is_si() {
+        let m = vg910q().model();
+        assert_eq!(m.name, "VG910Q");
+        // 0.04 deg/√h = 0.04/60 deg/√s.
+        assert!((m.noise.arw_rad_per_sqrt_s - (0.04f64 / 60.0).to_radians()).abs() < 1e-18);
+        assert!((m.scale_factor_v_per_rad_s - 7e-3 / 1f64.to_radians()).abs() < 1e-15);
+        let th = m.thermal.unwrap();
+        assert_eq!(th.t_ref_k, 298.15);
+        // 1.5 deg/h per K/min = 1.5/3600 deg/s per K/60 s.
+        let want = (1.5f64 / 3600.0).to_radians() * 60.0;
+        assert!(
+            (th.bias_tdot[1] - want).abs() < 1e-18,
+            "{}",
+            th.bias_tdot[1]
+        );
+        assert_eq!(th.calibrated_k, (233.15, 333.15));
+        assert!(m.output.saturate && m.output.filter_hz.is_none());
+    }
+
+    #[test]
+    fn steps_expand_over_the_duration() {
+        let s = vg910q().scene("thermal_chamber").unwrap();
+        let rt::RateProfile::Steps {
+            start_s,
+            rates_rad_s,
+        } = s.rate
+        else {
+            panic!("steps expected");
+        };
+        // 12 h of 10-min dwells: 72 steps cycling through the 9 rates.
+        assert_eq!(start_s.len(), 72);
+        assert_eq!(start_s[71], 71.0 * 600.0);
+        assert_eq!(rates_rad_s[9], rates_rad_s[0]);
+        assert_eq!(rates_rad_s[8], (-150f64).to_radians());
+    }
+
+    #[test]
+    fn soak_cycle_becomes_breakpoints() {
+        let s = vg910q().scene("thermal_chamber").unwrap();
+        let a = s.ambient;
+        assert!(a.t_s.windows(2).all(|w| w[0] < w[1]), "{:?}", a.t_s);
+        assert!(*a.t_s.last().unwrap() >= s.duration_s);
+        // low soak 1 h, +1 K/min for 100 min, high soak, -1 K/min, low soak, +2 K/min (50 min)…
+        let t = [0.0, 3600.0, 9600.0, 13200.0, 19200.0, 22800.0, 25800.0];
+        let k = [233.15, 233.15, 333.15, 333.15, 233.15, 233.15, 333.15];
+        for i in 0..t.len() {
+            assert!((a.t_s[i] - t[i]).abs() < 1e-9, "{i}: {:?}", a.t_s);
+            assert!((a.temp_k[i] - k[i]).abs() < 1e-9, "{i}: {:?}", a.temp_k);
+        }
+    }
+
+    #[test]
+    fn ramp_and_constant_ambient() {
+        let ir = vg910q();
+        let a = ir.scene("ins_flight").unwrap().ambient;
+        assert_eq!(a.t_s, [0.0, 7200.0]);
+        assert_eq!(a.temp_k, [288.15, 308.15]);
+        let a = ir.scene("static_day").unwrap().ambient;
+        assert_eq!((a.t_s, a.temp_k), (vec![0.0], vec![293.15]));
+        assert!(ir.scene("nope").is_none());
+    }
+}

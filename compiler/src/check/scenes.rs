@@ -173,6 +173,11 @@ fn one_of<'n>(
 ) -> Option<(&'n Node, &'n Node)> {
     let f = Fields::read(ctx, node, path, owner.clone(), kinds)?;
     let entries = f.entries();
+    let written = node.as_map().map_or(0, <[_]>::len);
+    if entries.is_empty() && written == 1 {
+        // The one key was unknown and is reported already.
+        return None;
+    }
     if entries.len() != 1 {
         let d = ctx.error(
             owner,
