@@ -604,11 +604,11 @@ fn syntax_error(src: &str, e: &pest::error::Error<Rule>, unit_mode: bool) -> Exp
         [one] => one.to_string(),
         [init @ .., last] => format!("{} or {last}", init.join(", ")),
     };
-    let hint = if rest.starts_with('(') && !unit_mode {
-        Some("write `*` for a product: `2 * (1 + dT)`".to_string())
-    } else {
-        None
-    };
+    let product_missing = seen[3]
+        && !unit_mode
+        && (rest.starts_with('(') || rest.starts_with("dT") || rest.starts_with("Tdot"));
+    let hint = product_missing
+        .then(|| "write `*` for a product, e.g. `2 * (1 + dT)`, `50 ppm/K * dT`".to_string());
     ExprError {
         span: pos..pos + found_len,
         message: format!("expected {expected}, found {found}"),
@@ -953,6 +953,15 @@ fn parse_number(p: &Pair<'_, Rule>) -> Result<f64, ExprError> {
     Ok(x)
 }
 
+/// "in K^2", or "dimensionless", for messages.
+fn in_units(d: &Dimension) -> String {
+    if d.is_dimensionless() {
+        "dimensionless".into()
+    } else {
+        format!("in {}", d.si_unit())
+    }
+}
+
 fn not_finite(span: Range<usize>) -> ExprError {
     err_hint(
         span,
@@ -975,7 +984,9 @@ enum Exp {
     Real(f64),
 }
 
-fn parse_exponent(p: Pair<'_, Rule>, src: &str) -> Result<Exp, ExprError> {
+/// `in_unit`: the exponent of a unit factor, where `K^2/3` can only be a mistake; in an
+/// expression `dT^2/2` is a legitimate (dT^2)/2, so only `^1/n` is flagged there.
+fn parse_exponent(p: Pair<'_, Rule>, src: &str, in_unit: bool) -> Result<Exp, ExprError> {
     let span = span_of(&p);
     let body = p
         .into_inner()
@@ -998,7 +1009,8 @@ fn parse_exponent(p: Pair<'_, Rule>, src: &str) -> Result<Exp, ExprError> {
         let x = sign * parse_number(n)?;
         // `s^1/2` reads as (s^1)/2 by precedence, which is never what a user means.
         let after = src[span.end..].trim_start();
-        if let Some(rest) = after.strip_prefix('/')
+        if (in_unit || x == 1.0)
+            && let Some(rest) = after.strip_prefix('/')
             && rest.trim_start().starts_with(|c: char| c.is_ascii_digit())
         {
             let digits = rest.trim_start();
@@ -1071,7 +1083,7 @@ fn power(base: Ev, op: Pair<'_, Rule>, src: &str) -> Result<Ev, ExprError> {
         .into_inner()
         .next()
         .ok_or_else(|| err(op_span.clone(), "missing exponent"))?;
-    let exp = parse_exponent(exp_pair, src)?;
+    let exp = parse_exponent(exp_pair, src, false)?;
     base.no_celsius()?;
     if base.has_var {
         let n = match exp {
@@ -1144,9 +1156,9 @@ fn binary(l: Ev, op: Rule, r: Ev) -> Result<Ev, ExprError> {
                     span,
                     format!("cannot {verb} {} and {}", l.dim(), r.dim()),
                     format!(
-                        "the left side is in {}, the right side in {}; every term must have the same dimension",
-                        l.dim().si_unit(),
-                        r.dim().si_unit()
+                        "every term of a sum must have the same dimension; the left side is {}, the right side {}",
+                        in_units(&l.dim()),
+                        in_units(&r.dim())
                     ),
                 ));
             }
@@ -1317,7 +1329,7 @@ fn eval_unit_factor(p: Pair<'_, Rule>, src: &str) -> Result<Unit, ExprError> {
                     .into_inner()
                     .next()
                     .ok_or_else(|| err(qspan.clone(), "missing exponent"))?;
-                let r = exp_rational(parse_exponent(e, src)?, qspan.clone(), "a unit")?;
+                let r = exp_rational(parse_exponent(e, src, true)?, qspan.clone(), "a unit")?;
                 base = Some(
                     b.checked_pow(r)
                         .map_err(|e| unit_op_error(e, span.clone()))?,
@@ -1467,6 +1479,9 @@ mod tests {
         assert_eq!(e.span, 4..7);
         assert!(e.hint.unwrap().contains("s^(1/2)"));
         assert!(e_msg("1 s^0.5").contains("integer or a ratio"));
+        assert!(e_msg("dT^1/2").contains("ambiguous exponent"));
+        // Standard precedence where it is clearly meant: (dT^2)/2.
+        assert_eq!(poly("dT^2/2").terms, BTreeMap::from([((2, 0), 0.5)]));
     }
 
     fn e_msg(src: &str) -> String {
@@ -1642,7 +1657,14 @@ mod tests {
         let x = e("7 mV/deg/s)");
         assert_eq!((x.message.as_str(), x.span), ("unmatched `)`", 10..11));
         let x = e("2 (1 + dT)");
+        assert_eq!(
+            x.message,
+            "expected an operator, `^`, `..` or end of input, found `(`"
+        );
         assert!(x.hint.unwrap().contains('*'));
+        let x = e("50 ppm/K dT");
+        assert_eq!(x.span, 9..11);
+        assert!(x.hint.unwrap().contains("50 ppm/K * dT"));
         let x = e("1 s^");
         assert!(x.message.contains("exponent"), "{x:?}");
     }
@@ -1807,16 +1829,28 @@ mod tests {
 
     #[test]
     fn deep_nesting_fits_a_small_stack() {
-        // The CLI and the checker may run on a 2 MiB thread in a debug build.
-        let src = format!(
-            "{}1 s{}",
-            "-(".repeat(MAX_DEPTH / 2),
-            ")".repeat(MAX_DEPTH / 2)
-        );
+        // The CLI and the checker may run on a 2 MiB thread in a debug build; every input
+        // within the nesting limit must parse there. Checked with
+        // `CARGO_PROFILE_TEST_OPT_LEVEL=0 cargo test -p sagnac-compiler --lib deep_nesting`.
+        let n = MAX_DEPTH;
+        let inputs = vec![
+            format!("{}1 s{}", "(".repeat(n), ")".repeat(n)),
+            format!("{}1 s{}", "-(".repeat(n / 2), ")".repeat(n / 2)),
+            format!("{}4{}", "sqrt(".repeat(n), ")".repeat(n)),
+            format!("1 s/{}s{}", "(".repeat(n), ")".repeat(n)),
+            format!("{}dT{}", "(1 K + ".repeat(n), ")".repeat(n)),
+            // s^(1/2^64) overflows the exponent: an error, not a panic.
+            format!("1 s/{}s{}", "sqrt(".repeat(n), ")".repeat(n)),
+        ];
         let t = std::thread::Builder::new()
             .stack_size(2 << 20)
-            .spawn(move || parse_value(&src).map(|v| v.as_quantity().map(|q| q.value)))
+            .spawn(move || {
+                inputs
+                    .iter()
+                    .map(|s| parse_value(s).is_ok())
+                    .collect::<Vec<_>>()
+            })
             .unwrap();
-        assert_eq!(t.join().unwrap(), Ok(Some(1.0)));
+        assert_eq!(t.join().unwrap(), vec![true, true, true, true, true, false]);
     }
 }
