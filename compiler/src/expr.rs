@@ -1833,7 +1833,7 @@ mod tests {
         // within the nesting limit must parse there. Checked with
         // `CARGO_PROFILE_TEST_OPT_LEVEL=0 cargo test -p sagnac-compiler --lib deep_nesting`.
         let n = MAX_DEPTH;
-        let inputs = vec![
+        let inputs = [
             format!("{}1 s{}", "(".repeat(n), ")".repeat(n)),
             format!("{}1 s{}", "-(".repeat(n / 2), ")".repeat(n / 2)),
             format!("{}4{}", "sqrt(".repeat(n), ")".repeat(n)),
