@@ -291,7 +291,11 @@ impl Polynomial {
             };
             let want = p
                 .coefficient_dim(key.0, key.1)
-                .expect("degree ≤ MAX_POLY_DEGREE keeps exponents small");
+                .ok_or_else(|| CoefficientError {
+                    index: i,
+                    message: "dimension exponent too large".into(),
+                    hint: None,
+                })?;
             if q.dim != want {
                 return Err(CoefficientError {
                     index: i,
@@ -349,14 +353,18 @@ impl fmt::Display for Quantity {
 
 impl fmt::Display for Polynomial {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        // The coefficient with its SI unit; written as a quotient if the exponents of the
+        // coefficient's dimension would overflow (then it no longer parses, but prints).
+        let coefficient = |c: f64, i: u32, j: u32| match self.coefficient_dim(i, j) {
+            Some(d) => fmt_with_unit(c, d),
+            None => format!("{} {}/K^{i}/(K/s)^{j}", fmt_num(c), self.dim.si_unit()),
+        };
         if self.terms.is_empty() {
             // A zero that still parses back as a polynomial of this dimension.
-            let d = self.coefficient_dim(1, 0).ok_or(fmt::Error)?;
-            return write!(f, "{}*dT", fmt_with_unit(0.0, d));
+            return write!(f, "{}*dT", coefficient(0.0, 1, 0));
         }
         for (n, ((i, j), c)) in self.terms.iter().enumerate() {
-            let d = self.coefficient_dim(*i, *j).ok_or(fmt::Error)?;
-            let body = fmt_with_unit(c.abs(), d);
+            let body = coefficient(c.abs(), *i, *j);
             match (n, c.is_sign_negative()) {
                 (0, true) => write!(f, "-{body}")?,
                 (0, false) => f.write_str(&body)?,
@@ -1757,6 +1765,23 @@ mod tests {
             assert_eq!(u.factor(), 1.0);
             assert_eq!(u.dim().si_unit(), si);
         }
+    }
+
+    #[test]
+    fn extreme_dimensions_print_without_panicking() {
+        let k = Rational::checked_new(-i64::from(i32::MAX), 1).unwrap();
+        let z = Rational::ZERO;
+        let p = Polynomial {
+            dim: Dimension::new(z, z, k, z),
+            terms: BTreeMap::from([((1, 0), 1.0)]),
+        };
+        assert!(p.to_string().ends_with("*dT"));
+        let q = Quantity {
+            value: 1.0,
+            dim: p.dim,
+            absolute_temperature: false,
+        };
+        assert!(Polynomial::from_coefficients(Var::DT, &[q, q], None).is_err());
     }
 
     #[test]

@@ -24,7 +24,8 @@ pub const MAX_EXPONENT: i32 = 1000;
 // ---------------------------------------------------------------------------------------
 // Rational
 
-/// A reduced fraction `num/den` with `den > 0`, used for dimension exponents.
+/// A reduced fraction `num/den` with `den > 0` and `num > i32::MIN`, used for dimension
+/// exponents. Arithmetic is checked (`checked_*` return `None` on overflow).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct Rational {
     num: i32,
@@ -71,7 +72,8 @@ impl Rational {
             n = -n;
             d = -d;
         }
-        if n < i32::MIN as i64 || n > i32::MAX as i64 || d > i32::MAX as i64 {
+        // Excluding i32::MIN keeps negation total.
+        if n <= i32::MIN as i64 || n > i32::MAX as i64 || d > i32::MAX as i64 {
             return None;
         }
         Some(Rational {
@@ -80,8 +82,9 @@ impl Rational {
         })
     }
 
+    /// `n/1`. Panics for `i32::MIN` (outside the representable range).
     pub const fn integer(n: i32) -> Rational {
-        Rational { num: n, den: 1 }
+        Rational::new(n, 1)
     }
 
     pub const fn num(self) -> i32 {
@@ -184,12 +187,14 @@ fn write_product(
     for (name, e) in factors.iter().filter(|(_, e)| e.num < 0) {
         f.write_str("/")?;
         f.write_str(name)?;
-        // `e` is negative, so its negation cannot overflow (num > i32::MIN by construction
-        // only if reduced from i64; guard anyway).
-        match e.checked_neg() {
-            Some(p) => write_exponent(f, p)?,
-            None => write!(f, "^({})", e)?,
-        }
+        // Total: `num > i32::MIN` is an invariant of Rational.
+        write_exponent(
+            f,
+            Rational {
+                num: -e.num,
+                den: e.den,
+            },
+        )?;
     }
     Ok(())
 }
@@ -809,6 +814,11 @@ mod tests {
             Some(Rational::new(5, 6))
         );
         assert_eq!(Rational::integer(i32::MAX).checked_add(Rational::ONE), None);
+        assert_eq!(Rational::checked_new(i64::from(i32::MIN), 1), None);
+        assert_eq!(
+            Rational::integer(-i32::MAX).checked_neg(),
+            Some(Rational::integer(i32::MAX))
+        );
     }
 
     #[test]
