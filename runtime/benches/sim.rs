@@ -61,6 +61,22 @@ fn bench(c: &mut Criterion) {
             black_box(&buf);
         })
     });
+    // Denormal hard case: a GM with 708 < h/Tc < 745 would have a subnormal φ without the
+    // clamp (19x slower per step); with it, both steps must cost the same.
+    for (name, x) in [("gm_step_x0.01", 0.01), ("gm_step_x720_clamped", 720.0)] {
+        let mut sec = sagnac_runtime::gm::GmSection::new(1.0, 1.0 / x, 1.0).unwrap();
+        let w: Vec<f64> = {
+            let mut s = Stream::new(2, TermId::User(0));
+            (0..N).map(|_| s.normal()).collect()
+        };
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                for &wi in &w {
+                    black_box(sec.step(wi));
+                }
+            })
+        });
+    }
     let rate = vec![0.0; N];
     let temp = vec![293.15; N];
     let mut out = vec![Output::default(); N];
