@@ -12,6 +12,7 @@ pub mod expr;
 pub mod units;
 
 pub mod check;
+pub mod codegen;
 pub mod diag;
 pub mod ir;
 pub mod lower;

@@ -38,9 +38,16 @@ pub mod simulator;
 #[cfg(feature = "sim")]
 pub mod stream;
 
-#[cfg(feature = "analysis")] pub mod analysis;
+#[cfg(feature = "analysis")]
+pub mod analysis;
+#[cfg(feature = "analysis")]
+pub mod calibrate;
 
 pub use compensator::{Compensator, CompensatorParams, Estimate, Flags};
+
+/// The math library every kernel uses, re-exported so generated code calls the very same
+/// `sin`/`exp`/`sqrt` (bit-identical results) without depending on `libm` itself.
+pub use libm;
 
 /// A kernel parameter that cannot be used (the message names it).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -7,8 +7,10 @@
 
 use crate::model::{AmbientProfile, RateProfile};
 
-/// Piecewise-linear interpolation held at both ends; `cursor` caches the last segment.
-fn interp(ts: &[f64], vs: &[f64], t: f64, cursor: &mut usize) -> f64 {
+/// Piecewise-linear interpolation held at both ends; `cursor` caches the last segment (any
+/// value is valid; it only speeds up monotone queries). Public so that generated simulators
+/// evaluate their built-in profiles with the same arithmetic.
+pub fn interp(ts: &[f64], vs: &[f64], t: f64, cursor: &mut usize) -> f64 {
     let n = ts.len().min(vs.len());
     if n == 0 {
         return f64::NAN;
@@ -41,6 +43,23 @@ fn segment(ts: &[f64], n: usize, t: f64, cursor: &mut usize) -> usize {
         .min(n.saturating_sub(2));
     *cursor = i;
     i
+}
+
+/// Piecewise-constant value: `values[i]` from `start_s[i]` until the next start, the first
+/// value before `start_s[0]`, the last one after the last start (0.0 if empty). `cursor` as in
+/// [`interp`]. Public so that generated simulators evaluate rate steps identically.
+pub fn steps_at(start_s: &[f64], values: &[f64], t: f64, cursor: &mut usize) -> f64 {
+    let n = start_s.len().min(values.len());
+    if n == 0 {
+        return 0.0;
+    }
+    if t < start_s[0] {
+        return values[0];
+    }
+    if n == 1 || t >= start_s[n - 1] {
+        return values[n - 1];
+    }
+    values[segment(start_s, n, t, cursor)]
 }
 
 /// The ambient temperature T_e(t), K.
@@ -78,19 +97,7 @@ impl<'a> Rate<'a> {
             RateProfile::Steps {
                 start_s,
                 rates_rad_s,
-            } => {
-                let n = start_s.len().min(rates_rad_s.len());
-                if n == 0 {
-                    return 0.0;
-                }
-                if t < start_s[0] {
-                    return rates_rad_s[0];
-                }
-                if n == 1 || t >= start_s[n - 1] {
-                    return rates_rad_s[n - 1];
-                }
-                rates_rad_s[segment(start_s, n, t, &mut self.cursor)]
-            }
+            } => steps_at(start_s, rates_rad_s, t, &mut self.cursor),
             RateProfile::Sinusoid {
                 offset_rad_s,
                 components,

@@ -1,0 +1,213 @@
+//! Code generation: a gyro model (and optionally one scene) → one Rust module holding a
+//! specialised `Simulator` and `Compensator`, as a `proc_macro2::TokenStream`.
+//!
+//! The generated arithmetic is the runtime's generic model, specialised: every model
+//! coefficient is a literal, absent terms have no code, polynomials are in Horner form and the
+//! Gauss–Markov sections are unrolled. Constants that depend on the sample period are folded
+//! with the runtime's own constructors (a scene fixes dt), or computed by those constructors in
+//! `Simulator::new` (no scene: dt is an argument). Same seed and inputs ⇒ bit-identical samples
+//! to `sagnac_runtime::simulator::Simulator` (see the operation order documented there).
+//!
+//! [`generate`] works from the checked IR; [`generate_model`] from a runtime
+//! [`GyroModel`] (+ [`Scene`]) and the spec's source texts, so a planner that transforms the
+//! model gets code for exactly the transformed model.
+
+mod comp;
+mod docs;
+mod lit;
+mod names;
+mod profile;
+mod sim;
+mod stub;
+
+pub use proc_macro2::TokenStream;
+
+pub use docs::{Docs, SceneDocs};
+pub use names::module_name_for;
+
+use quote::quote;
+use sagnac_runtime::model::{GyroModel, Scene};
+
+use crate::Checked;
+use crate::diag::{Diagnostic, Diagnostics};
+
+/// Precision of the generated compensator's arithmetic.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Float {
+    F64,
+    F32,
+}
+
+/// What to generate and how generated code reaches the runtime.
+#[derive(Debug, Clone)]
+pub struct Options {
+    /// Path root of the runtime crate in generated code, e.g. `::sagnac_runtime` or
+    /// `$crate::__private::runtime`.
+    pub runtime: TokenStream,
+    /// Module name; default: the gyro name in snake case (VG910Q → `vg910q`).
+    pub module_name: Option<String>,
+    /// Build this scene's profiles into the simulator.
+    pub scene: Option<String>,
+    /// Precision of the compensator (the simulator is always f64).
+    pub float: Float,
+    /// The spec path as shown in the header and doc comments.
+    pub spec_label: String,
+    /// `false`: emit only the `no_std` compensator (firmware builds).
+    pub simulator: bool,
+}
+
+impl Options {
+    /// f64, simulator and compensator, no scene, runtime at `::sagnac_runtime`.
+    pub fn new(spec_label: impl Into<String>) -> Self {
+        Options {
+            runtime: quote!(::sagnac_runtime),
+            module_name: None,
+            scene: None,
+            float: Float::F64,
+            spec_label: spec_label.into(),
+            simulator: true,
+        }
+    }
+}
+
+/// One generated module.
+#[derive(Debug, Clone)]
+pub struct Generated {
+    pub module_name: String,
+    pub tokens: TokenStream,
+}
+
+/// Generate the module of a checked spec (with `opts.scene` built in, if set).
+pub fn generate(checked: &Checked, opts: &Options) -> Result<Generated, Diagnostics> {
+    let ir = &checked.ir;
+    let scene = match &opts.scene {
+        None => None,
+        Some(name) => match ir.scene(name) {
+            Some(s) => Some(s),
+            None => {
+                let names: Vec<String> = ir.scene_names().map(|n| format!("`{n}`")).collect();
+                let have = if names.is_empty() {
+                    "the spec defines no scenes".to_owned()
+                } else {
+                    format!("available scenes: {}", names.join(", "))
+                };
+                return Err(error(
+                    Diagnostic::error(&ir.file, 0..0, format!("no scene named `{name}`"))
+                        .with_note(have),
+                ));
+            }
+        },
+    };
+    let docs = Docs::from_ir(ir, opts.scene.as_deref());
+    generate_model(&ir.model(), scene.as_ref(), &docs, opts)
+}
+
+/// Generate the module of `model` (with `scene` built in, if given). `docs` carries the
+/// spec's own texts for doc comments; [`Docs::default`] gives SI values only.
+pub fn generate_model(
+    model: &GyroModel,
+    scene: Option<&Scene>,
+    docs: &Docs,
+    opts: &Options,
+) -> Result<Generated, Diagnostics> {
+    let file = if docs.file.is_empty() {
+        opts.spec_label.as_str()
+    } else {
+        docs.file.as_str()
+    };
+    let module_name = match &opts.module_name {
+        Some(n) => names::check_ident(n).map_err(|m| error(Diagnostic::error(file, 0..0, m)))?,
+        None => names::module_name_for(&model.name),
+    };
+    let module = syn::parse_str::<syn::Ident>(&module_name).map_err(|_| {
+        error(Diagnostic::error(
+            file,
+            0..0,
+            format!("`{module_name}` is not a valid module name"),
+        ))
+    })?;
+    let fail = |m: String| {
+        error(Diagnostic::error(
+            file,
+            0..0,
+            format!("cannot generate code for this model: {m}"),
+        ))
+    };
+    let rt = &opts.runtime;
+    let comp = comp::compensator(model, docs, opts).map_err(fail)?;
+    let sim = if opts.simulator {
+        // Generated items reach the runtime through the module's `use <runtime> as rt;`.
+        sim::simulator(model, scene, docs, &quote!(rt)).map_err(fail)?
+    } else {
+        TokenStream::new()
+    };
+    let head = docs::module_doc(model, scene.filter(|_| opts.simulator), docs, opts);
+    let consts = model_consts(model);
+    let tokens = quote! {
+        #(#head)*
+        #[allow(
+            clippy::approx_constant,
+            clippy::excessive_precision,
+            clippy::unreadable_literal,
+            clippy::neg_cmp_op_on_partial_ord,
+            clippy::too_many_lines
+        )]
+        pub mod #module {
+            use #rt as rt;
+            #consts
+            #comp
+            #sim
+        }
+    };
+    Ok(Generated {
+        module_name,
+        tokens,
+    })
+}
+
+/// Constants of the module shared by simulator and compensator.
+fn model_consts(model: &GyroModel) -> TokenStream {
+    let name = &model.name;
+    let s0 = lit::f64(model.scale_factor_v_per_rad_s);
+    let range = lit::f64(model.range_rad_s);
+    let u_max = lit::f64(model.scale_factor_v_per_rad_s.abs() * model.range_rad_s);
+    quote! {
+        /// Gyro name as written in the spec.
+        pub const GYRO: &str = #name;
+        /// Nominal scale factor S0, V per rad/s.
+        pub const S0_V_PER_RAD_S: f64 = #s0;
+        /// Measured-rate range (±), rad/s.
+        pub const RANGE_RAD_S: f64 = #range;
+        /// Output range `|S0|·range`, V: the saturation level.
+        pub const U_MAX_V: f64 = #u_max;
+        pub use rt::compensator::Flags;
+    }
+}
+
+/// The `@generated` header, then the module formatted by prettyplease (deterministic for a
+/// given prettyplease version). Tokens that are not a parseable file (e.g. a `$crate` runtime
+/// path, which only exists inside macro expansion) are written unformatted.
+pub fn format_file(g: &Generated, opts: &Options) -> String {
+    let version = env!("CARGO_PKG_VERSION");
+    let body = match syn::parse2::<syn::File>(g.tokens.clone()) {
+        Ok(file) => prettyplease::unparse(&file),
+        Err(_) => format!("{}\n", g.tokens),
+    };
+    format!(
+        "// @generated by sagnac {version} from {} — do not edit\n{body}",
+        opts.spec_label
+    )
+}
+
+/// A module with the same public items and signatures as [`generate`] would emit for `opts`,
+/// but no logic: emitted next to `compile_error!` so that one bad spec gives one error.
+pub fn stub_module(module_name: &str, opts: &Options) -> TokenStream {
+    stub::stub_module(module_name, opts)
+}
+
+/// One diagnostic. The spec text is not at hand here; an empty span renders as `in <file>`.
+fn error(d: Diagnostic) -> Diagnostics {
+    let mut ds = Diagnostics::new();
+    ds.push(d);
+    ds
+}
