@@ -42,7 +42,13 @@ fn benches(c: &mut Criterion) {
     g.bench_function("oadev_one_tau_m64_f64_2threads", |b| {
         b.iter(|| deviations(black_box(&theta), Kind::Oadev, &[64], 2).unwrap())
     });
-    for kind in [Kind::Oadev, Kind::Adev, Kind::Mdev, Kind::Ohdev, Kind::Totdev] {
+    for kind in [
+        Kind::Oadev,
+        Kind::Adev,
+        Kind::Mdev,
+        Kind::Ohdev,
+        Kind::Totdev,
+    ] {
         let ms = resolve_taus(&TauSet::Octave, N, 1e-3, kind).unwrap();
         g.bench_function(format!("{}_octave_1thread", kind.name()), |b| {
             b.iter(|| deviations(black_box(&theta), kind, &ms, 1).unwrap())
