@@ -234,14 +234,14 @@ fn parse_table(
         };
         let (tv, vv) = (get(ti, "time"), get(vi, "value"));
         if let (Some(tv), Some(vv)) = (tv, vv) {
-            if let Some(&last) = t.last() {
-                if tv <= last {
-                    let span = row[ti].0.clone();
-                    errs.push((
-                        span,
-                        format!("line {line_no}: time {tv} does not increase (previous {last})"),
-                    ));
-                }
+            if let Some(&last) = t.last()
+                && tv <= last
+            {
+                let span = row[ti].0.clone();
+                errs.push((
+                    span,
+                    format!("line {line_no}: time {tv} does not increase (previous {last})"),
+                ));
             }
             t.push(tv);
             v.push(vv);

@@ -164,21 +164,21 @@ fn datasheet_vs_model(ctx: &mut Ctx, ir: &Ir) {
 fn scenes(ctx: &mut Ctx, ir: &Ir) {
     let range = ir.datasheet.range.si;
     for s in &ir.scenes {
-        if let Some(filter) = &ir.model.output.filter {
-            if s.sample_rate.si < 2.0 * filter.si {
-                ctx.warning(
-                    s.sample_rate.span.clone(),
-                    format!(
-                        "scene `{}` samples at {} , below twice the output filter's bandwidth ({})",
-                        s.name, s.sample_rate.text, filter.text
-                    ),
-                )
-                .notes
-                .push(
-                    "the filtered output aliases; sample at ≥ 2× the bandwidth or lower the filter"
-                        .into(),
-                );
-            }
+        if let Some(filter) = &ir.model.output.filter
+            && s.sample_rate.si < 2.0 * filter.si
+        {
+            ctx.warning(
+                s.sample_rate.span.clone(),
+                format!(
+                    "scene `{}` samples at {}, below twice the output filter's bandwidth ({})",
+                    s.name, s.sample_rate.text, filter.text
+                ),
+            )
+            .notes
+            .push(
+                "the filtered output aliases; sample at ≥ 2× the bandwidth or lower the filter"
+                    .into(),
+            );
         }
         let peak = match &s.rate {
             RateProfile::Static | RateProfile::Table(_) => None,

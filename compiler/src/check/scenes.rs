@@ -153,7 +153,7 @@ fn check_samples(ctx: &mut Ctx, fs: &Quantity, d: &Quantity, path: &str) -> bool
         .push((d.span.clone(), "duration".into()));
         return false;
     }
-    if !(n < MAX_SAMPLES) {
+    if n >= MAX_SAMPLES {
         ctx.error(
             fs.span.clone(),
             format!("`{path}`: {n:e} samples is more than 2^53; shorten the scene"),
@@ -508,19 +508,19 @@ fn soak_cycle(
         .push("give rising and falling ramps in pairs".into());
         ok = false;
     }
-    if let Some((starts_high, span)) = start {
-        if starts_high == first_up {
-            ctx.error(
-                span,
-                format!(
-                    "`{path}` starts at `{}` but the first ramp `{}` goes {}",
-                    if starts_high { "high" } else { "low" },
-                    ramps[0].text,
-                    if first_up { "up" } else { "down" }
-                ),
-            );
-            ok = false;
-        }
+    if let Some((starts_high, span)) = start
+        && starts_high == first_up
+    {
+        ctx.error(
+            span,
+            format!(
+                "`{path}` starts at `{}` but the first ramp `{}` goes {}",
+                if starts_high { "high" } else { "low" },
+                ramps[0].text,
+                if first_up { "up" } else { "down" }
+            ),
+        );
+        ok = false;
     }
     if let (true, Some(d)) = (ok, duration) {
         let span_k = high.si - low.si;
