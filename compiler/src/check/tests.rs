@@ -513,3 +513,81 @@ fn every_error_is_reported_at_once_in_order() {
     assert!(msgs[3].contains("unknown key `warmup_time_constnt`"));
     assert!(msgs[4].contains("at least 2"));
 }
+
+#[test]
+fn internal_unit_tables_parse() {
+    // `dim_of` panics on a bad internal unit string; make sure none is.
+    let units = [
+        "rad",
+        "rad/s",
+        "rad/sqrt(s)",
+        "rad/s/sqrt(s)",
+        "rad/s/s",
+        "s",
+        "Hz",
+        "K",
+        "K/s",
+        "V",
+        "V/(rad/s)",
+        "1",
+        "rad/s/K",
+        "rad/s/K^2",
+        "rad/s/K^3",
+        "rad/s/(K/s)",
+        "1/K",
+        "1/K^2",
+        "1/K^3",
+        "1/(K/s)",
+    ];
+    for u in units {
+        let _ = super::value::dim_of(u);
+    }
+}
+
+#[test]
+fn hostile_yaml_does_not_panic() {
+    let deep = "[".repeat(100_000);
+    let _ = run(&deep);
+    let deep_map = "a: ".repeat(10_000) + "1";
+    let _ = run(&deep_map);
+    let laughs = "a: &a [x, x, x, x, x, x, x, x, x, x]\nb: &b [*a, *a, *a, *a, *a, *a, *a, *a, *a, *a]\nc: &c [*b, *b, *b, *b, *b, *b, *b, *b, *b, *b]\nd: &d [*c, *c, *c, *c, *c, *c, *c, *c, *c, *c]\ne: &e [*d, *d, *d, *d, *d, *d, *d, *d, *d, *d]\nf: [*e, *e, *e, *e, *e, *e, *e, *e, *e, *e]\n";
+    let _ = run(laughs);
+    let _ = run(
+        "sagnac: 1\ngyro: G\ndatasheet: {range: 1e308 deg/s, scale_factor: 1e308 V/(deg/s)}\nmodel: {}\nscenes: {s: {sample_rate: 1e308 Hz, duration: 1e308 s}}\n",
+    );
+    let _ = run(
+        "sagnac: 1\ngyro: G\ndatasheet: {range: 150 deg/s, scale_factor: 7 mV/(deg/s)}\nmodel: {}\nscenes: {s: {sample_rate: 1 Hz, duration: 1e300 s, ambient: {soak_cycle: {low: 1 K, high: 2 K, soak: 1e-300 s, ramps: [1e300 K/s, -1e300 K/s]}}}}\n",
+    );
+}
+
+mod props {
+    use proptest::prelude::*;
+
+    const VG: &str = include_str!("../../../spec/vg910q.yaml");
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
+
+        /// Random bytes never panic the front end (through the same UTF-8 path as files).
+        #[test]
+        fn random_text(s in "\\PC{0,200}") {
+            let _ = super::run(&s);
+        }
+
+        /// Splicing random text into the real spec never panics, and an error always has a
+        /// span inside the file.
+        #[test]
+        fn mutated_spec(at in 0usize..VG.len(), cut in 0usize..40, insert in "[ -~\\n]{0,20}") {
+            let mut at = at;
+            while !VG.is_char_boundary(at) { at -= 1; }
+            let mut end = (at + cut).min(VG.len());
+            while !VG.is_char_boundary(end) { end -= 1; }
+            let src = format!("{}{}{}", &VG[..at], insert, &VG[end..]);
+            let (_, d) = super::run(&src);
+            for x in d.iter().filter(|x| x.file == "t.yaml") {
+                prop_assert!(x.span.end <= src.len() && x.span.start <= x.span.end, "{:?}", x);
+            }
+            let _ = d.render_plain();
+        }
+    }
+}
