@@ -89,10 +89,62 @@ impl Ir {
         self.scenes.iter().find(|s| s.name == name).map(lower_scene)
     }
 
+    /// The named scene lowered for another duration (e.g. `sagnac sim --duration`): steps and
+    /// soak cycles are expanded over `duration_s` instead of the spec's duration. `Err` if
+    /// the duration is not finite and positive or the expansion would be too large.
+    pub fn scene_with_duration(
+        &self,
+        name: &str,
+        duration_s: f64,
+    ) -> Option<Result<rt::Scene, String>> {
+        let s = self.scenes.iter().find(|s| s.name == name)?;
+        Some(scene_for(s, duration_s))
+    }
+
     /// Scene names in file order.
     pub fn scene_names(&self) -> impl Iterator<Item = &str> {
         self.scenes.iter().map(|s| s.name.as_str())
     }
+}
+
+/// Lower `s` over `duration_s`, refusing expansions the checker would have refused.
+fn scene_for(s: &Scene, duration_s: f64) -> Result<rt::Scene, String> {
+    if !(duration_s.is_finite() && duration_s > 0.0) {
+        return Err(format!(
+            "duration {duration_s} s must be finite and positive"
+        ));
+    }
+    let max = crate::check::MAX_BREAKPOINTS;
+    let pieces = match &s.rate {
+        RateProfile::Steps { dwell, .. } => (duration_s / dwell.si).ceil(),
+        _ => 0.0,
+    };
+    let cycles = match &s.ambient {
+        AmbientProfile::SoakCycle {
+            low,
+            high,
+            soak,
+            ramps,
+        } => {
+            let cycle: f64 = ramps
+                .iter()
+                .map(|r| soak.si + (high.si - low.si) / r.si.abs())
+                .sum();
+            (duration_s / cycle).ceil() * ramps.len() as f64 * 2.0
+        }
+        _ => 0.0,
+    };
+    if pieces > max || cycles > max {
+        return Err(format!(
+            "scene `{}` over {duration_s} s expands to more than {max:e} steps or breakpoints",
+            s.name
+        ));
+    }
+    let mut out = lower_scene(s);
+    out.duration_s = duration_s;
+    out.rate = lower_rate(&s.rate, duration_s);
+    out.ambient = lower_ambient(&s.ambient, duration_s);
+    Ok(out)
 }
 
 /// Lower one scene. The checker bounds the expansion (steps, breakpoints) so this is cheap.
@@ -273,5 +325,29 @@ mod tests {
         let a = ir.scene("static_day").unwrap().ambient;
         assert_eq!((a.t_s, a.temp_k), (vec![0.0], vec![293.15]));
         assert!(ir.scene("nope").is_none());
+    }
+
+    #[test]
+    fn longer_duration_keeps_steps_repeating() {
+        let ir = vg910q();
+        let s = ir
+            .scene_with_duration("thermal_chamber", 24.0 * 3600.0)
+            .unwrap()
+            .unwrap();
+        let rt::RateProfile::Steps { start_s, .. } = &s.rate else {
+            panic!("steps expected");
+        };
+        assert_eq!(start_s.len(), 144);
+        assert!(*s.ambient.t_s.last().unwrap() >= 24.0 * 3600.0);
+        assert!(
+            ir.scene_with_duration("thermal_chamber", 1e12)
+                .unwrap()
+                .is_err()
+        );
+        assert!(
+            ir.scene_with_duration("thermal_chamber", f64::NAN)
+                .unwrap()
+                .is_err()
+        );
     }
 }

@@ -21,6 +21,8 @@ use crate::syntax::{self, Kind, Node};
 use reader::{Ctx, Fields};
 use value::{Expect, PolyExpect, Sign, interval, poly, quantity};
 
+pub use scenes::MAX_BREAKPOINTS;
+
 /// The format version this compiler reads.
 pub const FORMAT_VERSION: u32 = 1;
 

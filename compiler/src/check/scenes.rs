@@ -25,7 +25,7 @@ const SOAK: Expect = Expect::new("soak time", "s", "2 h", Sign::Pos);
 /// Largest number of samples a scene may have: sample indices must stay exact in f64.
 const MAX_SAMPLES: f64 = 9.007_199_254_740_992e15; // 2^53
 /// Largest number of expanded steps / breakpoints a profile may lower to (memory guard).
-pub(crate) const MAX_BREAKPOINTS: f64 = 1e7;
+pub const MAX_BREAKPOINTS: f64 = 1e7;
 
 /// Check the `scenes:` mapping; returns the scenes in file order and the CSV files read.
 pub(crate) fn check_scenes(
