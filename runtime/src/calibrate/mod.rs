@@ -1,0 +1,688 @@
+//! Thermal calibration (paper eq. 7–8, math-reference §4): from a rate-table / thermal-chamber
+//! recording (time, table rate ω, output u, gyro temperature T) fit
+//!
+//! ```text
+//! u/S0 = (1 + ΔS_T(dT))·(1 + ΔS_Ṫ(Ṫ))·ω + b_T(dT) + b_Ṫ(Ṫ) + noise
+//! ```
+//!
+//! with ΔS_T, b_T cubic and ΔS_Ṫ, b_Ṫ linear, S0 the nominal (datasheet) scale factor. ΔS_T
+//! has a constant term: S0·(1 + ΔS_T(0)) is the fitted scale factor at T_ref, including this
+//! run's turn-on error; b_T(0) likewise holds this run's turn-on bias.
+//!
+//! Method:
+//! 1. Ṫ by a Savitzky–Golay derivative ([`savgol`]), window by the §4.3 rule unless given.
+//! 2. Centred/scaled basis `z = (T − T_c)/T_h ∈ [−1, 1]`, `r = Ṫ/|Ṫ|_max`; columns equilibrated
+//!    to unit norm; f64 Householder QR ([`qr`]). The product `ΔS_T·ΔS_Ṫ·ω` is kept exactly by
+//!    Gauss–Newton on the bilinear model (it converges in 2–3 steps; the linearised first step
+//!    is the §4.1 linear fit).
+//! 3. Refusal when the equilibrated condition number shows that T and Ṫ (or ω and the bias)
+//!    cannot be separated, with a message saying what to record.
+//! 4. Coefficients converted exactly to powers of `dT = T − T_ref` and `Ṫ`; their covariance
+//!    by the same linear map. Standard errors from the noise model's covariance
+//!    ([`noise_cov`]) when one is given, else from the white-residual formula.
+//!
+//! Samples at the output range (`|u| ≥ u_max`, clamped) or within `settle_s` of a change of the
+//! table rate are excluded from the fit.
+
+#[cfg(feature = "sim")]
+pub mod noise_cov;
+pub mod qr;
+pub mod savgol;
+
+use std::format;
+use std::string::String;
+use std::vec;
+use std::vec::Vec;
+
+use crate::model::{Noise, Thermal};
+
+pub use savgol::WindowChoice;
+
+/// Equilibrated condition number above which the fit is refused. A well-designed chamber run
+/// (soaks at both ends, ramps at two rates and both signs, rate steps of both signs) gives
+/// ~10–50 (math-reference §4.2: 6.7 for the bias block alone); 1e3 means some combination of
+/// coefficients is ≥ 20× less determined than the best one, which in these designs only
+/// happens when Ṫ is (nearly) a function of T, the rate never changes, or T barely moves.
+pub const MAX_CONDITION: f64 = 1e3;
+
+/// The columns of a recording, all the same length, SI units.
+#[derive(Debug, Clone, Copy)]
+pub struct Recording<'a> {
+    pub t_s: &'a [f64],
+    /// Table (true) rate, rad/s.
+    pub rate_rad_s: &'a [f64],
+    /// Gyro output, V.
+    pub u_v: &'a [f64],
+    /// Gyro temperature, K.
+    pub temp_k: &'a [f64],
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Options {
+    /// Nominal scale factor S0, V per rad/s.
+    pub s0: f64,
+    /// Output range in volts (samples at or beyond it are excluded); `None`: no exclusion.
+    pub u_max: Option<f64>,
+    /// Reference temperature of the polynomials, K.
+    pub t_ref_k: f64,
+    /// SG half-width h (window 2h+1 samples); `None`: the §4.3 rule.
+    pub half_width: Option<usize>,
+    /// Fit the Ṫ terms (b_Ṫ, ΔS_Ṫ). Off only to show what they are worth.
+    pub tdot_terms: bool,
+    /// Noise model for the standard errors; `None`: white residual.
+    pub noise: Option<Noise>,
+    /// Exclude samples within this many seconds of a change of the table rate.
+    pub settle_s: f64,
+}
+
+/// A fitted coefficient and its 1σ standard error (SI).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Coef {
+    pub value: f64,
+    pub std_err: f64,
+}
+
+/// How the standard errors were obtained.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StdErrMethod {
+    /// Sandwich with the given noise model's covariance (correlated noise respected).
+    NoiseModel,
+    /// `s²(JᵀJ)⁻¹` with the residual variance: valid only for white residuals.
+    WhiteResidual,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Calibration {
+    /// b_T coefficients, rad/s per K^i.
+    pub bias_t: [Coef; 4],
+    /// b_Ṫ coefficients, rad/s per (K/s)^i (`[0]` is always 0: the constant sits in b_T).
+    pub bias_tdot: [Coef; 2],
+    /// ΔS_T coefficients, relative per K^i.
+    pub sf_t: [Coef; 4],
+    /// ΔS_Ṫ coefficients, relative per (K/s)^i (`[0]` always 0).
+    pub sf_tdot: [Coef; 2],
+    /// Scale factor at T_ref and Ṫ = 0, V per rad/s: `S0·(1 + ΔS_T(0))`.
+    pub scale_factor: Coef,
+    pub t_ref_k: f64,
+    /// Temperature range of the fitted samples (min, max), K.
+    pub calibrated_k: (f64, f64),
+    /// Largest |Ṫ| in the fitted samples, K/s.
+    pub tdot_max_k_s: f64,
+    /// RMS of `u/S0 − model` over the fitted samples, rad/s.
+    pub residual_rms_rad_s: f64,
+    /// What the noise model predicts for that RMS (stationary terms), rad/s.
+    pub predicted_rms_rad_s: Option<f64>,
+    pub samples: usize,
+    pub used: usize,
+    pub excluded_saturated: usize,
+    pub excluded_settling: usize,
+    pub dt: f64,
+    pub window: WindowChoice,
+    /// True if the window was given rather than chosen by the rule.
+    pub window_given: bool,
+    /// Equilibrated condition number of the design.
+    pub condition: f64,
+    pub std_err: StdErrMethod,
+    pub gauss_newton_steps: usize,
+    /// Ṫ used in the fit, K/s (one per sample).
+    pub tdot_k_s: Vec<f64>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum CalibError {
+    /// The recording itself is unusable (index is 0-based in the samples).
+    Input(String),
+    /// The data cannot determine the model; the message says what to record.
+    Inseparable { condition: f64, message: String },
+}
+
+impl core::fmt::Display for CalibError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            CalibError::Input(s) => write!(f, "{s}"),
+            CalibError::Inseparable { message, .. } => write!(f, "{message}"),
+        }
+    }
+}
+
+impl std::error::Error for CalibError {}
+
+/// Relative tolerance on the sample spacing: logger jitter passes, gaps do not.
+const DT_TOLERANCE: f64 = 0.01;
+
+/// Parameter names in the internal order (z/r basis), for messages.
+const NAMES: [&str; 10] = [
+    "ΔS_T·1",
+    "ΔS_T·z",
+    "ΔS_T·z²",
+    "ΔS_T·z³",
+    "ΔS_Ṫ·r",
+    "b_T·1",
+    "b_T·z",
+    "b_T·z²",
+    "b_T·z³",
+    "b_Ṫ·r",
+];
+
+/// Fit the thermal model to `rec`.
+pub fn calibrate(rec: &Recording, opts: &Options) -> Result<Calibration, CalibError> {
+    let n = rec.t_s.len();
+    if rec.rate_rad_s.len() != n || rec.u_v.len() != n || rec.temp_k.len() != n {
+        return Err(CalibError::Input(format!(
+            "columns differ in length: time {n}, rate {}, output {}, temperature {}",
+            rec.rate_rad_s.len(),
+            rec.u_v.len(),
+            rec.temp_k.len()
+        )));
+    }
+    if !(opts.s0.is_finite() && opts.s0 != 0.0) {
+        return Err(CalibError::Input(format!(
+            "scale factor S0 must be finite and non-zero, got {}",
+            opts.s0
+        )));
+    }
+    if !(opts.t_ref_k > 0.0 && opts.t_ref_k.is_finite()) {
+        return Err(CalibError::Input(
+            "reference temperature must be positive".into(),
+        ));
+    }
+    if !(opts.settle_s >= 0.0 && opts.settle_s.is_finite()) {
+        return Err(CalibError::Input("settling time must be ≥ 0".into()));
+    }
+    let p_full = if opts.tdot_terms { 10 } else { 8 };
+    if n < 4 * p_full.max(savgol::MIN_HALF_WIDTH * 4 + 1) {
+        return Err(CalibError::Input(format!(
+            "{n} samples are too few for a thermal calibration"
+        )));
+    }
+    for (name, col) in [
+        ("time", rec.t_s),
+        ("rate", rec.rate_rad_s),
+        ("output", rec.u_v),
+        ("temperature", rec.temp_k),
+    ] {
+        if let Some(i) = col.iter().position(|v| !v.is_finite()) {
+            return Err(CalibError::Input(format!(
+                "sample {i}: {name} is {}; the fit needs finite values",
+                col[i]
+            )));
+        }
+    }
+    let dt = uniform_dt(rec.t_s)?;
+
+    // 1. Ṫ.
+    let (window, window_given) = match opts.half_width {
+        Some(h) => (
+            WindowChoice {
+                half_width: h,
+                sigma_t: f64::NAN,
+                t3_rms: f64::NAN,
+            },
+            true,
+        ),
+        None => (
+            savgol::choose_window(rec.temp_k, dt)
+                .ok_or_else(|| CalibError::Input("recording too short for Ṫ".into()))?,
+            false,
+        ),
+    };
+    let tdot = savgol::derivative(rec.temp_k, dt, window.half_width).ok_or_else(|| {
+        CalibError::Input(format!(
+            "Savitzky–Golay window of {} samples does not fit in {n} samples",
+            2 * window.half_width + 1
+        ))
+    })?;
+
+    // 2. Which samples enter the fit.
+    let mut keep = vec![true; n];
+    let mut excluded_saturated = 0;
+    if let Some(umax) = opts.u_max {
+        for (k, &u) in keep.iter_mut().zip(rec.u_v) {
+            if !(u.abs() < umax) {
+                *k = false;
+                excluded_saturated += 1;
+            }
+        }
+    }
+    let mut excluded_settling = 0;
+    if opts.settle_s > 0.0 {
+        let reach = (opts.settle_s / dt).ceil() as usize;
+        let mut mark = vec![false; n];
+        for i in 1..n {
+            if rec.rate_rad_s[i] != rec.rate_rad_s[i - 1] {
+                let lo = i.saturating_sub(reach);
+                let hi = (i + reach).min(n);
+                mark[lo..hi].iter_mut().for_each(|m| *m = true);
+            }
+        }
+        for (k, m) in keep.iter_mut().zip(&mark) {
+            if *m && *k {
+                *k = false;
+                excluded_settling += 1;
+            }
+        }
+    }
+    let used = keep.iter().filter(|&&k| k).count();
+    if used < 4 * p_full {
+        return Err(CalibError::Input(format!(
+            "only {used} of {n} samples are usable ({excluded_saturated} at the output range, \
+             {excluded_settling} settling after rate changes)"
+        )));
+    }
+    let (t_min, t_max) = range(rec.temp_k, &keep);
+    let tc = 0.5 * (t_max + t_min);
+    let th = 0.5 * (t_max - t_min);
+    if !(th >= 0.5) {
+        return Err(CalibError::Inseparable {
+            condition: f64::INFINITY,
+            message: format!(
+                "the gyro temperature spans only {:.3} K: a cubic in T needs the whole range; \
+                 record soaks at both ends of the range to be calibrated (e.g. −40 °C and +60 °C) \
+                 with ramps between them",
+                2.0 * th
+            ),
+        });
+    }
+    let tdot_max = tdot
+        .iter()
+        .zip(&keep)
+        .filter(|(_, k)| **k)
+        .fold(0.0f64, |m, (v, _)| m.max(v.abs()));
+    // 0.01 K/min: below this no chamber ramp was recorded.
+    if opts.tdot_terms && !(tdot_max >= 0.01 / 60.0) {
+        return Err(CalibError::Inseparable {
+            condition: f64::INFINITY,
+            message: format!(
+                "the temperature never changes faster than {:.2e} K/min, so the Ṫ terms cannot be \
+                 fitted: record ramps at two or more rates (e.g. ±1 and ±2 K/min), up and down, \
+                 with soaks between them",
+                tdot_max * 60.0
+            ),
+        });
+    }
+    let z: Vec<f64> = rec.temp_k.iter().map(|t| (t - tc) / th).collect();
+    let r: Vec<f64> = tdot
+        .iter()
+        .map(|v| if opts.tdot_terms { v / tdot_max } else { 0.0 })
+        .collect();
+    let y: Vec<f64> = rec.u_v.iter().map(|u| u / opts.s0).collect();
+    let w = rec.rate_rad_s;
+
+    // 3. Gauss–Newton on θ = [p0..p3, ρ, c0..c3, β] (ρ, β only with Ṫ terms).
+    let p = p_full;
+    let names: Vec<&str> = if opts.tdot_terms {
+        NAMES.to_vec()
+    } else {
+        NAMES.iter().copied().filter(|n| !n.contains('Ṫ')).collect()
+    };
+    let mut theta = vec![0.0; p];
+    let mut steps = 0;
+    let mut last = None;
+    for it in 0..12 {
+        let (cols, resid) = jacobian(&theta, &z, &r, w, &y, &keep, opts.tdot_terms);
+        let (eq, norms) = equilibrate(cols);
+        if norms.iter().any(|&s| s == 0.0) {
+            let k = norms.iter().position(|&s| s == 0.0).unwrap_or(0);
+            return Err(inseparable(f64::INFINITY, &[names[k]]));
+        }
+        let qr = qr::householder(eq.clone(), resid.clone())
+            .ok_or_else(|| CalibError::Input("design matrix has bad shape".into()))?;
+        let delta_eq =
+            qr::solve_upper(&qr.r, &qr.qtb).ok_or_else(|| inseparable(f64::INFINITY, &names))?;
+        if it == 0 {
+            let sv = qr::singular_values(&qr.r);
+            let cond = sv[0] / sv[p - 1];
+            if !(cond <= MAX_CONDITION) {
+                let v = qr::weakest_direction(&qr.r);
+                let involved: Vec<&str> = v
+                    .iter()
+                    .zip(&names)
+                    .filter(|(c, _)| c.abs() >= 0.25)
+                    .map(|(_, n)| *n)
+                    .collect();
+                return Err(inseparable(cond, &involved));
+            }
+        }
+        for j in 0..p {
+            theta[j] += delta_eq[j] / norms[j];
+        }
+        steps = it + 1;
+        let change = qr::norm2(&delta_eq);
+        let converged = change <= 1e-9 * qr.rss.sqrt().max(f64::MIN_POSITIVE);
+        last = Some((eq, norms, qr));
+        if converged {
+            break;
+        }
+    }
+    let Some((eq, norms, qr_last)) = last else {
+        return Err(CalibError::Input("no Gauss–Newton step was taken".into()));
+    };
+    // Final residual and design at the converged θ (the last step changed nothing visible).
+    let (_, resid) = jacobian(&theta, &z, &r, w, &y, &keep, opts.tdot_terms);
+    let rss: f64 = resid.iter().map(|e| e * e).sum();
+    let residual_rms = (rss / used as f64).sqrt();
+    let sv = qr::singular_values(&qr_last.r);
+    let condition = sv[0] / sv[p - 1];
+
+    // 4. Covariance in the equilibrated basis, then unscaled.
+    let ginv = qr::gram_inverse(&qr_last.r).ok_or_else(|| inseparable(condition, &names))?;
+    let (cov_eq, method) = match &opts.noise {
+        #[cfg(feature = "sim")]
+        Some(noise) => {
+            let m = noise_cov::jt_sigma_j(noise, &eq, dt).ok_or_else(|| {
+                CalibError::Input("the noise model's bias-instability settings are unusable".into())
+            })?;
+            (qr::abat(&ginv, &m), StdErrMethod::NoiseModel)
+        }
+        #[cfg(not(feature = "sim"))]
+        Some(_) => {
+            return Err(CalibError::Input(
+                "noise-model standard errors need the runtime's `sim` feature".into(),
+            ));
+        }
+        None => {
+            let s2 = rss / (used - p) as f64;
+            let c = ginv
+                .iter()
+                .map(|row| row.iter().map(|v| v * s2).collect())
+                .collect();
+            (c, StdErrMethod::WhiteResidual)
+        }
+    };
+    let mut cov = vec![vec![0.0; p]; p];
+    for i in 0..p {
+        for j in 0..p {
+            cov[i][j] = cov_eq[i][j] / (norms[i] * norms[j]);
+        }
+    }
+
+    // 5. z/r basis → dT/Ṫ powers. Internal θ → spec vector
+    //    [sf_t0..3, sf_tdot1, bias_t0..3, bias_tdot1] (same order, Ṫ slots present or not).
+    let a = 1.0 / th;
+    let c = (opts.t_ref_k - tc) / th;
+    let shift = shift_matrix(a, c);
+    let mut map = vec![vec![0.0; p]; p];
+    let bias_off = if opts.tdot_terms { 5 } else { 4 };
+    for (blk, off) in [(0usize, 0usize), (1, bias_off)] {
+        let _ = blk;
+        for i in 0..4 {
+            for j in 0..4 {
+                map[off + i][off + j] = shift[i][j];
+            }
+        }
+    }
+    if opts.tdot_terms {
+        map[4][4] = 1.0 / tdot_max;
+        map[9][9] = 1.0 / tdot_max;
+    }
+    let est: Vec<f64> = map
+        .iter()
+        .map(|row| row.iter().zip(&theta).map(|(m, t)| m * t).sum())
+        .collect();
+    let cov_spec = qr::abat(&map, &cov);
+    let coef = |i: usize| Coef {
+        value: est[i],
+        std_err: cov_spec[i][i].max(0.0).sqrt(),
+    };
+    let zero = Coef::default();
+    let sf_t = [coef(0), coef(1), coef(2), coef(3)];
+    let bias_t = [
+        coef(bias_off),
+        coef(bias_off + 1),
+        coef(bias_off + 2),
+        coef(bias_off + 3),
+    ];
+    let (sf_tdot, bias_tdot) = if opts.tdot_terms {
+        ([zero, coef(4)], [zero, coef(9)])
+    } else {
+        ([zero; 2], [zero; 2])
+    };
+    let scale_factor = Coef {
+        value: opts.s0 * (1.0 + sf_t[0].value),
+        std_err: opts.s0.abs() * sf_t[0].std_err,
+    };
+    Ok(Calibration {
+        bias_t,
+        bias_tdot,
+        sf_t,
+        sf_tdot,
+        scale_factor,
+        t_ref_k: opts.t_ref_k,
+        calibrated_k: (t_min, t_max),
+        tdot_max_k_s: tdot_max,
+        residual_rms_rad_s: residual_rms,
+        predicted_rms_rad_s: predicted_rms(opts.noise.as_ref(), dt),
+        samples: n,
+        used,
+        excluded_saturated,
+        excluded_settling,
+        dt,
+        window,
+        window_given,
+        condition,
+        std_err: method,
+        gauss_newton_steps: steps,
+        tdot_k_s: tdot,
+    })
+}
+
+impl Calibration {
+    /// The fitted thermal model for a spec or a compensator (warm-up lag kept from the spec).
+    pub fn thermal(&self, tau_warmup_s: f64) -> Thermal {
+        let v = |c: &[Coef]| -> Vec<f64> { c.iter().map(|x| x.value).collect() };
+        let a4 = |c: &[Coef; 4]| {
+            let x = v(c);
+            [x[0], x[1], x[2], x[3]]
+        };
+        let a2 = |c: &[Coef; 2]| [c[0].value, c[1].value];
+        Thermal {
+            tau_warmup_s,
+            t_ref_k: self.t_ref_k,
+            bias_t: a4(&self.bias_t),
+            bias_tdot: a2(&self.bias_tdot),
+            sf_t: a4(&self.sf_t),
+            sf_tdot: a2(&self.sf_tdot),
+            calibrated_k: self.calibrated_k,
+        }
+    }
+}
+
+#[cfg(feature = "sim")]
+fn predicted_rms(noise: Option<&Noise>, dt: f64) -> Option<f64> {
+    noise.map(|nz| noise_cov::stationary_sigma(nz, dt))
+}
+
+#[cfg(not(feature = "sim"))]
+fn predicted_rms(_: Option<&Noise>, _: f64) -> Option<f64> {
+    None
+}
+
+/// Coefficients of `P(a·x + c)` in powers of x from those of `P(z)`:
+/// `M[k][j] = C(j,k)·a^k·c^(j−k)` for j ≥ k.
+fn shift_matrix(a: f64, c: f64) -> [[f64; 4]; 4] {
+    const BINOM: [[f64; 4]; 4] = [
+        [1.0, 1.0, 1.0, 1.0],
+        [0.0, 1.0, 2.0, 3.0],
+        [0.0, 0.0, 1.0, 3.0],
+        [0.0, 0.0, 0.0, 1.0],
+    ];
+    let mut m = [[0.0; 4]; 4];
+    for k in 0..4 {
+        for j in k..4 {
+            m[k][j] = BINOM[k][j] * a.powi(k as i32) * c.powi((j - k) as i32);
+        }
+    }
+    m
+}
+
+/// Columns of ∂f/∂θ and the residual `y − f(θ)`, zero on excluded samples.
+fn jacobian(
+    theta: &[f64],
+    z: &[f64],
+    r: &[f64],
+    w: &[f64],
+    y: &[f64],
+    keep: &[bool],
+    tdot_terms: bool,
+) -> (Vec<Vec<f64>>, Vec<f64>) {
+    let n = z.len();
+    let p = theta.len();
+    let mut cols = vec![vec![0.0; n]; p];
+    let mut resid = vec![0.0; n];
+    let (rho, beta) = if tdot_terms {
+        (theta[4], theta[9])
+    } else {
+        (0.0, 0.0)
+    };
+    let sf = &theta[0..4];
+    let bias = if tdot_terms {
+        &theta[5..9]
+    } else {
+        &theta[4..8]
+    };
+    for i in 0..n {
+        if !keep[i] {
+            continue;
+        }
+        let zi = z[i];
+        let pw = [1.0, zi, zi * zi, zi * zi * zi];
+        let pz: f64 = sf.iter().zip(&pw).map(|(c, q)| c * q).sum();
+        let bz: f64 = bias.iter().zip(&pw).map(|(c, q)| c * q).sum();
+        let gain_r = 1.0 + rho * r[i];
+        let f = w[i] * (1.0 + pz) * gain_r + bz + beta * r[i];
+        resid[i] = y[i] - f;
+        for j in 0..4 {
+            cols[j][i] = w[i] * pw[j] * gain_r;
+        }
+        if tdot_terms {
+            cols[4][i] = w[i] * r[i] * (1.0 + pz);
+            for j in 0..4 {
+                cols[5 + j][i] = pw[j];
+            }
+            cols[9][i] = r[i];
+        } else {
+            for j in 0..4 {
+                cols[4 + j][i] = pw[j];
+            }
+        }
+    }
+    (cols, resid)
+}
+
+fn equilibrate(mut cols: Vec<Vec<f64>>) -> (Vec<Vec<f64>>, Vec<f64>) {
+    let norms: Vec<f64> = cols.iter().map(|c| qr::norm2(c)).collect();
+    for (c, &s) in cols.iter_mut().zip(&norms) {
+        if s > 0.0 {
+            c.iter_mut().for_each(|v| *v /= s);
+        }
+    }
+    (cols, norms)
+}
+
+fn range(x: &[f64], keep: &[bool]) -> (f64, f64) {
+    x.iter()
+        .zip(keep)
+        .filter(|(_, k)| **k)
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), (v, _)| {
+            (lo.min(*v), hi.max(*v))
+        })
+}
+
+/// Sample period from the time column; strictly increasing and uniform within 1 %.
+pub fn uniform_dt(t: &[f64]) -> Result<f64, CalibError> {
+    let n = t.len();
+    if n < 2 {
+        return Err(CalibError::Input("need at least two samples".into()));
+    }
+    for i in 1..n {
+        if !(t[i] > t[i - 1]) {
+            return Err(CalibError::Input(format!(
+                "sample {i}: time {} does not increase (previous {}); time must be strictly increasing",
+                t[i],
+                t[i - 1]
+            )));
+        }
+    }
+    let dt = (t[n - 1] - t[0]) / (n - 1) as f64;
+    for i in 1..n {
+        let step = t[i] - t[i - 1];
+        if (step - dt).abs() > DT_TOLERANCE * dt {
+            return Err(CalibError::Input(format!(
+                "sample {i}: time step {step} s differs from the mean period {dt} s by more than \
+                 1 %; the fit needs uniform sampling (split the recording at gaps)"
+            )));
+        }
+    }
+    Ok(dt)
+}
+
+/// Turn the weak direction of the design into advice on what to record.
+fn inseparable(condition: f64, involved: &[&str]) -> CalibError {
+    let has = |pat: &str| involved.iter().any(|n| n.contains(pat));
+    let tdot = has("Ṫ");
+    let sf = has("ΔS");
+    let bias = has("b_");
+    let advice = if tdot {
+        "Ṫ cannot be told apart from T in this recording (along a single ramp Ṫ is a function of \
+         T). Record ramps at two or more different rates in both directions (e.g. +1, −1, +2, \
+         −2 K/min) with soaks at both ends of the range"
+    } else if sf && bias {
+        "the scale-factor terms cannot be told apart from the bias terms: the table rate must \
+         change during the run. Cycle the rate table through several rates of both signs \
+         (e.g. 0, ±10, ±50, ±100 deg/s) at every temperature"
+    } else if sf {
+        "the scale-factor terms are not determined: the table rate is (nearly) zero or constant. \
+         Cycle the rate table through several rates of both signs at every temperature"
+    } else {
+        "the temperature polynomial is not determined: the gyro temperature covers too little \
+         of the range. Record soaks at both ends of the range with ramps between them"
+    };
+    let cond = if condition.is_finite() {
+        format!("{condition:.3e}")
+    } else {
+        "infinite".into()
+    };
+    CalibError::Inseparable {
+        condition,
+        message: format!(
+            "calibration refused: the data cannot separate the model's terms (equilibrated \
+             condition number {cond}, limit {MAX_CONDITION:e}; weakest combination: {}). {advice}.",
+            if involved.is_empty() {
+                String::from("all terms")
+            } else {
+                involved.join(", ")
+            }
+        ),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shift_matrix_reexpands_a_cubic() {
+        // P(z) = 1 + 2z − z² + 0.5z³ with z = 0.1x − 0.3: compare at a few x.
+        let p = [1.0, 2.0, -1.0, 0.5];
+        let m = shift_matrix(0.1, -0.3);
+        let q: Vec<f64> = (0..4)
+            .map(|k| (0..4).map(|j| m[k][j] * p[j]).sum())
+            .collect();
+        for x in [-7.0, 0.0, 3.0, 12.5] {
+            let z = 0.1 * x - 0.3;
+            let want = 1.0 + 2.0 * z - z * z + 0.5 * z * z * z;
+            let got = q[0] + q[1] * x + q[2] * x * x + q[3] * x * x * x;
+            assert!((want - got).abs() < 1e-13, "{want} vs {got}");
+        }
+    }
+
+    #[test]
+    fn uniform_dt_rejects_repeats_and_gaps() {
+        assert!(uniform_dt(&[0.0, 1.0, 2.0]).is_ok());
+        assert!(
+            matches!(uniform_dt(&[0.0, 1.0, 1.0, 2.0]), Err(CalibError::Input(m)) if m.contains("sample 2"))
+        );
+        assert!(uniform_dt(&[0.0, 1.0, 0.5]).is_err());
+        assert!(uniform_dt(&[0.0, 1.0, 2.0, 5.0, 6.0]).is_err());
+    }
+}
