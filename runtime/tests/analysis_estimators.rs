@@ -237,3 +237,77 @@ fn all_taus_refused_with_estimate() {
     .unwrap();
     assert_eq!(s, vec![10, 100]);
 }
+
+/// Integer test record: white noise plus a random walk, as i64 codes.
+fn int_codes(n: usize, seed: u64) -> Vec<i64> {
+    let w = white(n, seed);
+    let mut b = 0.0;
+    w.iter()
+        .map(|v| {
+            b += 0.05 * v;
+            (1000.0 + 30.0 * v + b).round() as i64
+        })
+        .collect()
+}
+
+#[test]
+fn mdev_and_totdev_match_their_definitions() {
+    // Direct evaluation of SP 1065's definitions in exact integer arithmetic (θ from raw
+    // codes, no mean removal: constants cancel), against both stored paths.
+    let n = 3001;
+    let c = int_codes(n, 9);
+    let mut theta = vec![0i128];
+    for &v in &c {
+        theta.push(theta.last().unwrap() + i128::from(v));
+    }
+    let nx = theta.len();
+    let exact = Theta::from_codes(&c, 1.0, 1.0).unwrap();
+    let float = Theta::from_rate(&c.iter().map(|&v| v as f64).collect::<Vec<_>>(), 1.0).unwrap();
+    for m in [1usize, 2, 7, 64, 333, 1000] {
+        // MDEV: v_j = W_{j+2m} − 2 W_{j+m} + W_j, W_i = Σ_{l=i}^{i+m−1} θ_l.
+        let w = |i: usize| theta[i..i + m].iter().sum::<i128>();
+        let terms = nx - 3 * m + 1;
+        let s: f64 = (0..terms)
+            .map(|j| ((w(j + 2 * m) - 2 * w(j + m) + w(j)) as f64).powi(2))
+            .sum();
+        let mvar = s / (2.0 * (m as f64).powi(4) * terms as f64);
+        for th in [&exact, &float] {
+            let p = deviations(th, Kind::Mdev, &[m], 1).unwrap()[0];
+            assert_eq!(p.n, terms);
+            assert!(
+                (p.var / mvar - 1.0).abs() < 1e-10,
+                "MDEV m {m}: {} vs {mvar}",
+                p.var
+            );
+        }
+        if m > max_m(Kind::Totdev, n) {
+            continue;
+        }
+        // TOTDEV on the explicitly reflected sequence (1-based i = 2..Nx−1).
+        let at = |i: isize| -> i128 {
+            let last = nx as isize - 1;
+            if i < 0 {
+                2 * theta[0] - theta[(-i) as usize]
+            } else if i > last {
+                2 * theta[last as usize] - theta[(2 * last - i) as usize]
+            } else {
+                theta[i as usize]
+            }
+        };
+        let s: f64 = (1..nx - 1)
+            .map(|k| {
+                let k = k as isize;
+                ((at(k - m as isize) - 2 * at(k) + at(k + m as isize)) as f64).powi(2)
+            })
+            .sum();
+        let tvar = s / (2.0 * (m as f64).powi(2) * (nx - 2) as f64);
+        for th in [&exact, &float] {
+            let p = deviations(th, Kind::Totdev, &[m], 1).unwrap()[0];
+            assert!(
+                (p.var / tvar - 1.0).abs() < 1e-10,
+                "TOTDEV m {m}: {} vs {tvar}",
+                p.var
+            );
+        }
+    }
+}

@@ -53,11 +53,14 @@ pub(crate) trait Ph: Copy + Send + Sync {
     fn d3(a: Self, b: Self, c: Self, d: Self) -> f64;
     /// 2p − v (TOTDEV reflection).
     fn reflect(p: Self, v: Self) -> Self;
-    /// Window sums for MDEV: exact i128 for integers, f64 (periodically re-summed) otherwise.
+    /// Window sums of second differences for MDEV: exact i128 for integers, f64
+    /// (periodically re-summed) otherwise.
     type W: Copy + Send + Sync;
-    fn wsum(x: &[Self]) -> Self::W;
-    fn wstep(w: Self::W, add: Self, sub: Self) -> Self::W;
-    fn wd2(a: Self::W, b: Self::W, c: Self::W) -> f64;
+    fn d2w(a: Self, b: Self, c: Self) -> Self::W;
+    fn wzero() -> Self::W;
+    fn wadd(a: Self::W, b: Self::W) -> Self::W;
+    fn wsub(a: Self::W, b: Self::W) -> Self::W;
+    fn wf(w: Self::W) -> f64;
     const EXACT: bool;
 }
 
@@ -75,16 +78,24 @@ impl Ph for f64 {
         p + (p - v)
     }
     type W = f64;
-    fn wsum(x: &[f64]) -> f64 {
-        x.iter().sum()
-    }
     #[inline(always)]
-    fn wstep(w: f64, add: f64, sub: f64) -> f64 {
-        w + (add - sub)
-    }
-    #[inline(always)]
-    fn wd2(a: f64, b: f64, c: f64) -> f64 {
+    fn d2w(a: f64, b: f64, c: f64) -> f64 {
         (c - b) - (b - a)
+    }
+    fn wzero() -> f64 {
+        0.0
+    }
+    #[inline(always)]
+    fn wadd(a: f64, b: f64) -> f64 {
+        a + b
+    }
+    #[inline(always)]
+    fn wsub(a: f64, b: f64) -> f64 {
+        a - b
+    }
+    #[inline(always)]
+    fn wf(w: f64) -> f64 {
+        w
     }
     const EXACT: bool = false;
 }
@@ -103,16 +114,24 @@ impl Ph for i64 {
         2 * p - v
     }
     type W = i128;
-    fn wsum(x: &[i64]) -> i128 {
-        x.iter().map(|&v| i128::from(v)).sum()
+    #[inline(always)]
+    fn d2w(a: i64, b: i64, c: i64) -> i128 {
+        i128::from(c - 2 * b + a)
+    }
+    fn wzero() -> i128 {
+        0
     }
     #[inline(always)]
-    fn wstep(w: i128, add: i64, sub: i64) -> i128 {
-        w + i128::from(add - sub)
+    fn wadd(a: i128, b: i128) -> i128 {
+        a + b
     }
     #[inline(always)]
-    fn wd2(a: i128, b: i128, c: i128) -> f64 {
-        (c - 2 * b + a) as f64
+    fn wsub(a: i128, b: i128) -> i128 {
+        a - b
+    }
+    #[inline(always)]
+    fn wf(w: i128) -> f64 {
+        w as f64
     }
     const EXACT: bool = true;
 }
@@ -233,27 +252,30 @@ fn sum_for<T: Ph>(x: &[T], kind: Kind, m: usize, threads: usize) -> (f64, usize,
     }
 }
 
-/// Σ_j (W_{j+2m} − 2W_{j+m} + W_j)², W_i = Σ_{l=i}^{i+m−1} θ_l, j in 0..n. Sliding sums;
-/// for f64 re-summed from scratch every m steps so rounding cannot accumulate over the record
-/// (the prefix-sum form loses ~N^1.5 ulps, math-reference §2.2 item 5).
+/// Σ_j v_j², v_j = W_{j+2m} − 2W_{j+m} + W_j with W_i = Σ_{l=i}^{i+m−1} θ_l, j in 0..n.
+/// Rewritten as v_j = Σ_{i=j}^{j+m−1} d2_i (d2 the overlapping second differences), one
+/// sliding window over small numbers instead of prefix sums of θ (which lose ~N^1.5 ulps,
+/// math-reference §2.2 item 5). Exact in i128 for integers; for f64 the window is re-summed
+/// from scratch every m steps so rounding cannot build up along the record.
 fn mdev_sum<T: Ph>(x: &[T], m: usize, n: usize) -> f64 {
+    let d2 = |k: usize| T::d2w(x[k], x[k + m], x[k + 2 * m]);
+    let resum = |j: usize| (j..j + m).fold(T::wzero(), |s, k| T::wadd(s, d2(k)));
     let mut acc = [0.0f64; 4];
-    let mut w0 = T::wsum(&x[0..m]);
-    let mut w1 = T::wsum(&x[m..2 * m]);
-    let mut w2 = T::wsum(&x[2 * m..3 * m]);
+    let mut w = resum(0);
+    let mut countdown = m;
     for j in 0..n {
         if j > 0 {
-            if !T::EXACT && j % m == 0 {
-                w0 = T::wsum(&x[j..j + m]);
-                w1 = T::wsum(&x[j + m..j + 2 * m]);
-                w2 = T::wsum(&x[j + 2 * m..j + 3 * m]);
+            if !T::EXACT {
+                countdown -= 1;
+            }
+            if !T::EXACT && countdown == 0 {
+                w = resum(j);
+                countdown = m;
             } else {
-                w0 = T::wstep(w0, x[j + m - 1], x[j - 1]);
-                w1 = T::wstep(w1, x[j + 2 * m - 1], x[j + m - 1]);
-                w2 = T::wstep(w2, x[j + 3 * m - 1], x[j + 2 * m - 1]);
+                w = T::wadd(w, T::wsub(d2(j + m - 1), d2(j - 1)));
             }
         }
-        let v = T::wd2(w0, w1, w2);
+        let v = T::wf(w);
         acc[j % 4] += v * v;
     }
     (acc[0] + acc[1]) + (acc[2] + acc[3])
@@ -273,16 +295,25 @@ fn totdev_sum<T: Ph>(x: &[T], m: usize) -> f64 {
             x[i as usize]
         }
     };
+    let edge = |k: usize| T::d2(at(k as isize - m as isize), x[k], at((k + m) as isize));
     let mut acc = [0.0f64; 4];
-    for k in 1..last {
-        let d = if k >= m && k + m <= last {
-            T::d2(x[k - m], x[k], x[k + m])
-        } else {
-            T::d2(at(k as isize - m as isize), x[k], at((k + m) as isize))
-        };
+    // Left edge, middle (no reflection: a plain overlapping sum), right edge.
+    let mid_lo = m.max(1);
+    let mid_hi = (last + 1).saturating_sub(m).max(mid_lo); // k + m ≤ last
+    for k in 1..mid_lo.min(last) {
+        let d = edge(k);
         acc[k % 4] += d * d;
     }
-    (acc[0] + acc[1]) + (acc[2] + acc[3])
+    let mid = if mid_hi > mid_lo {
+        ssq_d2(x, m, mid_lo - m, mid_hi - m)
+    } else {
+        0.0
+    };
+    for k in mid_hi.max(mid_lo)..last {
+        let d = edge(k);
+        acc[k % 4] += d * d;
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + mid
 }
 
 /// Raw estimates of `kind` at each averaging factor in `ms`; `threads` = 0 for all cores.

@@ -219,28 +219,61 @@ impl Theta {
 
     /// As [`Theta::from_rate`], with every sample multiplied by `scale` (e.g. 1/S0).
     pub fn from_rate_scaled(y: &[f64], dt: f64, scale: f64) -> Result<Self, AnalysisError> {
-        let mut mean = RateMean::new();
-        for &v in y {
-            mean.push(v)?;
-        }
-        let mut b = ThetaBuilder::f64(mean.mean(), dt, scale, y.len())?;
-        for &v in y {
-            b.push(v)?;
-        }
-        b.finish()
+        Self::from_slice(y, dt, scale, |v| v)
     }
 
     /// θ from f32 rate samples; every sum is f64.
     pub fn from_rate_f32(y: &[f32], dt: f64, scale: f64) -> Result<Self, AnalysisError> {
-        let mut mean = RateMean::new();
-        for &v in y {
-            mean.push(f64::from(v))?;
+        Self::from_slice(y, dt, scale, f64::from)
+    }
+
+    /// Tight two-pass build from memory (the streaming builder costs a branch per sample).
+    fn from_slice<T: Copy>(
+        y: &[T],
+        dt: f64,
+        scale: f64,
+        f: impl Fn(T) -> f64,
+    ) -> Result<Self, AnalysisError> {
+        check_dt(dt)?;
+        check_scale(scale)?;
+        // Pass 1: the mean from blocked four-accumulator sums. A NaN or inf anywhere makes
+        // the total non-finite; only then search for the first offending index.
+        let mut total = 0.0;
+        for block in y.chunks(4096) {
+            let mut a = [0.0f64; 4];
+            for (i, &v) in block.iter().enumerate() {
+                a[i % 4] += f(v);
+            }
+            total += (a[0] + a[1]) + (a[2] + a[3]);
         }
-        let mut b = ThetaBuilder::f64(mean.mean(), dt, scale, y.len())?;
-        for &v in y {
-            b.push(f64::from(v))?;
+        if !total.is_finite() {
+            if let Some((index, &v)) = y.iter().enumerate().find(|(_, v)| !f(**v).is_finite()) {
+                return Err(AnalysisError::NonFinite { index, value: f(v) });
+            }
+            return Err(AnalysisError::BadOption(
+                "the sample sum overflows f64; rescale the data".into(),
+            ));
         }
-        b.finish()
+        if y.len() < 2 {
+            return Err(AnalysisError::TooShort {
+                n: y.len(),
+                needed: 2,
+            });
+        }
+        let mean = total / y.len() as f64;
+        // Pass 2: cumulative sum of the centred samples.
+        let mut theta = Vec::with_capacity(y.len() + 1);
+        theta.push(0.0);
+        let mut acc = 0.0;
+        theta.extend(y.iter().map(|&v| {
+            acc += f(v) - mean;
+            acc
+        }));
+        Ok(Theta {
+            phase: Phase::F64(theta),
+            dt,
+            scale,
+        })
     }
 
     /// Exact θ from integer codes; physical rate = `scale · code`.
