@@ -615,8 +615,12 @@ fn syntax_error(src: &str, e: &pest::error::Error<Rule>, unit_mode: bool) -> Exp
     let product_missing = seen[3]
         && !unit_mode
         && (rest.starts_with('(') || rest.starts_with("dT") || rest.starts_with("Tdot"));
-    let hint = product_missing
-        .then(|| "write `*` for a product, e.g. `2 * (1 + dT)`, `50 ppm/K * dT`".to_string());
+    let hint = if rest.starts_with(',') {
+        Some("the decimal separator is `.`; several values are written as a YAML list".to_string())
+    } else {
+        product_missing
+            .then(|| "write `*` for a product, e.g. `2 * (1 + dT)`, `50 ppm/K * dT`".to_string())
+    };
     ExprError {
         span: pos..pos + found_len,
         message: format!("expected {expected}, found {found}"),
@@ -1364,8 +1368,11 @@ fn lookup(p: &Pair<'_, Rule>) -> Result<Atom, ExprError> {
     Atom::lookup(name).map_err(|u| {
         let looks_like_var =
             ["T", "dt", "DT", "Tdot", "tdot", "Tdt", "dTdt", "T_dot"].contains(&name);
+        let fahrenheit = ["F", "degF", "°F", "fahrenheit", "Fahrenheit"].contains(&name);
         let hint = if looks_like_var {
             Some("the variables are `dT` (T − T_ref, in K) and `Tdot` (dT/dt, in K/s)".to_string())
+        } else if fahrenheit {
+            Some("Fahrenheit is not supported: write temperatures in degC or K".to_string())
         } else {
             u.suggestion.map(|s| format!("did you mean `{s}`?"))
         };
@@ -1640,6 +1647,8 @@ mod tests {
         assert_eq!(x.hint.as_deref(), Some("did you mean `Hz`?"));
         let x = e("1 deg/h/K * T");
         assert!(x.hint.unwrap().contains("`dT`"));
+        let x = e("20 °F");
+        assert!(x.hint.unwrap().contains("Fahrenheit"));
     }
 
     #[test]
@@ -1673,6 +1682,9 @@ mod tests {
         let x = e("50 ppm/K dT");
         assert_eq!(x.span, 9..11);
         assert!(x.hint.unwrap().contains("50 ppm/K * dT"));
+        let x = e("1,5 s");
+        assert_eq!(x.span, 1..2);
+        assert!(x.hint.unwrap().contains("decimal separator"));
         let x = e("1 s^");
         assert!(x.message.contains("exponent"), "{x:?}");
     }
