@@ -122,6 +122,8 @@ pub struct Calibration {
     pub window_given: bool,
     /// Equilibrated condition number of the design.
     pub condition: f64,
+    /// Share of Ṫ's variance independent of T ([`tdot_independence`]).
+    pub tdot_independence: f64,
     pub std_err: StdErrMethod,
     pub gauss_newton_steps: usize,
     /// Ṫ used in the fit, K/s (one per sample).
@@ -149,6 +151,45 @@ impl std::error::Error for CalibError {}
 
 /// Relative tolerance on the sample spacing: logger jitter passes, gaps do not.
 const DT_TOLERANCE: f64 = 0.01;
+
+/// Least share of Ṫ's variance that must remain within narrow temperature bins
+/// ([`tdot_independence`]). Measured (runtime/tests/calibrate_design.rs): a single warm-up ramp
+/// with soaks 0.063 (only the lag transients at its ends differ), one rate up and down 1.000,
+/// ±1 and ±2 K/min 1.000; 0.25 sits well between them.
+pub const MIN_TDOT_INDEPENDENCE: f64 = 0.25;
+
+/// Number of temperature bins for [`tdot_independence`].
+const TDOT_BINS: usize = 20;
+
+/// Share of the variance of Ṫ that temperature does not explain: within-bin variance over
+/// total variance, with 20 equal bins over the fitted temperature range (fitted samples only).
+/// 0 when Ṫ is a function of T, 1 when T says nothing about Ṫ.
+pub fn tdot_independence(z: &[f64], tdot: &[f64], keep: &[bool]) -> f64 {
+    let bin = |zi: f64| (((zi + 1.0) * 0.5 * TDOT_BINS as f64) as usize).min(TDOT_BINS - 1);
+    let mut sum = [0.0f64; TDOT_BINS];
+    let mut cnt = [0usize; TDOT_BINS];
+    for ((&zi, &v), &k) in z.iter().zip(tdot).zip(keep) {
+        if k {
+            sum[bin(zi)] += v;
+            cnt[bin(zi)] += 1;
+        }
+    }
+    let total_n: usize = cnt.iter().sum();
+    if total_n == 0 {
+        return 0.0;
+    }
+    let mean = sum.iter().sum::<f64>() / total_n as f64;
+    let (mut within, mut total) = (0.0, 0.0);
+    for ((&zi, &v), &k) in z.iter().zip(tdot).zip(keep) {
+        if k {
+            let b = bin(zi);
+            let m = sum[b] / cnt[b] as f64;
+            within += (v - m) * (v - m);
+            total += (v - mean) * (v - mean);
+        }
+    }
+    if total > 0.0 { within / total } else { 0.0 }
+}
 
 /// Parameter names in the internal order (z/r basis), for messages.
 const NAMES: [&str; 10] = [
@@ -301,6 +342,22 @@ pub fn calibrate(rec: &Recording, opts: &Options) -> Result<Calibration, CalibEr
         });
     }
     let z: Vec<f64> = rec.temp_k.iter().map(|t| (t - tc) / th).collect();
+    let tdot_independent = tdot_independence(&z, &tdot, &keep);
+    if opts.tdot_terms && !(tdot_independent >= MIN_TDOT_INDEPENDENCE) {
+        return Err(CalibError::Inseparable {
+            condition: f64::NAN,
+            message: format!(
+                "calibration refused: only {:.1} % of the variation of Ṫ is independent of T \
+                 (need ≥ {:.0} %), so the Ṫ terms would rest on the shape of the T polynomial. \
+                 Ṫ cannot be told apart from T in this recording (along a single ramp Ṫ is a \
+                 function of T). Record ramps at two or more different rates in both directions \
+                 (e.g. +1, −1, +2, −2 K/min) with soaks at both ends of the range, or fit without \
+                 the Ṫ terms",
+                100.0 * tdot_independent,
+                100.0 * MIN_TDOT_INDEPENDENCE
+            ),
+        });
+    }
     let r: Vec<f64> = tdot
         .iter()
         .map(|v| if opts.tdot_terms { v / tdot_max } else { 0.0 })
@@ -460,6 +517,7 @@ pub fn calibrate(rec: &Recording, opts: &Options) -> Result<Calibration, CalibEr
         window,
         window_given,
         condition,
+        tdot_independence: tdot_independent,
         std_err: method,
         gauss_newton_steps: steps,
         tdot_k_s: tdot,
