@@ -7,34 +7,38 @@ use std::str::FromStr;
 use proc_macro2::{Literal, TokenStream};
 use quote::quote;
 
-fn literal(text: &str, fallback: impl FnOnce() -> Literal) -> Literal {
-    // The text is always a valid float literal for a finite value; keep a non-panicking path.
-    Literal::from_str(text).unwrap_or_else(|_| fallback())
+/// `|x|` as text: shortest round-trip digits in `{:e}` form (`0.0` for zero, which reads
+/// better than `0e0`), with the type suffix.
+fn text(abs: impl std::fmt::LowerExp + PartialEq + Default, suffix: &str) -> String {
+    if abs == Default::default() {
+        format!("0.0_{suffix}")
+    } else {
+        format!("{abs:e}_{suffix}")
+    }
 }
 
-/// The f64 literal of a finite `x` (the model is checked finite before generation).
-pub fn f64(x: f64) -> TokenStream {
-    let lit = literal(&format!("{:e}_f64", x.abs()), || {
-        Literal::f64_suffixed(x.abs())
-    });
-    if x.is_sign_negative() {
+fn signed(lit: Literal, negative: bool) -> TokenStream {
+    if negative {
         quote!(-#lit)
     } else {
         quote!(#lit)
     }
+}
+
+/// The f64 literal of a finite `x` (the model is checked finite before generation).
+pub fn f64(x: f64) -> TokenStream {
+    // The text is always a valid literal for a finite value; keep a non-panicking path anyway.
+    let lit =
+        Literal::from_str(&text(x.abs(), "f64")).unwrap_or_else(|_| Literal::f64_suffixed(x.abs()));
+    signed(lit, x.is_sign_negative())
 }
 
 /// The f32 literal nearest to `x`.
 pub fn f32(x: f64) -> TokenStream {
     let y = x as f32;
-    let lit = literal(&format!("{:e}_f32", y.abs()), || {
-        Literal::f32_suffixed(y.abs())
-    });
-    if y.is_sign_negative() {
-        quote!(-#lit)
-    } else {
-        quote!(#lit)
-    }
+    let lit =
+        Literal::from_str(&text(y.abs(), "f32")).unwrap_or_else(|_| Literal::f32_suffixed(y.abs()));
+    signed(lit, y.is_sign_negative())
 }
 
 /// The literal in the requested precision.
@@ -68,7 +72,8 @@ mod tests {
             assert!(s.len() < 32, "{s}");
         }
         assert_eq!(f64(-2.5).to_string(), "- 2.5e0_f64");
-        assert_eq!(f64(0.0).to_string(), "0e0_f64");
+        assert_eq!(f64(0.0).to_string(), "0.0_f64");
+        assert_eq!(f64(-0.0).to_string(), "- 0.0_f64");
         assert_eq!(f32(0.1).to_string(), "1e-1_f32");
     }
 }
