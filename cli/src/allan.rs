@@ -200,13 +200,14 @@ fn run_inner(args: &Args) -> Result<(), Failure> {
         let first =
             analysis::identify(&analysis::fit_points(&fit_pts, n_rate), kind).map_err(input)?;
         // Second round: EDFs (weights) from the fitted model's noise types.
-        let spec = NoiseSpec::Model(first);
+        let spec = NoiseSpec::Model(Box::new(first));
         let model_alphas = analysis::noise_alphas(&rec.theta, &fit_raw, &spec);
         let fit_pts =
             analysis::finish_points(&fit_raw, &model_alphas, kind, n_rate, args.ci, false)
                 .map_err(input)?;
         let f = analysis::identify(&analysis::fit_points(&fit_pts, n_rate), kind).map_err(input)?;
-        let alphas = analysis::noise_alphas(&rec.theta, &raw, &NoiseSpec::Model(f.clone()));
+        let alphas =
+            analysis::noise_alphas(&rec.theta, &raw, &NoiseSpec::Model(Box::new(f.clone())));
         points = analysis::finish_points(&raw, &alphas, kind, n_rate, args.ci, args.totdev_bias)
             .map_err(input)?;
         fit = Some(f);

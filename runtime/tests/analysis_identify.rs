@@ -152,7 +152,7 @@ fn simulated_white_plus_random_walk() {
     let fit = identify(&fit_points(&pts, len), Kind::Oadev).unwrap();
     // Recompute the intervals with noise types from the model, as the CLI does.
     let opts = AllanOptions {
-        noise: NoiseSpec::Model(fit.clone()),
+        noise: NoiseSpec::Model(Box::new(fit.clone())),
         ..Default::default()
     };
     let pts = allan(&theta, &opts).unwrap();

@@ -98,7 +98,8 @@ pub fn chi2_quantile(nu: f64, p: f64) -> f64 {
 }
 
 /// Standard normal quantile (Acklam's rational approximation, |rel. error| < 1.2e-9; only
-/// used as the starting guess above).
+/// used as the starting guess above). Coefficients as published.
+#[allow(clippy::excessive_precision)]
 fn normal_quantile(p: f64) -> f64 {
     const A: [f64; 6] = [
         -3.969683028665376e1,

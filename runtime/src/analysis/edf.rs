@@ -160,9 +160,7 @@ pub fn edf_greenhall(alpha: Alpha, d: u32, m: usize, f: usize, s: usize, nx: usi
         Some(ff)
     } else if alpha == 1 {
         Some(ff.min(F_ALPHA1_MAX))
-    } else if alpha == 2 {
-        Some(ff)
-    } else if mf * (df + 1.0) <= J_MAX {
+    } else if alpha == 2 || mf * (df + 1.0) <= J_MAX {
         Some(ff)
     } else {
         None

@@ -273,6 +273,8 @@ fn covariance(
 }
 
 /// Inverse of a small symmetric positive-definite matrix by Cholesky; None if singular.
+/// (Index loops: the triangular recurrences read clearer with explicit indices.)
+#[allow(clippy::needless_range_loop)]
 fn invert_spd(g: &[Vec<f64>]) -> Option<Vec<Vec<f64>>> {
     let n = g.len();
     let mut l = vec![vec![0.0; n]; n];

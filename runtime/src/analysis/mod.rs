@@ -45,7 +45,7 @@ pub enum NoiseSpec {
     /// The same α at every τ.
     Fixed(Alpha),
     /// The dominant term of a fitted noise model at each τ.
-    Model(NoiseFit),
+    Model(Box<NoiseFit>),
 }
 
 /// Options of [`allan`].
