@@ -14,6 +14,7 @@ pub mod units;
 pub mod check;
 pub mod codegen;
 pub mod diag;
+pub mod emit;
 pub mod ir;
 pub mod lower;
 pub mod syntax;

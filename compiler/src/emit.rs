@@ -1,0 +1,550 @@
+//! Writing a spec back: patch fitted values into the original spec text.
+//!
+//! Calibration and identification change a few values of a spec (the thermal polynomials and
+//! range, the noise intensities). Rather than re-emitting the whole file, each value is
+//! replaced in place, located by the YAML tree's byte spans; every other line, comment and
+//! layout choice of the engineer's file survives. A missing key is inserted after the last
+//! entry of its mapping with that mapping's indentation (missing parents are created as
+//! blocks). A replaced value's trailing comment is replaced by the edit's note, since the
+//! old one (e.g. "ILLUSTRATIVE") no longer describes the new value.
+//!
+//! [`thermal_edits`] and [`noise_edits`] build the edits for a fitted model, in engineering
+//! units the spec language reads (deg/h, ppm, K/min, arcsec, deg/√h), with shortest
+//! round-trip digits; [`apply`] checks that the result compiles.
+
+use std::ops::Range;
+use std::path::Path;
+
+use crate::syntax::{self, Kind, Node};
+
+/// A value to write: one line of spec text, or a mapping of them.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Val {
+    Text(String),
+    Map(Vec<(String, Val)>),
+}
+
+/// Set `path` (keys from the root) to `value`, with an optional trailing comment.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Edit {
+    pub path: Vec<String>,
+    pub value: Val,
+    pub note: Option<String>,
+}
+
+impl Edit {
+    pub fn text(path: &[&str], value: impl Into<String>, note: Option<&str>) -> Self {
+        Edit {
+            path: path.iter().map(|s| s.to_string()).collect(),
+            value: Val::Text(value.into()),
+            note: note.map(str::to_string),
+        }
+    }
+}
+
+/// Apply `edits` to the spec text `src` (named `file` in messages). The result is checked
+/// with the compiler (CSV paths relative to `base_dir`); a patch that does not compile is an
+/// error, never written.
+pub fn apply(file: &str, src: &str, base_dir: &Path, edits: &[Edit]) -> Result<String, String> {
+    let mut text = src.to_string();
+    for e in edits {
+        text = apply_one(file, &text, &e.path, &e.value, e.note.as_deref())?;
+    }
+    if let Err(d) = crate::compile_str(file, &text, base_dir) {
+        return Err(format!(
+            "internal error: the patched spec does not compile:\n{}",
+            d.render_plain()
+        ));
+    }
+    Ok(text)
+}
+
+fn apply_one(
+    file: &str,
+    src: &str,
+    path: &[String],
+    value: &Val,
+    note: Option<&str>,
+) -> Result<String, String> {
+    let root = syntax::parse(file, src).map_err(|d| d.message.clone())?;
+    // Walk as far as the path exists.
+    let mut node = &root;
+    let mut owner_key: Option<&Node> = None;
+    for (depth, key) in path.iter().enumerate() {
+        let Some(entries) = node.as_map() else {
+            return Err(format!(
+                "`{}` is not a mapping; cannot set `{}`",
+                path[..depth].join("."),
+                path.join(".")
+            ));
+        };
+        match entries.iter().find(|(k, _)| k.key_text() == *key) {
+            Some((k, v)) => {
+                owner_key = Some(k);
+                node = v;
+            }
+            None => {
+                return insert(src, node, owner_key, &path[depth..], value, note);
+            }
+        }
+    }
+    match value {
+        Val::Text(t) => Ok(replace(src, node, t, note)),
+        Val::Map(entries) => {
+            let mut out = src.to_string();
+            for (k, v) in entries {
+                let mut p = path.to_vec();
+                p.push(k.clone());
+                out = apply_one(file, &out, &p, v, note)?;
+            }
+            Ok(out)
+        }
+    }
+}
+
+/// Byte range of a value node, including a flow collection's brackets and a block
+/// collection's last line.
+fn extent(src: &str, n: &Node) -> Range<usize> {
+    match &n.kind {
+        Kind::Seq(_) | Kind::Map(_) => {
+            let start = n.span.start;
+            let bytes = src.as_bytes();
+            if matches!(bytes.get(start), Some(b'[') | Some(b'{')) {
+                start..matching_bracket(src, start)
+            } else {
+                let end = children(n)
+                    .map(|c| extent(src, c).end)
+                    .max()
+                    .unwrap_or(start);
+                start..end
+            }
+        }
+        _ => n.span.clone(),
+    }
+}
+
+fn children(n: &Node) -> Box<dyn Iterator<Item = &Node> + '_> {
+    match &n.kind {
+        Kind::Seq(items) => Box::new(items.iter()),
+        Kind::Map(m) => Box::new(m.iter().flat_map(|(k, v)| [k, v])),
+        _ => Box::new(std::iter::empty()),
+    }
+}
+
+/// End (exclusive) of the flow collection opening at `start`, skipping quoted strings.
+fn matching_bracket(src: &str, start: usize) -> usize {
+    let mut depth = 0usize;
+    let mut quote: Option<char> = None;
+    for (i, c) in src[start..].char_indices() {
+        match (quote, c) {
+            (Some(q), c) if c == q => quote = None,
+            (Some(_), _) => {}
+            (None, '"') | (None, '\'') => quote = Some(c),
+            (None, '[') | (None, '{') => depth += 1,
+            (None, ']') | (None, '}') => {
+                depth = depth.saturating_sub(1);
+                if depth == 0 {
+                    return start + i + 1;
+                }
+            }
+            _ => {}
+        }
+    }
+    src.len()
+}
+
+fn line_end(src: &str, at: usize) -> usize {
+    src[at..].find('\n').map_or(src.len(), |i| at + i)
+}
+
+fn line_start(src: &str, at: usize) -> usize {
+    src[..at].rfind('\n').map_or(0, |i| i + 1)
+}
+
+fn column(src: &str, at: usize) -> usize {
+    src[line_start(src, at)..at].chars().count()
+}
+
+/// Replace the value `n` by `text`; a trailing comment on its last line becomes `note`.
+fn replace(src: &str, n: &Node, text: &str, note: Option<&str>) -> String {
+    let r = extent(src, n);
+    let eol = line_end(src, r.end);
+    let rest = &src[r.end..eol];
+    let keep_rest = rest.trim_start();
+    let tail = match (note, keep_rest.starts_with('#') || keep_rest.is_empty()) {
+        (Some(note), true) => format!("  # {note}"),
+        (None, true) => rest.to_string(),
+        // Something other than a comment follows (a flow context): keep it.
+        (_, false) => rest.to_string(),
+    };
+    let mut out = String::with_capacity(src.len() + text.len());
+    out.push_str(&src[..r.start]);
+    out.push_str(text);
+    out.push_str(&tail);
+    out.push_str(&src[eol..]);
+    out
+}
+
+/// Insert `path` (its first key missing from the mapping `map`) with `value`.
+fn insert(
+    src: &str,
+    map: &Node,
+    owner_key: Option<&Node>,
+    path: &[String],
+    value: &Val,
+    note: Option<&str>,
+) -> Result<String, String> {
+    let Some(entries) = map.as_map() else {
+        return Err(format!(
+            "cannot insert `{}`: parent is not a mapping",
+            path[0]
+        ));
+    };
+    if src.as_bytes().get(map.span.start) == Some(&b'{') {
+        return Err(format!(
+            "cannot insert `{}` into a flow-style mapping `{{…}}`; write it as a block",
+            path[0]
+        ));
+    }
+    let (indent, at) = match entries.last() {
+        Some((_, last_v)) => {
+            let first_key = &entries[0].0;
+            (
+                column(src, first_key.span.start),
+                line_end(src, extent(src, last_v).end),
+            )
+        }
+        None => {
+            // An empty mapping (`key:` with nothing): indent two past its key.
+            let (ind, end) = match owner_key {
+                Some(k) => (column(src, k.span.start) + 2, line_end(src, k.span.end)),
+                None => (0, src.len()),
+            };
+            (ind, end)
+        }
+    };
+    // Nest the remaining path around the value.
+    let mut v = value.clone();
+    for key in path[1..].iter().rev() {
+        v = Val::Map(vec![(key.clone(), v)]);
+    }
+    let mut block = String::new();
+    render(&mut block, indent, &path[0], &v, note);
+    let mut out = String::with_capacity(src.len() + block.len() + 1);
+    out.push_str(&src[..at]);
+    if at == src.len() && !src.ends_with('\n') && !src.is_empty() {
+        out.push('\n');
+    } else if at < src.len() || src.ends_with('\n') {
+        out.push('\n');
+    }
+    out.push_str(block.trim_end_matches('\n'));
+    if at < src.len() {
+        out.push_str(&src[at..]);
+    } else {
+        out.push('\n');
+    }
+    Ok(out)
+}
+
+fn render(out: &mut String, indent: usize, key: &str, v: &Val, note: Option<&str>) {
+    let pad = " ".repeat(indent);
+    match v {
+        Val::Text(t) => {
+            out.push_str(&format!("{pad}{key}: {t}"));
+            if let Some(n) = note {
+                out.push_str(&format!("  # {n}"));
+            }
+            out.push('\n');
+        }
+        Val::Map(entries) => {
+            out.push_str(&format!("{pad}{key}:\n"));
+            for (k, v) in entries {
+                render(out, indent + 2, k, v, note);
+            }
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// Values in engineering units.
+
+const RAD_S_TO_DEG_H: f64 = 180.0 / std::f64::consts::PI * 3600.0;
+const RAD_TO_ARCSEC: f64 = 180.0 / std::f64::consts::PI * 3600.0;
+const RAD_SQRT_S_TO_DEG_SQRT_H: f64 = 180.0 / std::f64::consts::PI * 60.0;
+const RRW_TO_DEG_H_SQRT_H: f64 = 180.0 / std::f64::consts::PI * 216_000.0;
+const RAMP_TO_DEG_H2: f64 = 180.0 / std::f64::consts::PI * 12_960_000.0;
+const KELVIN_0C: f64 = 273.15;
+
+/// A number as the spec language reads it, shortest round-trip digits.
+pub fn num(x: f64) -> String {
+    if x == 0.0 {
+        return "0".into();
+    }
+    let s = format!("{x:e}");
+    // `1e0` reads fine, but `1.5e0` looks odd; plain decimals for 1e-3 ≤ |x| < 1e4.
+    let a = x.abs();
+    if (1e-3..1e4).contains(&a) {
+        let plain = format!("{x}");
+        if plain.len() <= s.len() + 2 {
+            return plain;
+        }
+    }
+    s
+}
+
+/// `[c0 u0, c1 u1, …]` from SI coefficients and (factor, unit) per power.
+fn coeff_list(c: &[f64], units: &[(f64, &str)]) -> String {
+    let items: Vec<String> = c
+        .iter()
+        .zip(units)
+        .map(|(v, (k, u))| {
+            if *v == 0.0 {
+                "0".to_string()
+            } else {
+                format!("{} {u}", num(v * k))
+            }
+        })
+        .collect();
+    format!("[{}]", items.join(", "))
+}
+
+fn bias_t_units() -> [(f64, &'static str); 4] {
+    [
+        (RAD_S_TO_DEG_H, "deg/h"),
+        (RAD_S_TO_DEG_H, "deg/h/K"),
+        (RAD_S_TO_DEG_H, "deg/h/K^2"),
+        (RAD_S_TO_DEG_H, "deg/h/K^3"),
+    ]
+}
+// Per K/s → per K/min: divide by 60.
+fn bias_tdot_units() -> [(f64, &'static str); 2] {
+    [
+        (RAD_S_TO_DEG_H, "deg/h"),
+        (RAD_S_TO_DEG_H / 60.0, "deg/h/(K/min)"),
+    ]
+}
+fn sf_t_units() -> [(f64, &'static str); 4] {
+    [
+        (1e6, "ppm"),
+        (1e6, "ppm/K"),
+        (1e6, "ppm/K^2"),
+        (1e6, "ppm/K^3"),
+    ]
+}
+fn sf_tdot_units() -> [(f64, &'static str); 2] {
+    [(1e6, "ppm"), (1e6 / 60.0, "ppm/(K/min)")]
+}
+
+/// A fitted thermal model (SI, as `sagnac_runtime::model::Thermal`) with 1σ standard errors.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ThermalFit {
+    pub bias_t: [f64; 4],
+    pub bias_tdot: [f64; 2],
+    pub sf_t: [f64; 4],
+    pub sf_tdot: [f64; 2],
+    pub bias_t_se: [f64; 4],
+    pub bias_tdot_se: [f64; 2],
+    pub sf_t_se: [f64; 4],
+    pub sf_tdot_se: [f64; 2],
+    /// K.
+    pub calibrated_k: (f64, f64),
+    /// K; written only when the spec has no reference yet.
+    pub t_ref_k: f64,
+    /// s; written only when the spec has no warm-up time constant yet.
+    pub tau_warmup_s: f64,
+}
+
+/// Edits that put `fit` into `model.thermal`. `has_thermal`: the spec already has the section
+/// (its reference and warm-up are kept; the fit was made with that reference).
+pub fn thermal_edits(fit: &ThermalFit, has_thermal: bool, note: &str) -> Vec<Edit> {
+    let p = |k: &str| vec!["model".to_string(), "thermal".to_string(), k.to_string()];
+    let mut edits = Vec::new();
+    if !has_thermal {
+        edits.push(Edit {
+            path: p("warmup_time_constant"),
+            value: Val::Text(format!("{} s", num(fit.tau_warmup_s))),
+            note: Some("not calibrated: set from the gyro's warm-up".into()),
+        });
+        edits.push(Edit {
+            path: p("reference"),
+            value: Val::Text(format!("{} degC", num(fit.t_ref_k - KELVIN_0C))),
+            note: None,
+        });
+    }
+    // Round the range outwards at 1 mK so the written range contains every fitted sample.
+    let lo = ((fit.calibrated_k.0 - KELVIN_0C) * 1e3).floor() / 1e3;
+    let hi = ((fit.calibrated_k.1 - KELVIN_0C) * 1e3).ceil() / 1e3;
+    let items: [(&str, String, String); 4] = [
+        (
+            "bias_t",
+            coeff_list(&fit.bias_t, &bias_t_units()),
+            coeff_list(&fit.bias_t_se, &bias_t_units()),
+        ),
+        (
+            "bias_tdot",
+            coeff_list(&fit.bias_tdot, &bias_tdot_units()),
+            coeff_list(&fit.bias_tdot_se, &bias_tdot_units()),
+        ),
+        (
+            "sf_t",
+            coeff_list(&fit.sf_t, &sf_t_units()),
+            coeff_list(&fit.sf_t_se, &sf_t_units()),
+        ),
+        (
+            "sf_tdot",
+            coeff_list(&fit.sf_tdot, &sf_tdot_units()),
+            coeff_list(&fit.sf_tdot_se, &sf_tdot_units()),
+        ),
+    ];
+    edits.push(Edit {
+        path: p("calibrated_range"),
+        value: Val::Text(format!("{} degC .. {} degC", num(lo), num(hi))),
+        note: Some(note.into()),
+    });
+    for (k, v, _) in &items {
+        edits.push(Edit {
+            path: p(k),
+            value: Val::Text(v.clone()),
+            note: Some(note.into()),
+        });
+    }
+    edits.push(Edit {
+        path: p("std_err"),
+        value: Val::Map(
+            items
+                .iter()
+                .map(|(k, _, se)| (k.to_string(), Val::Text(se.clone())))
+                .collect(),
+        ),
+        note: Some("1σ standard error".into()),
+    });
+    edits
+}
+
+/// Identified noise intensities (SI, as `sagnac_runtime::model::Noise`); `None` leaves a term
+/// as it is in the spec. Each with its 1σ standard error if known.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct NoiseFit {
+    pub quantization_rad: Option<(f64, Option<f64>)>,
+    pub arw_rad_per_sqrt_s: Option<(f64, Option<f64>)>,
+    pub bias_instability_rad_s: Option<(f64, Option<f64>)>,
+    pub rrw_rad_per_s_sqrt_s: Option<(f64, Option<f64>)>,
+    pub rate_ramp_rad_s2: Option<(f64, Option<f64>)>,
+}
+
+/// Edits that put `fit` into `model.noise`. `bi_is_map`: the spec writes bias_instability as
+/// a mapping (`value:`, `window:` …), whose `value` is then replaced and the rest kept.
+pub fn noise_edits(fit: &NoiseFit, bi_is_map: bool, note: &str) -> Vec<Edit> {
+    let mut edits = Vec::new();
+    let mut se_entries = Vec::new();
+    let terms: [(&str, Option<(f64, Option<f64>)>, f64, &str); 5] = [
+        (
+            "quantization",
+            fit.quantization_rad,
+            RAD_TO_ARCSEC,
+            "arcsec",
+        ),
+        (
+            "arw",
+            fit.arw_rad_per_sqrt_s,
+            RAD_SQRT_S_TO_DEG_SQRT_H,
+            "deg/sqrt(h)",
+        ),
+        (
+            "bias_instability",
+            fit.bias_instability_rad_s,
+            RAD_S_TO_DEG_H,
+            "deg/h",
+        ),
+        (
+            "rrw",
+            fit.rrw_rad_per_s_sqrt_s,
+            RRW_TO_DEG_H_SQRT_H,
+            "deg/h/sqrt(h)",
+        ),
+        ("rate_ramp", fit.rate_ramp_rad_s2, RAMP_TO_DEG_H2, "deg/h/h"),
+    ];
+    for (key, v, k, unit) in terms {
+        let Some((value, se)) = v else { continue };
+        let mut path = vec!["model".to_string(), "noise".to_string(), key.to_string()];
+        if key == "bias_instability" && bi_is_map {
+            path.push("value".into());
+        }
+        edits.push(Edit {
+            path,
+            value: Val::Text(format!("{} {unit}", num(value * k))),
+            note: Some(note.into()),
+        });
+        if let Some(se) = se {
+            se_entries.push((
+                key.to_string(),
+                Val::Text(format!("{} {unit}", num(se * k))),
+            ));
+        }
+    }
+    if !se_entries.is_empty() {
+        edits.push(Edit {
+            path: vec!["model".into(), "noise".into(), "std_err".into()],
+            value: Val::Map(se_entries),
+            note: Some("1σ standard error".into()),
+        });
+    }
+    edits
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const SPEC: &str = "sagnac: 1\ngyro: T\ndatasheet:\n  range: 100 deg/s\n  scale_factor: 10 mV/(deg/s)\nmodel:\n  noise:\n    arw: 0.1 deg/sqrt(h)   # old comment\n  thermal:\n    warmup_time_constant: 300 s\n    reference: 20 degC\n    calibrated_range: 0 degC .. 40 degC\n    bias_t: 1 deg/h + 0.1 deg/h/K*dT\n";
+
+    #[test]
+    fn replaces_in_place_and_inserts_missing_keys() {
+        let edits = vec![
+            Edit::text(
+                &["model", "noise", "arw"],
+                "0.2 deg/sqrt(h)",
+                Some("identified"),
+            ),
+            Edit::text(&["model", "noise", "rrw"], "1 deg/h/sqrt(h)", None),
+            Edit::text(
+                &["model", "thermal", "sf_tdot"],
+                "[0, 20 ppm/(K/min)]",
+                Some("fitted"),
+            ),
+        ];
+        let out = apply("t.yaml", SPEC, Path::new("."), &edits).unwrap();
+        assert!(
+            out.contains("    arw: 0.2 deg/sqrt(h)  # identified\n    rrw: 1 deg/h/sqrt(h)\n"),
+            "{out}"
+        );
+        assert!(!out.contains("old comment"));
+        assert!(
+            out.ends_with("    sf_tdot: [0, 20 ppm/(K/min)]  # fitted\n"),
+            "{out}"
+        );
+        let ir = crate::compile_str("t.yaml", &out, Path::new("."))
+            .unwrap()
+            .ir;
+        let m = ir.model();
+        assert!((m.noise.arw_rad_per_sqrt_s * RAD_SQRT_S_TO_DEG_SQRT_H - 0.2).abs() < 1e-15);
+        let th = m.thermal.unwrap();
+        assert!((th.sf_tdot[1] - 20e-6 * 60.0).abs() < 1e-18);
+    }
+
+    #[test]
+    fn numbers_round_trip() {
+        for x in [1.0, -2.5e-7, 123.456, 9.87654321e12, 3e-3, 0.0] {
+            let s = num(x);
+            assert_eq!(s.parse::<f64>().unwrap(), x, "{s}");
+        }
+    }
+
+    #[test]
+    fn a_bad_patch_is_an_error_not_a_file() {
+        let edits = vec![Edit::text(&["model", "noise", "arw"], "12 V", None)];
+        assert!(apply("t.yaml", SPEC, Path::new("."), &edits).is_err());
+        let edits = vec![Edit::text(&["gyro", "x"], "1", None)];
+        assert!(apply("t.yaml", SPEC, Path::new("."), &edits).is_err());
+    }
+}
