@@ -5,7 +5,9 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod allan;
+mod atomic;
 mod check;
+mod gen_crate;
 mod sim;
 
 /// Exit codes: 0 success (warnings may be printed), 1 the input is wrong (a spec error,
@@ -26,6 +28,8 @@ enum Command {
     Sim(sim::Args),
     /// Allan deviation (and friends) of a recording, with confidence intervals.
     Allan(allan::Args),
+    /// Write a standalone crate with the spec's specialised simulator and compensator.
+    Gen(gen_crate::Args),
 }
 
 fn main() -> ExitCode {
@@ -34,6 +38,7 @@ fn main() -> ExitCode {
         Command::Check(a) => check::run(a),
         Command::Sim(a) => sim::run(a),
         Command::Allan(a) => allan::run(a),
+        Command::Gen(a) => gen_crate::run(a),
     };
     ExitCode::from(code)
 }

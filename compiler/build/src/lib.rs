@@ -140,7 +140,7 @@ impl Builder {
             println!("cargo::rerun-if-changed={}", path.display());
             let checked = sagnac_compiler::compile_file(&path)
                 .map_err(|d| Error::Spec { spec: job.spec.clone(), rendered: d.render_plain() })?;
-            for file in checked.ir.files_read() {
+            for file in &checked.ir.files_read {
                 println!("cargo::rerun-if-changed={}", file.display());
             }
             let opts = codegen::Options {

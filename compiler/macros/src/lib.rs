@@ -118,7 +118,7 @@ fn expand(krate: TokenStream, simulator: bool, args: Args) -> TokenStream {
     match result {
         Ok((checked, generated)) => {
             let tokens = generated.tokens;
-            let includes = checked.ir.files_read().iter().filter_map(|f| {
+            let includes = checked.ir.files_read.iter().filter_map(|f| {
                 let abs = f.canonicalize().ok()?;
                 let abs = abs.to_str()?.to_owned();
                 Some(quote!(const _: &str = include_str!(#abs);))

@@ -1,0 +1,176 @@
+//! `sagnac gen`: write a standalone crate with the specialised simulator and compensator.
+
+use std::path::{Path, PathBuf};
+
+use sagnac_compiler::codegen::{Float, Options};
+use sagnac_compiler::standalone::{self, RuntimeDep};
+
+use crate::atomic;
+
+#[derive(clap::Args)]
+#[command(after_help = "Examples:\n  sagnac gen spec/vg910q.yaml --out generated/vg910q\n  \
+sagnac gen spec/vg910q.yaml --out /tmp/vg_static --scene static_day\n\n\
+The crate depends on sagnac-runtime by path when this sagnac was built from its repository \
+(the path is made relative to --out), otherwise by version; --runtime-path overrides.\n\
+Files are rewritten only when their contents change. An existing --out folder is only written \
+into if it is empty or was written by `sagnac gen` before.")]
+pub struct Args {
+    /// The gyro spec (YAML).
+    pub spec: PathBuf,
+    /// Folder of the crate to write.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Build this scene's rate and temperature profiles into the simulator.
+    #[arg(long)]
+    pub scene: Option<String>,
+    /// Module and package name (default: the gyro name in snake case).
+    #[arg(long)]
+    pub name: Option<String>,
+    /// Precision of the compensator.
+    #[arg(long, value_enum, default_value_t = Precision::F64)]
+    pub float: Precision,
+    /// Path dependency on sagnac-runtime, relative to --out.
+    #[arg(long)]
+    pub runtime_path: Option<String>,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+pub enum Precision {
+    F64,
+    F32,
+}
+
+pub fn run(args: Args) -> u8 {
+    let checked = match sagnac_compiler::compile_file(&args.spec) {
+        Ok(c) => c,
+        Err(d) => {
+            eprint!("{}", d.render_plain());
+            return 1;
+        }
+    };
+    if !checked.warnings.is_empty() {
+        eprint!("{}", checked.warnings.render_plain());
+    }
+    let opts = Options {
+        runtime: quote_runtime(),
+        module_name: args.name.clone(),
+        scene: args.scene.clone(),
+        float: match args.float {
+            Precision::F64 => Float::F64,
+            Precision::F32 => Float::F32,
+        },
+        spec_label: display_spec(&args.spec),
+        simulator: true,
+    };
+    let runtime = match &args.runtime_path {
+        Some(p) => RuntimeDep::Path(p.clone()),
+        None => default_runtime_dep(&args.out),
+    };
+    let summary = crate::check::summary(&checked.ir);
+    let files = match standalone::standalone_crate(&checked, &opts, &runtime, &summary) {
+        Ok(f) => f,
+        Err(d) => {
+            eprint!("{}", d.render_plain());
+            return 1;
+        }
+    };
+    if let Err(msg) = check_out_dir(&args.out, &args.spec) {
+        eprintln!("error: {msg}");
+        return 1;
+    }
+    let mut changed = 0;
+    for f in &files {
+        let path = args.out.join(&f.path);
+        match atomic::write_if_changed(&path, f.contents.as_bytes()) {
+            Ok(true) => changed += 1,
+            Ok(false) => {}
+            Err(e) => {
+                eprintln!("error: cannot write {}: {e}", path.display());
+                return 3;
+            }
+        }
+    }
+    eprintln!(
+        "wrote {} ({} of {} files changed)",
+        args.out.display(),
+        changed,
+        files.len()
+    );
+    0
+}
+
+fn quote_runtime() -> sagnac_compiler::codegen::TokenStream {
+    "::sagnac_runtime".parse().expect("a valid path")
+}
+
+/// The spec path as the header shows it: relative to the current folder when possible.
+fn display_spec(spec: &Path) -> String {
+    let s = spec.to_string_lossy().replace('\\', "/");
+    s.strip_prefix("./").unwrap_or(&s).to_string()
+}
+
+/// A path dependency on this repository's runtime when it still exists, else the version.
+fn default_runtime_dep(out: &Path) -> RuntimeDep {
+    let runtime = Path::new(env!("CARGO_MANIFEST_DIR")).join("../runtime");
+    match (runtime.canonicalize(), absolute(out)) {
+        (Ok(rt), Some(out)) => match relative_path(&out, &rt) {
+            Some(rel) => RuntimeDep::Path(rel),
+            None => RuntimeDep::Path(rt.to_string_lossy().into_owned()),
+        },
+        _ => RuntimeDep::Version(env!("CARGO_PKG_VERSION").to_string()),
+    }
+}
+
+fn absolute(p: &Path) -> Option<PathBuf> {
+    let abs = if p.is_absolute() { p.to_path_buf() } else { std::env::current_dir().ok()?.join(p) };
+    // The folder may not exist yet: canonicalize its deepest existing ancestor.
+    let mut existing = abs.as_path();
+    let mut tail = Vec::new();
+    while !existing.exists() {
+        tail.push(existing.file_name()?.to_owned());
+        existing = existing.parent()?;
+    }
+    let mut out = existing.canonicalize().ok()?;
+    for part in tail.iter().rev() {
+        out.push(part);
+    }
+    Some(out)
+}
+
+/// `to` relative to `from` (both absolute, canonical), with `/` separators.
+fn relative_path(from: &Path, to: &Path) -> Option<String> {
+    let from: Vec<_> = from.components().collect();
+    let to: Vec<_> = to.components().collect();
+    let common = from.iter().zip(&to).take_while(|(a, b)| a == b).count();
+    if common == 0 {
+        return None;
+    }
+    let mut parts: Vec<String> = std::iter::repeat_n("..".to_string(), from.len() - common).collect();
+    parts.extend(to[common..].iter().map(|c| c.as_os_str().to_string_lossy().into_owned()));
+    Some(parts.join("/"))
+}
+
+/// Never write over something the user made: the folder must be new, empty, or ours.
+fn check_out_dir(out: &Path, spec: &Path) -> Result<(), String> {
+    if let (Ok(o), Ok(s)) = (out.canonicalize(), spec.canonicalize())
+        && s.starts_with(&o)
+        && !o.join("Cargo.toml").exists()
+    {
+        return Err(format!("--out {} contains the spec; choose another folder", out.display()));
+    }
+    let Ok(mut entries) = std::fs::read_dir(out) else {
+        return Ok(());
+    };
+    if entries.next().is_none() {
+        return Ok(());
+    }
+    let manifest = std::fs::read_to_string(out.join("Cargo.toml")).unwrap_or_default();
+    if manifest.starts_with("# @generated by sagnac") {
+        Ok(())
+    } else {
+        Err(format!(
+            "{} exists and was not written by `sagnac gen`; refusing to write into it",
+            out.display()
+        ))
+    }
+}

@@ -1,0 +1,66 @@
+//! generated/ is written by `sagnac gen` and committed: regenerate it and fail on any
+//! difference (rust-analyzer's `ensure_file_contents` pattern). Outside CI the committed files
+//! are rewritten, so the fix is to rerun the test and review `git diff generated/`.
+
+use std::path::{Path, PathBuf};
+
+use assert_cmd::Command;
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+fn files(dir: &Path) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                stack.push(p);
+            } else {
+                out.push(p.strip_prefix(dir).unwrap().to_path_buf());
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+#[test]
+fn generated_vg910q_is_up_to_date() {
+    let fresh = std::env::temp_dir().join(format!("sagnac-gen-check-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&fresh);
+    Command::cargo_bin("sagnac")
+        .unwrap()
+        .current_dir(root())
+        .args(["gen", "spec/vg910q.yaml", "--runtime-path", "../../runtime", "--out"])
+        .arg(&fresh)
+        .assert()
+        .success();
+    let committed = root().join("generated/vg910q");
+    let want = files(&fresh);
+    let have = files(&committed);
+    let mut stale = Vec::new();
+    for f in &want {
+        let new = std::fs::read_to_string(fresh.join(f)).unwrap();
+        let old = std::fs::read_to_string(committed.join(f)).unwrap_or_default();
+        if new != old {
+            stale.push(f.display().to_string());
+            if std::env::var_os("CI").is_none() {
+                let dest = committed.join(f);
+                std::fs::create_dir_all(dest.parent().unwrap()).unwrap();
+                std::fs::write(dest, new).unwrap();
+            }
+        }
+    }
+    for f in have.iter().filter(|f| !want.contains(f) && !f.starts_with("target")) {
+        stale.push(format!("{} (not generated any more)", f.display()));
+    }
+    let _ = std::fs::remove_dir_all(&fresh);
+    assert!(
+        stale.is_empty(),
+        "generated/vg910q is out of date with the compiler: {stale:?}. Outside CI the files were \
+         rewritten: review `git diff generated/` and commit."
+    );
+}
