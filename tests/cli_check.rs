@@ -10,14 +10,23 @@ fn root() -> PathBuf {
 }
 
 /// The `sagnac` binary. This crate cannot depend on a binary, so build it once with the
-/// cargo that runs the tests (same profile and target dir; cargo releases its lock while the
-/// tests run).
+/// cargo that runs the tests, in the test profile (its libraries are already built for
+/// these tests, so only the CLI crate compiles; cargo releases its lock while tests run).
 fn sagnac() -> Command {
     static BIN: OnceLock<PathBuf> = OnceLock::new();
     let bin = BIN.get_or_init(|| {
         let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
         let status = Command::new(cargo)
-            .args(["build", "--quiet", "-p", "sagnac-cli", "--bin", "sagnac"])
+            .args([
+                "build",
+                "--quiet",
+                "--profile",
+                "test",
+                "-p",
+                "sagnac-cli",
+                "--bin",
+                "sagnac",
+            ])
             .current_dir(root())
             .status()
             .expect("run cargo build");
