@@ -331,8 +331,16 @@ impl Out {
             indent,
             &format!("table {:?}: {} points", t.file, t.t_s.len()),
         );
-        for (t, v) in t.t_s.iter().zip(&t.values) {
-            self.line(indent + 1, &format!("{} s -> {} {unit}", num(*t), num(*v)));
+        // Long tables: the first and last points are enough to pin the conversion.
+        const SHOWN: usize = 20;
+        let n = t.t_s.len();
+        for (i, (tt, v)) in t.t_s.iter().zip(&t.values).enumerate() {
+            if n > 2 * SHOWN && i == SHOWN {
+                self.line(indent + 1, &format!("… {} more points", n - 2 * SHOWN));
+            }
+            if n <= 2 * SHOWN || i < SHOWN || i >= n - SHOWN {
+                self.line(indent + 1, &format!("{} s -> {} {unit}", num(*tt), num(*v)));
+            }
         }
     }
 }

@@ -312,6 +312,7 @@ const NOISE_KEYS: &[&str] = &[
     "rrw",
     "rate_ramp",
     "gauss_markov",
+    "std_err",
 ];
 const QUANTIZATION: Expect = Expect::new("quantization", "rad", "0.14 arcsec", Sign::NonNeg);
 const RRW: Expect = Expect::new("RRW", "rad/s/sqrt(s)", "1.25 deg/h/sqrt(h)", Sign::NonNeg);
@@ -338,6 +339,11 @@ fn check_noise(ctx: &mut Ctx, node: &Node, owner: std::ops::Range<usize>) -> Opt
         Some(n) => check_gm(ctx, n),
         None => Some(Vec::new()),
     };
+    let std_err = match f.opt("std_err") {
+        Some(n) => check_noise_std_err(ctx, n, f.key_span("std_err")),
+        None => Some(()),
+    };
+    std_err?;
     Some(Noise {
         quantization: quantization.ok()?,
         arw: arw.ok()?,
@@ -346,6 +352,21 @@ fn check_noise(ctx: &mut Ctx, node: &Node, owner: std::ops::Range<usize>) -> Opt
         rate_ramp: rate_ramp.ok()?,
         gauss_markov: gauss_markov?,
     })
+}
+
+/// `std_err:` (written by `sagnac identify`): 1σ standard errors of the identified terms,
+/// checked like the terms themselves; informational, the model does not use them.
+fn check_noise_std_err(ctx: &mut Ctx, node: &Node, owner: std::ops::Range<usize>) -> Option<()> {
+    let keys = ["quantization", "arw", "bias_instability", "rrw", "rate_ramp"];
+    let f = Fields::read(ctx, node, "model.noise.std_err", owner, &keys)?;
+    let checks = [
+        opt_q(ctx, &f, "quantization", &QUANTIZATION),
+        opt_q(ctx, &f, "arw", &ARW),
+        opt_q(ctx, &f, "bias_instability", &BIAS_INSTABILITY),
+        opt_q(ctx, &f, "rrw", &RRW),
+        opt_q(ctx, &f, "rate_ramp", &RATE_RAMP),
+    ];
+    checks.iter().all(Result::is_ok).then_some(())
 }
 
 /// Default τ window of the bias-instability generator, s (math-reference §1.3c).
@@ -465,6 +486,7 @@ const THERMAL_KEYS: &[&str] = &[
     "bias_tdot",
     "sf_t",
     "sf_tdot",
+    "std_err",
 ];
 const WARMUP: Expect = Expect::new("warm-up time constant", "s", "600 s", Sign::Pos);
 const REFERENCE: Expect = Expect::new("reference temperature", "K", "25 degC", Sign::Pos);
@@ -509,6 +531,33 @@ fn check_thermal(ctx: &mut Ctx, node: &Node, owner: std::ops::Range<usize>) -> O
     let bias_tdot = p(ctx, "bias_tdot", &BIAS_TDOT);
     let sf_t = p(ctx, "sf_t", &SF_T);
     let sf_tdot = p(ctx, "sf_tdot", &SF_TDOT);
+    // `std_err:` (written by `sagnac calibrate`): 1σ standard errors of the coefficients,
+    // checked like the polynomials; informational, the model does not use them.
+    let std_err = match f.opt("std_err") {
+        Some(n) => Fields::read(
+            ctx,
+            n,
+            "model.thermal.std_err",
+            f.key_span("std_err"),
+            &["bias_t", "bias_tdot", "sf_t", "sf_tdot"],
+        )
+        .and_then(|se| {
+            let mut ok = true;
+            for (key, pe) in [
+                ("bias_t", &BIAS_T),
+                ("bias_tdot", &BIAS_TDOT),
+                ("sf_t", &SF_T),
+                ("sf_tdot", &SF_TDOT),
+            ] {
+                if let Some(n) = se.opt(key) {
+                    ok &= poly(ctx, n, &se.child(key), pe).is_some();
+                }
+            }
+            ok.then_some(())
+        }),
+        None => Some(()),
+    };
+    std_err?;
     Some(Thermal {
         warmup_time_constant: warmup?,
         reference: reference?,

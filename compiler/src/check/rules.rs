@@ -217,17 +217,47 @@ fn scenes(ctx: &mut Ctx, ir: &Ir) {
                 );
             }
         }
-        if let (Some(th), AmbientProfile::Constant(q)) = (&ir.model.thermal, &s.ambient) {
+        if let Some(th) = &ir.model.thermal {
+            let (lo, hi, span, text) = ambient_extremes(&s.ambient);
             let r = &th.calibrated_range;
-            if q.si < r.lo || q.si > r.hi {
+            if lo < r.lo || hi > r.hi {
                 ctx.warning(
-                    q.span.clone(),
+                    span,
                     format!(
-                        "scene `{}`: ambient `{}` is outside the calibrated range `{}`",
-                        s.name, q.text, r.text
+                        "scene `{}`: the ambient ({text}) leaves the calibrated range `{}`",
+                        s.name, r.text
                     ),
+                )
+                .notes
+                .push(
+                    "outside it the thermal polynomials extrapolate and compensation is flagged"
+                        .into(),
                 );
             }
+        }
+    }
+}
+
+/// Lowest and highest ambient temperature of a profile (K), where to point, and what to say.
+fn ambient_extremes(a: &AmbientProfile) -> (f64, f64, std::ops::Range<usize>, String) {
+    match a {
+        AmbientProfile::Constant(q) => (q.si, q.si, q.span.clone(), format!("`{}`", q.text)),
+        AmbientProfile::Ramp { from, to, .. } => (
+            from.si.min(to.si),
+            from.si.max(to.si),
+            from.span.clone(),
+            format!("`{}` → `{}`", from.text, to.text),
+        ),
+        AmbientProfile::SoakCycle { low, high, .. } => (
+            low.si,
+            high.si,
+            low.span.clone(),
+            format!("`{}` .. `{}`", low.text, high.text),
+        ),
+        AmbientProfile::Table(t) => {
+            let lo = t.values.iter().copied().fold(f64::INFINITY, f64::min);
+            let hi = t.values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            (lo, hi, t.span.clone(), format!("CSV `{}`", t.file))
         }
     }
 }

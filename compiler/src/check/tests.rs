@@ -591,3 +591,20 @@ mod props {
         }
     }
 }
+
+#[test]
+fn ambient_outside_the_calibrated_range_warns() {
+    let scene = |amb: &str| {
+        with(
+            "duration: 1 h",
+            &format!("duration: 1 h\n    ambient: {amb}"),
+        )
+    };
+    let d = diags_of(&scene("70 degC"));
+    assert_eq!(d.len(), 1, "{d:?}");
+    assert!(d[0].1.contains("leaves the calibrated range"), "{d:?}");
+    assert_eq!(d[0].2, "70 degC");
+    let d = diags_of(&scene("{ramp: {from: 20 degC, to: 80 degC, over: 1 h}}"));
+    assert_eq!(d.len(), 1, "{d:?}");
+    assert!(diags_of(&scene("{ramp: {from: -40 degC, to: 60 degC, over: 1 h}}")).is_empty());
+}
