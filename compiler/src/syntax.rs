@@ -223,7 +223,11 @@ pub fn parse(file: &str, src: &str) -> Result<Node, Box<Diagnostic>> {
             ),
         ));
     }
-    let raw: Spanned<Raw> = match serde_saphyr::from_str(src) {
+    // Duplicate keys reach the checker, which reports them with both positions.
+    let options = serde_saphyr::options! {
+        duplicate_keys: serde_saphyr::DuplicateKeyPolicy::PassThrough,
+    };
+    let raw: Spanned<Raw> = match serde_saphyr::from_str_with_options(src, options) {
         Ok(r) => r,
         Err(e) => {
             let range = e.location().map_or(0..0, |loc| location_range(src, &loc));

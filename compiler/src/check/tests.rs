@@ -608,3 +608,18 @@ fn ambient_outside_the_calibrated_range_warns() {
     assert_eq!(d.len(), 1, "{d:?}");
     assert!(diags_of(&scene("{ramp: {from: -40 degC, to: 60 degC, over: 1 h}}")).is_empty());
 }
+
+#[test]
+fn duplicate_keys_point_at_both() {
+    let (ir, d) = run(&with("gyro: G\n", "gyro: G\ngyro: H\n"));
+    assert!(ir.is_none());
+    let e: Vec<_> = d.iter().collect();
+    assert_eq!(e.len(), 1, "{}", d.render_plain());
+    assert_eq!(e[0].message, "duplicate key `gyro` at the top level");
+    assert_eq!(e[0].labels[0].1, "first defined here");
+    let (m, ..) = one_error(&with(
+        "scenes:\n",
+        "scenes:\n  s: {sample_rate: 1 Hz, duration: 1 h}\n",
+    ));
+    assert_eq!(m, "duplicate scene `s`");
+}
