@@ -31,19 +31,21 @@ pub fn compensator(model: &GyroModel, docs: &Docs, opts: &Options) -> Result<Tok
     let mut state_init = Vec::new();
     let mut ctor = Vec::new();
     let mut body = Vec::new();
-    let mut lines = vec![
-        format!(
-            "The {} compensator (`no_std`, {prec}): ω′ = (u − S0·b′(T,Ṫ)) / S′(T,Ṫ), the \
+    let mut lines = vec![format!(
+        "The {} compensator (`no_std`, {prec}): ω′ = (u − S0·b′(T,Ṫ)) / S′(T,Ṫ), the \
              spec's thermal model as the calibration estimates b′, S′.",
-            model.name
-        ),
-        String::new(),
-        "Per sample: Ṫ from a causal estimator on the measured temperature (1 s blocks, \
-         120-block least-squares slope); T clamped to the calibrated range \
-         (`Flags::OUT_OF_RANGE`); S′/S0 held within ±5 % (`Flags::SF_GUARD`); |u| ≥ U_MAX_V \
-         flagged `Flags::SATURATED`."
-            .to_owned(),
-    ];
+        model.name
+    )];
+    if params.thermal.is_some() {
+        lines.push(String::new());
+        lines.push(
+            "Per sample: Ṫ from a causal estimator on the measured temperature (1 s blocks, \
+             120-block least-squares slope) if the model has Ṫ terms; T clamped to the \
+             calibrated range (`Flags::OUT_OF_RANGE`); S′/S0 held within ±5 % \
+             (`Flags::SF_GUARD`); |u| ≥ U_MAX_V flagged `Flags::SATURATED`."
+                .to_owned(),
+        );
+    }
     if f32 {
         lines.push(String::new());
         lines.push(
@@ -54,7 +56,10 @@ pub fn compensator(model: &GyroModel, docs: &Docs, opts: &Options) -> Result<Tok
     match &params.thermal {
         None => {
             lines.push(String::new());
-            lines.push("No thermal model: ω′ = u / S0.".to_owned());
+            lines.push(
+                "No thermal model: ω′ = u / S0; |u| ≥ U_MAX_V is flagged `Flags::SATURATED`."
+                    .to_owned(),
+            );
             body.push(quote! {
                 // No thermal model: the temperature is not needed.
                 let _ = temp_measured_k;
@@ -246,7 +251,7 @@ pub fn compensator(model: &GyroModel, docs: &Docs, opts: &Options) -> Result<Tok
             /// The compensator for samples every `dt_s` seconds.
             ///
             /// # Panics
-            /// If `dt_s` is not positive and finite (or too small for the Ṫ estimator's
+            /// If `dt_s` is not positive and finite (or too long for the Ṫ estimator's
             /// blocks); [`Compensator::try_new`] returns the error instead.
             pub fn new(dt_s: f64) -> Self {
                 match Self::try_new(dt_s) {

@@ -200,12 +200,37 @@ pub fn value(label: &str, text: &str, si: f64, unit: &str) -> String {
     }
 }
 
+/// Doc lines wrap here (prettyplease does not wrap comments).
+const WIDTH: usize = 92;
+
+/// Wrap one doc line at word boundaries; list items (`- `) continue indented.
+fn wrap(line: &str) -> Vec<String> {
+    if line.chars().count() <= WIDTH {
+        return vec![line.to_owned()];
+    }
+    let indent = if line.starts_with("- ") { "  " } else { "" };
+    let mut out = Vec::new();
+    let mut cur = String::new();
+    for word in line.split(' ') {
+        let len = cur.chars().count();
+        if len > 0 && len + 1 + word.chars().count() > WIDTH {
+            out.push(std::mem::take(&mut cur));
+            cur.push_str(indent);
+        } else if len > 0 {
+            cur.push(' ');
+        }
+        cur.push_str(word);
+    }
+    out.push(cur);
+    out
+}
+
 /// Doc attributes, one per line (prettyplease prints each as a `///` comment).
 pub fn attrs<S: AsRef<str>>(lines: &[S]) -> Vec<TokenStream> {
     lines
         .iter()
+        .flat_map(|l| wrap(l.as_ref()))
         .map(|l| {
-            let l = l.as_ref();
             let text = if l.is_empty() {
                 String::new()
             } else {

@@ -492,10 +492,15 @@ pub fn simulator(
     }
 
     // 5. u = S·ω + S0·(b + n)
-    let noise = &p.noise;
-    if !noise.is_empty() {
-        p.step.push(quote!(let n = #(#noise)+*;));
-        bias_terms.push(quote!(n));
+    // A single summand is used as it is (no `let n = n_arw;`).
+    match p.noise.as_slice() {
+        [] => {}
+        [one] => bias_terms.push(quote!(#one)),
+        many => {
+            let many = many.to_vec();
+            p.step.push(quote!(let n = #(#many)+*;));
+            bias_terms.push(quote!(n));
+        }
     }
     let s0l = l(s0);
     if bias_terms.is_empty() {
@@ -794,8 +799,8 @@ fn free_items(p: &Parts, head: Vec<TokenStream>, needs_t: bool) -> TokenStream {
             /// The simulator of one run with `seed`, sampled every `dt_s` seconds.
             ///
             /// # Panics
-            /// If `dt_s` is not positive and finite (or too small or large for a constant);
-            /// [`Simulator::try_new`] returns the error instead.
+            /// If `dt_s` is not positive and finite; [`Simulator::try_new`] returns the error
+            /// instead.
             pub fn new(seed: u64, dt_s: f64) -> Self {
                 match Self::try_new(seed, dt_s) {
                     Ok(sim) => sim,
