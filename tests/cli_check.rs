@@ -58,6 +58,24 @@ fn vg910q_passes_and_shows_arw_in_both_units() {
         stdout.contains("0.04 deg/√h (1.1636e-5 rad/√s)"),
         "{stdout}"
     );
+    // Engineering units with the SI value beside each, polynomials coefficient by coefficient.
+    for want in [
+        "10 deg/h (4.8481e-5 rad/s)",
+        "7 mV/(deg/s) (4.0107e-1 V/(rad/s))",
+        "1000 ppm (1e-3)",
+        "25 degC (2.9815e2 K)",
+        "0.08 deg/h/K (3.8785e-7 rad/s/K)",
+        "1.5 deg/h/(K/min) (4.3633e-4 rad/s/(K/s))",
+        "-0.01 ppm/K³ (-1e-8 1/K³)",
+        "100 Hz for 24 h (8.64e4 s) = 8640000 samples, seed 1",
+        "soak cycle -40 .. 60 degC, soaks of 1 h, ramps [1, -1, 2, -2 K/min]",
+    ] {
+        assert!(stdout.contains(want), "missing {want:?} in\n{stdout}");
+    }
+    assert!(
+        out.stderr.is_empty(),
+        "no warnings expected for the paper's spec"
+    );
 }
 
 #[test]

@@ -357,7 +357,13 @@ fn check_noise(ctx: &mut Ctx, node: &Node, owner: std::ops::Range<usize>) -> Opt
 /// `std_err:` (written by `sagnac identify`): 1σ standard errors of the identified terms,
 /// checked like the terms themselves; informational, the model does not use them.
 fn check_noise_std_err(ctx: &mut Ctx, node: &Node, owner: std::ops::Range<usize>) -> Option<()> {
-    let keys = ["quantization", "arw", "bias_instability", "rrw", "rate_ramp"];
+    let keys = [
+        "quantization",
+        "arw",
+        "bias_instability",
+        "rrw",
+        "rate_ramp",
+    ];
     let f = Fields::read(ctx, node, "model.noise.std_err", owner, &keys)?;
     let checks = [
         opt_q(ctx, &f, "quantization", &QUANTIZATION),
