@@ -140,6 +140,17 @@ fn csv_and_npy_inputs_agree() {
         "--format",
         "csv",
     ]));
+    let f4 = tmp("rec_f4.npy");
+    let data: Vec<u8> = y.iter().flat_map(|&v| (v as f32).to_le_bytes()).collect();
+    write_npy(&f4, "<f4", &[y.len()], &data);
+    let g = parse_csv(&run_ok(&[
+        "allan",
+        f4.to_str().unwrap(),
+        "--rate",
+        "200",
+        "--format",
+        "csv",
+    ]));
     let i2 = tmp("rec_i2.npy");
     let data: Vec<u8> = y.iter().flat_map(|&v| (v as i16).to_le_bytes()).collect();
     write_npy(&i2, "<i2", &[y.len()], &data);
@@ -175,7 +186,7 @@ fn csv_and_npy_inputs_agree() {
     for (k, p) in lib.iter().enumerate() {
         // CSV prints shortest round-trip floats: the f64 paths are bit-equal; the integer
         // path differs only by f64 rounding of θ (≤ 1e-12 relative here, N = 5000).
-        for r in [&a, &b, &c, &e] {
+        for r in [&a, &b, &c, &e, &g] {
             assert_eq!(r[k][1] as usize, p.m);
             assert_eq!(r[k][2] as usize, p.n);
             assert!((r[k][0] / p.tau - 1.0).abs() < 1e-15);
