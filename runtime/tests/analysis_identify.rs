@@ -108,10 +108,8 @@ fn noisy_curve_within_confidence_interval() {
         let fit = identify(&pts, Kind::Oadev).unwrap();
         for (t, want) in [(fit.q, Q), (fit.n, N), (fit.b, B), (fit.k, K)] {
             total += 1;
-            if let Some(se) = t.std_err {
-                if (t.value - want).abs() <= 3.29 * se {
-                    inside += 1;
-                }
+            if t.std_err.is_some_and(|se| (t.value - want).abs() <= 3.29 * se) {
+                inside += 1;
             }
         }
         assert!(fit.chi2_red.is_finite());
