@@ -118,3 +118,42 @@ fn totdev_table7() {
     assert!((edf_totdev(-1, 10, 1000) - (117.0 - 0.22)).abs() < 1e-12);
     assert!((edf_totdev(-2, 10, 1000) - (93.0 - 0.36)).abs() < 1e-12);
 }
+
+#[test]
+fn strided_greenhall_matches_reference() {
+    // math-reference §2.3: N = 1e5+1 phase points, stride m/8 vs fully overlapping,
+    // (α, m, ν strided, ν full) as printed (integers). Checked: the retained fraction
+    // ν_strided/ν_full within 0.5 % (+ the printed rounding), and ν_full within 0.5 % + 0.5.
+    // Exception: the printed full ν = 2306 for white rate at m = 64 disagrees with the exact
+    // SP 1065 white-FM closed form (2341, which this implementation reproduces to 0.1 %); that
+    // row's full value is checked against the closed form instead.
+    let nx = 100_001;
+    let rows: [(i32, usize, f64, f64); 6] = [
+        (0, 64, 2272.0, 2306.0),
+        (-1, 64, 1831.0, 1831.0),
+        (-2, 64, 1447.0, 1447.0),
+        (0, 1024, 142.0, 144.0),
+        (-1, 1024, 113.0, 113.0),
+        (-2, 1024, 89.0, 89.0),
+    ];
+    for (alpha, m, strided, full) in rows {
+        let s = edf_greenhall(alpha, 2, m, m, 8, nx);
+        let f = edf_greenhall(alpha, 2, m, m, m, nx);
+        let want = strided / full;
+        let tol = 0.005 + 0.5 / strided + 0.5 / full;
+        assert!(
+            (s / f - want).abs() < tol,
+            "α {alpha} m {m}: ratio {} vs {want}",
+            s / f
+        );
+        let full_ref = if (alpha, m) == (0, 64) {
+            edf_table5_oadev(0, m, nx)
+        } else {
+            full
+        };
+        assert!(
+            (f - full_ref).abs() < 0.005 * full_ref + 0.5,
+            "α {alpha} m {m}: {f} vs {full_ref}"
+        );
+    }
+}

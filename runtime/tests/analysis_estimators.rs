@@ -311,3 +311,31 @@ fn mdev_and_totdev_match_their_definitions() {
         }
     }
 }
+
+#[test]
+fn strided_estimates() {
+    use sagnac_runtime::analysis::{deviations_strided, edf_strided};
+    let n = 200_000;
+    let theta = Theta::from_rate(&white(n, 21), 1.0).unwrap();
+    // Stride 1 (m ≤ 8 with divisor 8) is the full estimator, bit for bit.
+    for kind in [Kind::Oadev, Kind::Ohdev] {
+        let full = deviations(&theta, kind, &[1, 4, 8], 1).unwrap();
+        assert_eq!(
+            deviations_strided(&theta, kind, &[1, 4, 8], 1, 8).unwrap(),
+            full
+        );
+    }
+    // m = 256, stride 32: terms ⌈(N+1−2m)/32⌉, and the estimate lies inside the full
+    // estimate's 99 % interval (both estimate the same σ², the strided one with ν ≥ 98 % of
+    // the full one's, so their difference is far smaller than that interval).
+    let m = 256;
+    let full = deviations(&theta, Kind::Oadev, &[m], 1).unwrap()[0];
+    let st = deviations_strided(&theta, Kind::Oadev, &[m], 1, 8).unwrap()[0];
+    assert_eq!(st.n, (n + 1 - 2 * m).div_ceil(32));
+    let nu = edf_strided(Kind::Oadev, 0, m, n, 8);
+    let (lo, hi) = ci_factors(nu, 0.01);
+    let r = (st.var / full.var).sqrt();
+    assert!(r > lo && r < hi, "ratio {r} outside [{lo}, {hi}]");
+    assert!(nu > 0.9 * edf_strided(Kind::Oadev, 0, m, n, m));
+    assert!(deviations_strided(&theta, Kind::Oadev, &[m], 1, 0).is_err());
+}

@@ -27,6 +27,25 @@ pub fn edf(kind: Kind, alpha: Alpha, m: usize, n_rate: usize) -> f64 {
     }
 }
 
+/// EDF of the strided estimators of [`deviations_strided`](super::deviations_strided):
+/// Greenhall–Riley with stride m/S, S = min(m, per_tau); unchanged for the other kinds and
+/// whenever the stride is 1.
+pub fn edf_strided(kind: Kind, alpha: Alpha, m: usize, n_rate: usize, per_tau: usize) -> f64 {
+    let stride = (m / per_tau.max(1)).max(1);
+    if stride == 1 || !matches!(kind, Kind::Oadev | Kind::Ohdev) {
+        return edf(kind, alpha, m, n_rate);
+    }
+    let d = if kind == Kind::Oadev { 2 } else { 3 };
+    // S = m / stride (integer stride, so S may exceed per_tau slightly).
+    let s = m / stride;
+    let nu = edf_greenhall(alpha, d, m, m, s, n_rate + 1);
+    if nu.is_finite() && nu > 0.0 {
+        nu
+    } else {
+        edf_simple(m, n_rate)
+    }
+}
+
 /// The simple rule (IEEE 952 Annex C): N/m − 1 independent differences; at least 1.
 pub fn edf_simple(m: usize, n_rate: usize) -> f64 {
     (n_rate as f64 / m as f64 - 1.0).max(1.0)

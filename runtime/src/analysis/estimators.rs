@@ -316,6 +316,77 @@ fn totdev_sum<T: Ph>(x: &[T], m: usize) -> f64 {
     (acc[0] + acc[1]) + (acc[2] + acc[3]) + mid
 }
 
+/// Strided overlapping sum: second (d = 2) or third (d = 3) differences at k = 0, s, 2s, ….
+fn strided_sum<T: Ph>(x: &[T], m: usize, n_full: usize, s: usize, d: usize) -> (f64, usize) {
+    let mut acc = [0.0f64; 4];
+    let mut n = 0;
+    for k in (0..n_full).step_by(s) {
+        let v = if d == 2 {
+            T::d2(x[k], x[k + m], x[k + 2 * m])
+        } else {
+            T::d3(x[k], x[k + m], x[k + 2 * m], x[k + 3 * m])
+        };
+        acc[n % 4] += v * v;
+        n += 1;
+    }
+    ((acc[0] + acc[1]) + (acc[2] + acc[3]), n)
+}
+
+/// Like [`deviations`], but OADEV and OHDEV evaluate the difference only every
+/// `max(1, m / per_tau)` samples (math-reference §2.3: with per_tau = 8 the Greenhall EDF keeps
+/// ≥ 98.5 % of the fully overlapping value, at ~8N/m cost per τ instead of N). Other kinds are
+/// computed fully. Use [`edf_strided`](super::edf_strided) for their EDF.
+pub fn deviations_strided(
+    theta: &Theta,
+    kind: Kind,
+    ms: &[usize],
+    threads: usize,
+    per_tau: usize,
+) -> Result<Vec<RawPoint>, AnalysisError> {
+    if per_tau == 0 {
+        return Err(AnalysisError::BadOption(
+            "stride divisor must be ≥ 1".into(),
+        ));
+    }
+    if !matches!(kind, Kind::Oadev | Kind::Ohdev) {
+        return deviations(theta, kind, ms, threads);
+    }
+    let limit = max_m(kind, theta.len_rate());
+    let scale2 = theta.scale() * theta.scale();
+    let mut out = Vec::with_capacity(ms.len());
+    for &m in ms {
+        if m == 0 || m > limit {
+            return Err(AnalysisError::TauOutOfRange {
+                tau: m as f64 * theta.dt(),
+                m,
+                max_m: limit,
+            });
+        }
+        let s = (m / per_tau).max(1);
+        if s == 1 {
+            out.extend(deviations(theta, kind, &[m], threads)?);
+            continue;
+        }
+        let (d, c) = if kind == Kind::Oadev {
+            (2, 2.0)
+        } else {
+            (3, 6.0)
+        };
+        let (sum, n) = match theta.phase() {
+            Phase::F64(x) => strided_sum(x, m, x.len() - d * m, s, d),
+            Phase::I64(x) => strided_sum(x, m, x.len() - d * m, s, d),
+        };
+        let mf = m as f64;
+        out.push(RawPoint {
+            tau: mf * theta.dt(),
+            m,
+            n,
+            var: scale2 * sum / (c * mf * mf * n as f64),
+        });
+    }
+    Ok(out)
+}
+
 /// Raw estimates of `kind` at each averaging factor in `ms`; `threads` = 0 for all cores.
 pub fn deviations(
     theta: &Theta,

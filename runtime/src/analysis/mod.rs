@@ -19,9 +19,9 @@ mod taus;
 mod theta;
 
 pub use chi2::{chi2_cdf, chi2_quantile};
-pub use edf::{edf, edf_greenhall, edf_simple, edf_table5_oadev, edf_totdev};
+pub use edf::{edf, edf_greenhall, edf_simple, edf_strided, edf_table5_oadev, edf_totdev};
 pub use error::AnalysisError;
-pub use estimators::{Kind, RawPoint, deviations};
+pub use estimators::{Kind, RawPoint, deviations, deviations_strided};
 pub use identify::{FitPoint, NoiseFit, Term, fit_points, identify};
 pub use nnls::nnls;
 pub use noise_id::lag1_alpha;
