@@ -4,11 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
-use assert_cmd::Command;
-
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
-}
+use sagnac_tests::{root, sagnac};
 
 fn files(dir: &Path) -> Vec<PathBuf> {
     let mut out = Vec::new();
@@ -31,13 +27,12 @@ fn files(dir: &Path) -> Vec<PathBuf> {
 fn generated_vg910q_is_up_to_date() {
     let fresh = std::env::temp_dir().join(format!("sagnac-gen-check-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&fresh);
-    Command::cargo_bin("sagnac")
-        .unwrap()
-        .current_dir(root())
+    let status = sagnac()
         .args(["gen", "spec/vg910q.yaml", "--runtime-path", "../../runtime", "--out"])
         .arg(&fresh)
-        .assert()
-        .success();
+        .status()
+        .unwrap();
+    assert!(status.success(), "sagnac gen failed");
     let committed = root().join("generated/vg910q");
     let want = files(&fresh);
     let have = files(&committed);

@@ -35,7 +35,13 @@ pub struct Checked {
 /// Read and check a spec file. CSV paths in it are relative to its directory. The file is
 /// named in messages as `path` is written.
 pub fn compile_file(path: &Path) -> Result<Checked, Diagnostics> {
-    let name = path.display().to_string();
+    compile_file_named(path, &path.display().to_string())
+}
+
+/// Like [`compile_file`], but messages name the file `name` (the proc macro shows the path as
+/// the user wrote it, relative to their crate, not the absolute path it read).
+pub fn compile_file_named(path: &Path, name: &str) -> Result<Checked, Diagnostics> {
+    let name = name.to_string();
     let bytes = match std::fs::read(path) {
         Ok(b) => b,
         Err(e) => {

@@ -124,11 +124,20 @@ pub enum RateProfile {
     Constant(f64),
     /// Piecewise constant: `rates_rad_s[i]` from `start_s[i]` until the next start
     /// (the first start is 0; the last value holds to the end).
-    Steps { start_s: Vec<f64>, rates_rad_s: Vec<f64> },
+    Steps {
+        start_s: Vec<f64>,
+        rates_rad_s: Vec<f64>,
+    },
     /// `offset + Σ amplitude_i · sin(2π f_i t + phase_i)`.
-    Sinusoid { offset_rad_s: f64, components: Vec<SineComponent> },
+    Sinusoid {
+        offset_rad_s: f64,
+        components: Vec<SineComponent>,
+    },
     /// Linear interpolation in a table (held at the ends); from a CSV file.
-    Table { t_s: Vec<f64>, rate_rad_s: Vec<f64> },
+    Table {
+        t_s: Vec<f64>,
+        rate_rad_s: Vec<f64>,
+    },
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -113,7 +113,7 @@ fn expand(krate: TokenStream, simulator: bool, args: Args) -> TokenStream {
         spec_label: rel.clone(),
         simulator,
     };
-    let result = sagnac_compiler::compile_file(&path)
+    let result = sagnac_compiler::compile_file_named(&path, &rel)
         .and_then(|checked| codegen::generate(&checked, &opts).map(|g| (checked, g)));
     match result {
         Ok((checked, generated)) => {
