@@ -309,6 +309,18 @@ fn usage_input_and_io_exit_codes() {
         .args(["allan", "/nonexistent/x.csv", "--rate", "1"])
         .assert()
         .code(3);
+    // --stride: same τ set; at m ≤ S the strided estimator is the full one.
+    let full = parse_csv(&run_ok(&["allan", p, "--rate", "1", "--format", "csv"]));
+    let st = parse_csv(&run_ok(&[
+        "allan", p, "--rate", "1", "--format", "csv", "--stride", "8",
+    ]));
+    assert_eq!(full.len(), st.len());
+    for (f, s) in full.iter().zip(&st) {
+        assert_eq!(f[1], s[1]);
+        if f[1] <= 8.0 {
+            assert_eq!(f[3], s[3]);
+        }
+    }
     // Every estimator runs on a short record, and explicit τ lists round to samples.
     for k in ["oadev", "adev", "mdev", "ohdev", "totdev"] {
         let out = run_ok(&[

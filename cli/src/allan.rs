@@ -92,6 +92,10 @@ pub struct Args {
     /// TOTDEV: apply the SP 1065 bias correction for the identified noise type.
     #[arg(long)]
     totdev_bias: bool,
+    /// OADEV/OHDEV: evaluate the difference every m/S samples only (e.g. 8: ~5x faster on long
+    /// records, EDF from Greenhall–Riley for the stride, ≥ 98 % of the full EDF).
+    #[arg(long, value_name = "S")]
+    stride: Option<usize>,
     /// Worker threads (0 = all cores); the results do not depend on it.
     #[arg(long, default_value_t = 0)]
     threads: usize,
@@ -179,10 +183,27 @@ fn run_inner(args: &Args) -> Result<(), Failure> {
     let kind: Kind = args.kind.into();
     let n_rate = rec.theta.len_rate();
     let ms = analysis::resolve_taus(&args.taus, n_rate, rec.dt, kind).map_err(input)?;
-    let raw = analysis::deviations(&rec.theta, kind, &ms, args.threads).map_err(input)?;
+    let compute = |ms: &[usize]| match args.stride {
+        Some(s) => analysis::deviations_strided(&rec.theta, kind, ms, args.threads, s),
+        None => analysis::deviations(&rec.theta, kind, ms, args.threads),
+    };
+    // EDF, interval and bias correction; with --stride the EDF of the strided estimator.
+    let finish = |raw: &[analysis::RawPoint], alphas: &[i32], bias: bool| {
+        let mut pts =
+            analysis::finish_points(raw, alphas, kind, n_rate, args.ci, bias).map_err(input)?;
+        if let Some(s) = args.stride {
+            for p in &mut pts {
+                p.edf = analysis::edf_strided(kind, p.alpha, p.m, n_rate, s);
+                let (lo, hi) = analysis::ci_factors(p.edf, 1.0 - args.ci);
+                p.dev_lo = p.dev * lo;
+                p.dev_hi = p.dev * hi;
+            }
+        }
+        Ok::<_, Failure>(pts)
+    };
+    let raw = compute(&ms).map_err(input)?;
     let auto = analysis::noise_alphas(&rec.theta, &raw, &NoiseSpec::Auto);
-    let mut points = analysis::finish_points(&raw, &auto, kind, n_rate, args.ci, args.totdev_bias)
-        .map_err(input)?;
+    let mut points = finish(&raw, &auto, args.totdev_bias)?;
 
     let mut fit = None;
     if args.fit {
@@ -192,24 +213,20 @@ fn run_inner(args: &Args) -> Result<(), Failure> {
         let fit_raw = if fit_ms == ms {
             raw.clone()
         } else {
-            analysis::deviations(&rec.theta, kind, &fit_ms, args.threads).map_err(input)?
+            compute(&fit_ms).map_err(input)?
         };
         let fit_auto = analysis::noise_alphas(&rec.theta, &fit_raw, &NoiseSpec::Auto);
-        let fit_pts = analysis::finish_points(&fit_raw, &fit_auto, kind, n_rate, args.ci, false)
-            .map_err(input)?;
+        let fit_pts = finish(&fit_raw, &fit_auto, false)?;
         let first =
             analysis::identify(&analysis::fit_points(&fit_pts, n_rate), kind).map_err(input)?;
         // Second round: EDFs (weights) from the fitted model's noise types.
         let spec = NoiseSpec::Model(Box::new(first));
         let model_alphas = analysis::noise_alphas(&rec.theta, &fit_raw, &spec);
-        let fit_pts =
-            analysis::finish_points(&fit_raw, &model_alphas, kind, n_rate, args.ci, false)
-                .map_err(input)?;
+        let fit_pts = finish(&fit_raw, &model_alphas, false)?;
         let f = analysis::identify(&analysis::fit_points(&fit_pts, n_rate), kind).map_err(input)?;
         let alphas =
             analysis::noise_alphas(&rec.theta, &raw, &NoiseSpec::Model(Box::new(f.clone())));
-        points = analysis::finish_points(&raw, &alphas, kind, n_rate, args.ci, args.totdev_bias)
-            .map_err(input)?;
+        points = finish(&raw, &alphas, args.totdev_bias)?;
         fit = Some(f);
     }
 
