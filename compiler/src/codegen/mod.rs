@@ -19,6 +19,8 @@ mod names;
 mod profile;
 mod sim;
 mod stub;
+#[cfg(test)]
+mod tests;
 
 pub use proc_macro2::TokenStream;
 
