@@ -17,6 +17,7 @@ pub mod diag;
 pub mod emit;
 pub mod ir;
 pub mod lower;
+pub mod plan;
 pub mod standalone;
 pub mod syntax;
 
