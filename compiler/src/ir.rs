@@ -184,6 +184,18 @@ pub struct Scene {
     pub rate: RateProfile,
     pub ambient: AmbientProfile,
     pub seed: u64,
+    /// Accuracy budget for planning the scene (`sagnac plan`); `None`: the planner's defaults.
+    pub budget: Option<Budget>,
+}
+
+/// An allowed error for a scene's plan; an absent value takes the planner's default
+/// (`sagnac_compiler::plan::DEFAULT_ADEV`, `DEFAULT_BIAS_RAD_S`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Budget {
+    /// Allowed relative change of the Allan deviation over [dt, duration] (0.01 = 1 %).
+    pub adev: Option<Quantity>,
+    /// Allowed in-run bias error (3σ), rad/s.
+    pub bias: Option<Quantity>,
 }
 
 impl Scene {
@@ -426,6 +438,12 @@ impl fmt::Display for Ir {
             o.q(1, "duration", &s.duration, "s");
             o.line(1, &format!("samples = {}", s.samples()));
             o.line(1, &format!("seed = {}", s.seed));
+            // Printed only when written, so specs without budgets print as before.
+            if let Some(b) = &s.budget {
+                o.line(1, "budget");
+                o.oq(2, "adev", &b.adev, "");
+                o.oq(2, "bias", &b.bias, "rad/s");
+            }
             match &s.rate {
                 RateProfile::Static => o.line(1, "rate static"),
                 RateProfile::Constant(q) => {

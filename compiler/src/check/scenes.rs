@@ -6,10 +6,10 @@ use std::path::{Path, PathBuf};
 use super::csv::read_table;
 use super::reader::{Ctx, Fields};
 use super::value::{Expect, Sign, quantity};
-use crate::ir::{AmbientProfile, Model, Quantity, RateProfile, Scene, SineComponent};
+use crate::ir::{AmbientProfile, Budget, Model, Quantity, RateProfile, Scene, SineComponent};
 use crate::syntax::{Kind, Node};
 
-const SCENE_KEYS: &[&str] = &["sample_rate", "duration", "rate", "ambient", "seed"];
+const SCENE_KEYS: &[&str] = &["sample_rate", "duration", "rate", "ambient", "seed", "budget"];
 const SAMPLE_RATE: Expect = Expect::new("sample rate", "Hz", "100 Hz", Sign::Pos);
 const DURATION: Expect = Expect::new("duration", "s", "24 h", Sign::Pos);
 const RATE: Expect = Expect::new("angular rate", "rad/s", "10 deg/s", Sign::Any);
@@ -21,6 +21,8 @@ const TEMP: Expect = Expect::new("temperature", "K", "20 degC", Sign::Pos);
 const TEMP_RATE: Expect = Expect::new("temperature rate", "K/s", "1 K/min", Sign::Any);
 const TIME: Expect = Expect::new("time", "s", "1 h", Sign::NonNeg);
 const SOAK: Expect = Expect::new("soak time", "s", "2 h", Sign::Pos);
+const BUDGET_ADEV: Expect = Expect::new("relative ADEV error", "1", "1 %", Sign::NonNeg);
+const BUDGET_BIAS: Expect = Expect::new("bias error", "rad/s", "0.01 deg/h", Sign::NonNeg);
 
 /// Largest number of samples a scene may have: sample indices must stay exact in f64.
 const MAX_SAMPLES: f64 = 9.007_199_254_740_992e15; // 2^53
@@ -125,6 +127,12 @@ fn check_scene(
         name: name.to_owned(),
         span: key_span,
         sample_rate: fs?,
+    let budget = match f.get("budget") {
+        Some((k, n)) if n.kind != Kind::Null => {
+            scene_budget(ctx, n, &f.child("budget"), k.span.clone()).map(Some)
+        }
+        _ => Some(None),
+    };
         duration: duration?,
         rate: rate?,
         ambient: ambient?,
@@ -136,6 +144,22 @@ fn check_scene(
 /// thermal model, where the ambient does not matter).
 fn default_ambient(model: &Model) -> AmbientProfile {
     let t = model.thermal.as_ref().map_or(298.15, |t| t.reference.si);
+        budget: budget?,
+    })
+}
+
+/// `budget: {adev: 1 %, bias: 0.01 deg/h}` (either key may be left out).
+fn scene_budget(ctx: &mut Ctx, node: &Node, path: &str, owner: Range<usize>) -> Option<Budget> {
+    let f = Fields::read(ctx, node, path, owner, &["adev", "bias"])?;
+    let adev = f
+        .opt("adev")
+        .map(|n| quantity(ctx, n, &f.child("adev"), &BUDGET_ADEV));
+    let bias = f
+        .opt("bias")
+        .map(|n| quantity(ctx, n, &f.child("bias"), &BUDGET_BIAS));
+    Some(Budget {
+        adev: adev.map_or(Some(None), |q| q.map(Some))?,
+        bias: bias.map_or(Some(None), |q| q.map(Some))?,
     AmbientProfile::Constant(Quantity::default_value(t))
 }
 

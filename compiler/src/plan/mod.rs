@@ -17,10 +17,11 @@
 //!
 //! Budget semantics (see [`Budget`]): the ADEV budget bounds the *expected* relative change of
 //! the Allan deviation of the rate noise, `|σ_P(τ)/σ_F(τ) − 1|`, at every τ = m·dt up to
-//! `floor((N−1)/2)·dt`; the bias budget is a 3σ bound on the same-seed *in-run bias
-//! difference* — the change, between the two runs, of the scene-mean rate error relative to
-//! its mean over the first 1 % of the scene (per-run constants such as the turn-on draw, which
-//! folding re-draws, cancel in it).
+//! `floor((N−1)/2)·dt`. The bias budget is a 3σ bound on the error of the scene-mean rate
+//! error (the "bias over the scene") that the pruned model makes: a dropped unit misses its
+//! whole scene mean, a unit folded into the turn-on bias misses the drift of its scene mean
+//! away from its start value, a white fold misses nothing but the tiny change of the mean's
+//! variance. Dropped thermal terms count with their deterministic scene mean.
 
 mod report;
 pub mod theory;
@@ -39,7 +40,9 @@ pub const RAD_S_PER_DEG_H: f64 = std::f64::consts::PI / 180.0 / 3600.0;
 /// can show, so a pruned simulation is indistinguishable in the Allan domain.
 pub const DEFAULT_ADEV: f64 = 0.01;
 /// Default bias budget: 0.01 deg/h, an order below a navigation-grade gyro's bias stability.
-pub const DEFAULT_BIAS_RAD_S: f64 = 0.01 * RAD_S_PER_DEG_H;
+/// Default bias budget, relative: 1 % of the full noise model's own bias spread over the scene
+/// (1σ of the scene-mean rate noise), the same standard as the ADEV default.
+pub const DEFAULT_BIAS_REL: f64 = 0.01;
 
 /// Above this `dt/Tc` a GM unit is a candidate for white noise (φ ≤ e^-1: nearly uncorrelated
 /// from sample to sample; the exact AVAR decides whether the fold fits the budget).
@@ -49,34 +52,41 @@ const SLOW_U: f64 = 1.0;
 /// Steps of the temperature trajectory the planner evaluates the thermal terms on.
 const THERMAL_STEPS: u64 = 100_000;
 
-/// An accuracy budget, SI. Both bounds always apply; absent values take the defaults.
+/// An accuracy budget, SI, as resolved for one plan. Both bounds always apply.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Budget {
     /// Allowed relative change of the Allan deviation over [dt, duration] (0.01 = 1 %).
     pub adev_rel: f64,
-    /// Allowed in-run bias difference (3σ), rad/s.
+    /// Allowed bias error over the scene (3σ), rad/s.
     pub bias_rad_s: f64,
     /// Which of the two were defaults (for the report).
     pub default_adev: bool,
     pub default_bias: bool,
 }
 
-impl Budget {
-    /// A budget from optional user values; missing ones take [`DEFAULT_ADEV`] and
-    /// [`DEFAULT_BIAS_RAD_S`].
-    pub fn new(adev_rel: Option<f64>, bias_rad_s: Option<f64>) -> Self {
-        Budget {
-            adev_rel: adev_rel.unwrap_or(DEFAULT_ADEV),
-            bias_rad_s: bias_rad_s.unwrap_or(DEFAULT_BIAS_RAD_S),
-            default_adev: adev_rel.is_none(),
-            default_bias: bias_rad_s.is_none(),
-        }
-    }
+/// The user's budget: absent values take [`DEFAULT_ADEV`] and [`DEFAULT_BIAS_REL`] of the
+/// model's own bias spread over the scene.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct BudgetSpec {
+    pub adev_rel: Option<f64>,
+    pub bias_rad_s: Option<f64>,
 }
 
-impl Default for Budget {
-    fn default() -> Self {
-        Budget::new(None, None)
+impl BudgetSpec {
+    pub fn new(adev_rel: Option<f64>, bias_rad_s: Option<f64>) -> Self {
+        BudgetSpec {
+            adev_rel,
+            bias_rad_s,
+        }
+    }
+
+    fn resolve(self, spread_rad_s: f64) -> Budget {
+        Budget {
+            adev_rel: self.adev_rel.unwrap_or(DEFAULT_ADEV),
+            bias_rad_s: self.bias_rad_s.unwrap_or(DEFAULT_BIAS_REL * spread_rad_s),
+            default_adev: self.adev_rel.is_none(),
+            default_bias: self.bias_rad_s.is_none(),
+        }
     }
 }
 
@@ -131,8 +141,8 @@ pub struct Term {
     pub why: String,
     /// The term's own ADEV at the plan's characteristic τs (rad/s); empty for thermal terms.
     pub adev: Vec<f64>,
-    /// Noise: 1σ in-run bias change the term alone produces (rad/s). Thermal: its largest
-    /// absolute contribution to the rate error over the scene (rad/s).
+    /// Noise: 1σ of the term's scene mean (its bias spread over the scene, rad/s). Thermal:
+    /// its largest absolute contribution to the rate error over the scene (rad/s).
     pub bias: f64,
 }
 
@@ -170,19 +180,19 @@ pub struct Plan {
     pub curve_err: Vec<f64>,
     /// Predicted `ADEV(full − pruned)/ADEV(full)` on `taus_m` for one seed.
     pub diff_ratio: Vec<f64>,
-    /// Predicted 1σ in-run bias error of the pruned model (random part, rad/s): the in-run
-    /// bias change of what it leaves out. The budgeted quantity (with `bias_det`, at 3σ).
+    /// Predicted 1σ bias error over the scene of the pruned model (random part, rad/s). The
+    /// budgeted quantity (with `bias_det`, at 3σ).
     pub bias_rms: f64,
-    /// Predicted 1σ of the same-seed in-run bias difference, rad/s: `bias_rms` plus the
-    /// realization change of white folds (merged into one ARW stream, the samples differ
-    /// though their statistics do not).
+    /// Predicted 1σ of the same-seed scene-mean difference, rad/s, once the per-run
+    /// constants the folds re-draw are taken out: `bias_rms` plus the realization change of
+    /// white folds (merged into one ARW stream, the samples differ, the statistics do not).
     pub seed_bias_rms: f64,
-    /// Deterministic in-run bias difference (dropped thermal terms), rad/s.
+    /// Deterministic bias error over the scene (scene means of dropped thermal terms), rad/s.
     pub bias_det: f64,
+    /// 1σ bias spread over the scene of the full noise model, rad/s (sets the default budget).
+    pub bias_spread: f64,
     /// Predicted rms of the same-seed rate difference about its mean, rad/s.
     pub rate_rms: f64,
-    /// Samples of the start window of the in-run bias metric.
-    pub start_samples: u64,
     /// Normal draws per sample: full, pruned.
     pub draws: (usize, usize),
 }
@@ -229,12 +239,10 @@ pub fn scene_samples(scene: &Scene) -> Result<u64, String> {
 }
 
 /// Plan `scene` for `model` within `budget`.
-pub fn plan(model: &GyroModel, scene: &Scene, budget: Budget) -> Result<Plan, String> {
+pub fn plan(model: &GyroModel, scene: &Scene, spec: BudgetSpec) -> Result<Plan, String> {
     let n = scene_samples(scene)?;
-    if !(budget.adev_rel >= 0.0 && budget.bias_rad_s >= 0.0)
-        || !budget.adev_rel.is_finite()
-        || !budget.bias_rad_s.is_finite()
-    {
+    let ok = |x: Option<f64>| x.is_none_or(|x| x >= 0.0 && x.is_finite());
+    if !(ok(spec.adev_rel) && ok(spec.bias_rad_s)) {
         return Err("the budget must be finite and non-negative".into());
     }
     let dt = 1.0 / scene.sample_rate_hz;
@@ -244,10 +252,16 @@ pub fn plan(model: &GyroModel, scene: &Scene, budget: Budget) -> Result<Plan, St
     let mid = ((m_max as f64).sqrt().round() as u64).clamp(1, m_max);
     let mut char_m = vec![1, mid, m_max];
     char_m.dedup();
-    let start_samples = (n / 100).max(1);
 
     let (full, bi) = full_model(model, dt, duration)?;
-    let mut terms = noise_terms(&full, bi.as_ref(), dt, &char_m, n, start_samples);
+    let mut terms = noise_terms(&full, bi.as_ref(), dt, &char_m, n);
+    let bias_spread = terms
+        .iter()
+        .filter_map(|t| t.stat)
+        .map(|s| s.mean_var(n, dt))
+        .sum::<f64>()
+        .sqrt();
+    let budget = spec.resolve(bias_spread);
     let full_avar: Vec<f64> = taus_m
         .iter()
         .map(|&m| {
@@ -260,7 +274,7 @@ pub fn plan(model: &GyroModel, scene: &Scene, budget: Budget) -> Result<Plan, St
         .collect();
 
     let thermal = match &model.thermal {
-        Some(th) => Some(ThermalScene::new(th, scene, dt, n, start_samples)?),
+        Some(th) => Some(ThermalScene::new(th, scene, dt, n)?),
         None => None,
     };
     if let (Some(th), Some(ts)) = (&model.thermal, &thermal) {
@@ -270,7 +284,6 @@ pub fn plan(model: &GyroModel, scene: &Scene, budget: Budget) -> Result<Plan, St
     let ctx = Ctx {
         dt,
         n,
-        ns: start_samples,
         taus_m: &taus_m,
         full_avar: &full_avar,
         arw: model.noise.arw_rad_per_sqrt_s,
@@ -300,7 +313,7 @@ pub fn plan(model: &GyroModel, scene: &Scene, budget: Budget) -> Result<Plan, St
         seed_bias_rms,
         bias_det: acc.det_bias,
         rate_rms,
-        start_samples,
+        bias_spread,
         taus_m,
         terms,
     })
@@ -367,7 +380,6 @@ fn noise_terms(
     dt: f64,
     char_m: &[u64],
     n: u64,
-    ns: u64,
 ) -> Vec<Term> {
     let nz = &full.noise;
     let mut out = Vec::new();
@@ -379,7 +391,7 @@ fn noise_terms(
             fate: Fate::Kept,
             why: String::new(),
             adev: char_m.iter().map(|&m| stat.avar(m, dt).sqrt()).collect(),
-            bias: stat.bias_change_var(n, ns, dt).sqrt(),
+            bias: stat.mean_var(n, dt).sqrt(),
         })
     };
     if nz.quantization_rad > 0.0 {
@@ -437,16 +449,15 @@ fn noise_terms(
 struct ThermalScene {
     /// Ambient constant over the whole scene: T ≡ T_e, Ṫ ≡ 0 exactly.
     constant_k: Option<f64>,
-    /// (dT, Ṫ) at each coarse step and the number of steps in the start window.
+    /// (dT, Ṫ) at each coarse step.
     traj: Vec<(f64, f64)>,
-    start_steps: usize,
     omega_max: f64,
     /// The model's thermal polynomials (trimmed), by slot.
     polys: Vec<(Slot, Vec<f64>)>,
 }
 
 impl ThermalScene {
-    fn new(th: &Thermal, scene: &Scene, dt: f64, n: u64, ns: u64) -> Result<Self, String> {
+    fn new(th: &Thermal, scene: &Scene, dt: f64, n: u64) -> Result<Self, String> {
         let amb = &scene.ambient;
         if amb.t_s.is_empty() || amb.t_s.len() != amb.temp_k.len() {
             return Err("ambient profile needs matching, non-empty lists".into());
@@ -466,11 +477,9 @@ impl ThermalScene {
                 (t - th.t_ref_k, tdot)
             })
             .collect();
-        let start_steps = ((ns as f64 / n as f64 * steps as f64).round() as usize).max(1);
         Ok(ThermalScene {
             constant_k,
             traj,
-            start_steps,
             omega_max: omega_max(&scene.rate),
             polys: [
                 (Slot::BiasT, &th.bias_t[..]),
@@ -484,12 +493,15 @@ impl ThermalScene {
         })
     }
 
-    /// (max |c|, exact in-run bias change of c) for a contribution c(dT, Ṫ).
+    /// (max |c|, scene mean of c) for a contribution c(dT, Ṫ).
     fn effect(&self, c: impl Fn(f64, f64) -> f64) -> (f64, f64) {
-        let v: Vec<f64> = self.traj.iter().map(|&(d, r)| c(d, r)).collect();
-        let max = v.iter().fold(0.0f64, |a, x| a.max(x.abs()));
-        let mean = |s: &[f64]| s.iter().sum::<f64>() / s.len() as f64;
-        (max, mean(&v) - mean(&v[..self.start_steps]))
+        let (mut max, mut sum) = (0.0f64, 0.0);
+        for &(d, r) in &self.traj {
+            let v = c(d, r);
+            max = max.max(v.abs());
+            sum += v;
+        }
+        (max, sum / self.traj.len() as f64)
     }
 }
 
@@ -552,7 +564,6 @@ fn thermal_terms(th: &Thermal, ts: &ThermalScene) -> Vec<Term> {
 struct Ctx<'a> {
     dt: f64,
     n: u64,
-    ns: u64,
     taus_m: &'a [u64],
     full_avar: &'a [f64],
     /// The model's ARW N, rad/√s (the white-fold target).
@@ -654,7 +665,13 @@ impl Delta {
                 let own: Vec<f64> = ctx.taus_m.iter().map(|&m| s.avar(m, ctx.dt)).collect();
                 d.diff.clone_from(&own);
                 d.loss = own;
-                d.bias_var = s.bias_change_var(ctx.n, ctx.ns, ctx.dt);
+                // Same seed, the unit's own realization is missing from the pruned run (its
+                // start value too, for turn-on folds: the tests take the re-drawn constants out).
+                d.bias_var = if fate == Fate::FoldedTurnOn {
+                    s.drift_var(ctx.n, ctx.dt)
+                } else {
+                    s.mean_var(ctx.n, ctx.dt)
+                };
                 d.model_bias_var = d.bias_var;
                 d.rate_var = s.var_about_mean(ctx.n, ctx.dt);
                 if let (Fate::FoldedWhite, Stat::Gm { sigma, tc }) = (fate, s) {
@@ -667,8 +684,7 @@ impl Delta {
                     };
                     d.white = s2;
                     // The replacement's own in-run bias change nearly equals the unit's.
-                    d.model_bias_var =
-                        (d.bias_var - Stat::White(s2).bias_change_var(ctx.n, ctx.ns, ctx.dt)).abs();
+                    d.model_bias_var = (d.bias_var - Stat::White(s2).mean_var(ctx.n, ctx.dt)).abs();
                     for (l, &m) in d.loss.iter_mut().zip(ctx.taus_m) {
                         *l -= s2 / m as f64;
                     }
@@ -690,7 +706,7 @@ impl Delta {
     }
 }
 
-/// (max |c|, in-run bias change) of a thermal term over the scene.
+/// (max |c|, scene mean) of a thermal term.
 fn thermal_effect(term: &Term, ts: &ThermalScene) -> Option<(f64, f64)> {
     let c = &ts.polys.iter().find(|(s, _)| *s == term.slot)?.1;
     let on_t = matches!(term.slot, Slot::BiasT | Slot::SfT);
@@ -732,7 +748,7 @@ impl Ctx<'_> {
     fn bias_var(&self, a: &Accepted) -> f64 {
         let g = self.arw / self.dt.sqrt();
         let mismatch = ((g * g + a.white).sqrt() - g).powi(2);
-        a.bias_var + Stat::White(mismatch).bias_change_var(self.n, self.ns, self.dt)
+        a.bias_var + Stat::White(mismatch).mean_var(self.n, self.dt)
     }
 
     fn rate_var(&self, a: &Accepted) -> f64 {
@@ -895,3 +911,15 @@ pub fn draws(m: &GyroModel) -> usize {
 
 #[cfg(test)]
 mod tests;
+
+/// Plan the spec's scene `name` with the scene's own budget (defaults where absent);
+/// `None` if there is no such scene.
+pub fn plan_scene(ir: &crate::Ir, name: &str) -> Option<Result<Plan, String>> {
+    let s = ir.scenes.iter().find(|s| s.name == name)?;
+    let b = s.budget.as_ref();
+    let budget = BudgetSpec::new(
+        b.and_then(|b| b.adev.as_ref()).map(|q| q.si),
+        b.and_then(|b| b.bias.as_ref()).map(|q| q.si),
+    );
+    Some(plan(&ir.model(), &crate::lower::lower_scene(s), budget))
+}

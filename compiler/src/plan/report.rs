@@ -119,13 +119,20 @@ impl fmt::Display for Plan {
         let m_max = *self.taus_m.last().unwrap_or(&1);
         let _ = writeln!(
             o,
-            "budget: ADEV within {} over τ = {} .. {}{}; in-run bias {} deg/h at 3σ{}",
+            "budget: ADEV within {} over τ = {} .. {}{}; bias over the scene {} deg/h at 3σ{}",
             pct(b.adev_rel),
             secs(self.dt),
             secs(m_max as f64 * self.dt),
             if b.default_adev { " (default)" } else { "" },
             deg_h(b.bias_rad_s),
-            if b.default_bias { " (default)" } else { "" },
+            if b.default_bias {
+                format!(
+                    " (default: 1 % of the noise model's bias spread {} deg/h)",
+                    deg_h(self.bias_spread)
+                )
+            } else {
+                String::new()
+            },
         );
         if let Some(p) = &self.bi {
             let _ = writeln!(
@@ -155,7 +162,7 @@ impl fmt::Display for Plan {
         for _ in &self.char_m {
             unit.push_str(&format!(" {:>11}", "ADEV deg/h"));
         }
-        let _ = writeln!(o, "{unit} {:>11}", "deg/h");
+        let _ = writeln!(o, "{unit} {:>11}", "1σ deg/h");
         for t in &self.terms {
             let mut line = format!("{:<34}", t.name);
             if t.adev.is_empty() {
@@ -187,13 +194,13 @@ impl fmt::Display for Plan {
         );
         let _ = writeln!(
             o,
-            "           in-run bias error {} deg/h at 3σ (budget {} deg/h)",
+            "           bias error over the scene {} deg/h at 3σ (budget {} deg/h)",
             deg_h(self.bias_3sigma()),
             deg_h(b.bias_rad_s)
         );
         let _ = writeln!(
             o,
-            "           same seed: ADEV(full − pruned) at most {} of ADEV(full) (τ = {}); in-run bias difference {} deg/h 1σ; rate difference {} deg/h rms",
+            "           same seed: ADEV(full − pruned) at most {} of ADEV(full) (τ = {}); scene-mean difference {} deg/h 1σ; rate difference {} deg/h rms",
             pct(dr),
             secs(dr_at),
             deg_h(self.seed_bias_rms),

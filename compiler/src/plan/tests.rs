@@ -62,7 +62,7 @@ fn tau_grid_is_increasing_and_ends_at_the_limit() {
 #[test]
 fn bi_window_covers_the_scene_and_keeps_stream_slots() {
     let m = model(noise(1e-5, 1e-6));
-    let p = plan(&m, &scene(100.0, 86_400.0), Budget::default()).unwrap();
+    let p = plan(&m, &scene(100.0, 86_400.0), BudgetSpec::default()).unwrap();
     let bi = p.bi.as_ref().unwrap();
     assert_eq!(bi.window_s, (0.01, 86_400.0));
     // Full and pruned share the GM list layout (stream ids); pruned only zeroes σ.
@@ -88,7 +88,7 @@ fn bi_window_covers_the_scene_and_keeps_stream_slots() {
 #[test]
 fn nothing_to_prune_means_an_identical_model() {
     let m = model(noise(1e-5, 0.0));
-    let p = plan(&m, &scene(100.0, 60.0), Budget::default()).unwrap();
+    let p = plan(&m, &scene(100.0, 60.0), BudgetSpec::default()).unwrap();
     assert_eq!(p.full, p.pruned);
     assert_eq!(p.max_curve_err().0, 0.0);
     assert_eq!(p.bias_3sigma(), 0.0);
@@ -102,7 +102,7 @@ fn fast_sections_fold_into_arw_with_the_variance_kept() {
         sigma_rad_s: 1e-4,
         tau_s: 1e-4,
     });
-    let p = plan(&model(n), &scene(100.0, 60.0), Budget::default()).unwrap();
+    let p = plan(&model(n), &scene(100.0, 60.0), BudgetSpec::default()).unwrap();
     let t = p.terms.iter().find(|t| t.slot == Slot::Gm(0)).unwrap();
     assert_eq!(t.fate, Fate::FoldedWhite);
     let want = (1e-10f64 + 1e-8 * 0.01).sqrt();
@@ -120,7 +120,7 @@ fn slow_sections_fold_into_the_turn_on_bias() {
     let p = plan(
         &model(n),
         &scene(100.0, 60.0),
-        Budget::new(None, Some(1e-6)),
+        BudgetSpec::new(None, Some(1e-6)),
     )
     .unwrap();
     assert_eq!(p.terms[1].fate, Fate::FoldedTurnOn);
@@ -135,7 +135,7 @@ fn a_zero_budget_keeps_every_noise_term() {
     let p = plan(
         &model(n),
         &scene(100.0, 600.0),
-        Budget::new(Some(0.0), Some(0.0)),
+        BudgetSpec::new(Some(0.0), Some(0.0)),
     )
     .unwrap();
     for t in &p.terms {
@@ -153,7 +153,14 @@ fn a_zero_budget_keeps_every_noise_term() {
 #[test]
 fn bad_input_is_an_error() {
     let m = model(noise(1e-5, 0.0));
-    assert!(plan(&m, &scene(100.0, 0.01), Budget::default()).is_err());
-    assert!(plan(&m, &scene(f64::NAN, 10.0), Budget::default()).is_err());
-    assert!(plan(&m, &scene(100.0, 10.0), Budget::new(Some(f64::NAN), None)).is_err());
+    assert!(plan(&m, &scene(100.0, 0.01), BudgetSpec::default()).is_err());
+    assert!(plan(&m, &scene(f64::NAN, 10.0), BudgetSpec::default()).is_err());
+    assert!(
+        plan(
+            &m,
+            &scene(100.0, 10.0),
+            BudgetSpec::new(Some(f64::NAN), None)
+        )
+        .is_err()
+    );
 }

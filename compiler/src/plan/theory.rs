@@ -56,6 +56,38 @@ impl Stat {
         }
     }
 
+    /// `Var(x̄)`: variance over runs of the unit's mean over the `n` samples of the scene.
+    pub fn mean_var(&self, n: u64, dt: f64) -> f64 {
+        let nf = n as f64;
+        match *self {
+            Stat::Quantization(q) => 2.0 * (q / (nf * dt)).powi(2),
+            Stat::White(s2) => s2 / nf,
+            // Interval-averaged walk from 0: the scene mean of a Brownian path has var T/3.
+            Stat::Rrw(k) => k * k * nf * dt / 3.0,
+            Stat::Ramp(r) => (r * dt * (nf - 1.0) / 2.0).powi(2),
+            Stat::Gm { sigma, tc } => sigma * sigma * corr_sum(dt / tc, nf) / (nf * nf),
+        }
+    }
+
+    /// `E[(x̄ − x_0)²]`: how far the scene mean drifts from the unit's start value (what a
+    /// fold into a per-run constant misses). Equal to [`Stat::mean_var`] except for GM units.
+    pub fn drift_var(&self, n: u64, dt: f64) -> f64 {
+        match *self {
+            Stat::Gm { sigma, tc } => {
+                let (nf, x) = (n as f64, dt / tc);
+                // Cov(x̄, x_0)/σ² = (1/N) Σ_{k<N} φ^k = (1 − φ^N)/(N(1 − φ)).
+                let cov = if x > sagnac_runtime::gm::PHI_CLAMP_X {
+                    1.0 / nf
+                } else {
+                    (-nf * x).exp_m1() / (nf * (-x).exp_m1())
+                };
+                let v = 1.0 + corr_sum(x, nf) / (nf * nf) - 2.0 * cov;
+                sigma * sigma * v.max(0.0)
+            }
+            _ => self.mean_var(n, dt),
+        }
+    }
+
     /// `E[(1/N) Σ_k (x_k − x̄)²]`: the mean square of the unit about its scene mean.
     pub fn var_about_mean(&self, n: u64, dt: f64) -> f64 {
         let nf = n as f64;
@@ -130,6 +162,19 @@ mod tests {
             let want = brute(x, 300, 7);
             assert!((got / want - 1.0).abs() < 1e-9, "x = {x}: {got} vs {want}");
         }
+    }
+
+    #[test]
+    fn mean_and_drift_of_a_slow_gm() {
+        // u = T/Tc ≪ 1: Var(x̄) → σ², E[(x̄ − x_0)²] → σ²·2u/3 − …
+        let s = Stat::Gm {
+            sigma: 1.0,
+            tc: 1e6,
+        };
+        assert!((s.mean_var(1000, 1.0) - 1.0).abs() < 1e-3);
+        let u = 1e-3;
+        assert!((s.drift_var(1000, 1.0) / (2.0 * u / 3.0) - 1.0).abs() < 2e-3);
+        assert_eq!(Stat::White(4.0).drift_var(100, 1.0), 0.04);
     }
 
     #[test]
