@@ -239,3 +239,223 @@ fn standard_error_coverage() {
     assert!((inside - 0.683).abs() < 0.08, "{inside}");
     assert!((mean_z2 - 1.0).abs() < 0.3, "{mean_z2}");
 }
+
+// ---------------------------------------------------------------------------------------
+// The CLI commands (assert_cmd over the built `sagnac` binary).
+
+mod cli {
+    use std::path::{Path, PathBuf};
+
+    use assert_cmd::prelude::*;
+    use sagnac_tests::sagnac;
+
+    /// A fresh scratch folder per test (removed first if a previous run left it).
+    fn scratch(name: &str) -> PathBuf {
+        let d = std::env::temp_dir().join(format!("sagnac-cli-loop-{}-{name}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        std::fs::create_dir_all(&d).unwrap();
+        d
+    }
+
+    fn spec() -> PathBuf {
+        super::repo().join("spec/vg910q.yaml")
+    }
+
+    fn sim(dir: &Path, scene: &str, duration: &str, out: &str) -> PathBuf {
+        let p = dir.join(out);
+        sagnac()
+            .args(["sim"])
+            .arg(spec())
+            .args(["--scene", scene, "--duration", duration, "--out"])
+            .arg(&p)
+            .assert()
+            .success();
+        p
+    }
+
+    fn stdout(out: &std::process::Output) -> String {
+        String::from_utf8_lossy(&out.stdout).into_owned()
+    }
+
+    /// Replace the scratch folder in messages so snapshots do not depend on it.
+    fn scrub(s: &str, dir: &Path) -> String {
+        s.replace(&dir.display().to_string(), "<dir>")
+    }
+
+    #[test]
+    fn calibrate_writes_a_spec_that_checks_and_recalibrates() {
+        let dir = scratch("calibrate");
+        let rec = sim(&dir, "thermal_chamber", "6 h", "chamber.csv");
+        let out = dir.join("calibrated.yaml");
+        let o = sagnac()
+            .arg("calibrate")
+            .arg(spec())
+            .arg(&rec)
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        insta::assert_snapshot!("calibrate_6h", scrub(&stdout(&o), &dir));
+        // The written spec checks, and holds the fitted values with their standard errors.
+        sagnac().arg("check").arg(&out).assert().success();
+        let text = std::fs::read_to_string(&out).unwrap();
+        assert!(text.contains("std_err:") && text.contains("fitted by sagnac calibrate"));
+        // Never overwrites an input.
+        sagnac()
+            .arg("calibrate")
+            .arg(spec())
+            .arg(&rec)
+            .arg("--out")
+            .arg(&rec)
+            .assert()
+            .failure()
+            .code(1);
+        // Compensate with it: every sample gets a rate and flags.
+        let rate = dir.join("rate.csv");
+        sagnac()
+            .arg("compensate")
+            .arg(&out)
+            .arg(&rec)
+            .arg("--out")
+            .arg(&rate)
+            .args(["--rate-column", "rate_true_dps"])
+            .assert()
+            .success();
+        let text = std::fs::read_to_string(&rate).unwrap();
+        assert!(text.starts_with("t_s,rate_dps,flags\n"));
+        assert_eq!(text.lines().count(), 6 * 3600 * 10 + 1);
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn identify_writes_the_noise_into_a_spec() {
+        let dir = scratch("identify");
+        let rec = sim(&dir, "static_day", "2 h", "static.npy");
+        let out = dir.join("identified.yaml");
+        let o = sagnac()
+            .arg("identify")
+            .arg(&rec)
+            .args(["--column", "4", "--volts", "--spec"])
+            .arg(spec())
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        insta::assert_snapshot!("identify_2h", scrub(&stdout(&o), &dir));
+        sagnac().arg("check").arg(&out).assert().success();
+        // compare: the recording against the spec it came from, another seed.
+        let plot = dir.join("compare.svg");
+        let o = sagnac()
+            .arg("compare")
+            .arg(spec())
+            .arg(&rec)
+            .args(["--time", "0", "--output", "4", "--plot"])
+            .arg(&plot)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let text = stdout(&o);
+        assert!(
+            text.contains("15 min") && text.contains("octaves inside"),
+            "{text}"
+        );
+        assert!(std::fs::read_to_string(&plot).unwrap().starts_with("<svg"));
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn bad_recordings_name_the_line_and_exit_1() {
+        let dir = scratch("bad");
+        let header = "t_s,rate_true_dps,temp_ambient_c,temp_gyro_c,u_v,saturated\n";
+        let row = |t: f64| format!("{t},0,20,20,0.001,0\n");
+        let good: String = (0..5).map(|i| row(i as f64 * 0.1)).collect();
+        let cases: [(&str, String, &str); 7] = [
+            ("empty", String::new(), "no data"),
+            ("header_only", header.to_string(), "no data rows"),
+            (
+                "missing_column",
+                "t_s,rate_true_dps,u_v\n0,0,0.1\n0.1,0,0.1\n".to_string(),
+                "temp_gyro_c",
+            ),
+            (
+                "nan",
+                format!("{header}{good}0.5,0,20,nan,0.001,0\n"),
+                ":7:",
+            ),
+            (
+                "text",
+                format!("{header}{good}0.5,0,20,hot,0.001,0\n"),
+                ":7: `hot` is not a number",
+            ),
+            (
+                "backwards",
+                format!("{header}{good}0.3,0,20,20,0.001,0\n"),
+                ":7: time 0.3 s is before",
+            ),
+            (
+                "duplicate",
+                format!("{header}{good}0.4,0,20,20,0.001,0\n"),
+                ":7: time 0.4 s repeats",
+            ),
+        ];
+        for (name, text, want) in cases {
+            let p = dir.join(format!("{name}.csv"));
+            std::fs::write(&p, text).unwrap();
+            for cmd in ["calibrate", "compensate", "compare"] {
+                let mut c = sagnac();
+                c.arg(cmd).arg(spec()).arg(&p);
+                if cmd == "compensate" {
+                    c.arg("--out").arg(dir.join("out.csv"));
+                }
+                let o = c.output().unwrap();
+                let err = String::from_utf8_lossy(&o.stderr);
+                assert_eq!(o.status.code(), Some(1), "{cmd} {name}: {err}");
+                // compare reads only time and output: the temperature cases pass its reader.
+                if cmd == "compare" && (name == "nan" || name == "text" || name == "missing_column")
+                {
+                    continue;
+                }
+                assert!(err.contains(want), "{cmd} {name}: {err}");
+                assert!(!err.contains("panicked"), "{cmd} {name}: {err}");
+            }
+        }
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn demo_runs_into_a_fresh_folder() {
+        let dir = scratch("demo");
+        let out = dir.join("demo-out");
+        let o = sagnac()
+            .args(["demo", "--static-hours", "3", "--out"])
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let text = stdout(&o);
+        assert!(
+            text.contains("compensated mean") && text.contains("octaves inside"),
+            "{text}"
+        );
+        for f in [
+            "vg910q.true.yaml",
+            "vg910q.recovered.yaml",
+            "identify.txt",
+            "calibrate.txt",
+            "compare.txt",
+            "summary.txt",
+            "compare_allan.svg",
+            "compare_series.svg",
+        ] {
+            assert!(out.join(f).is_file(), "{f} missing");
+        }
+        sagnac()
+            .arg("check")
+            .arg(out.join("vg910q.recovered.yaml"))
+            .assert()
+            .success();
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}

@@ -6,8 +6,13 @@ use clap::{Parser, Subcommand};
 
 mod allan;
 mod atomic;
+mod calibrate;
 mod check;
+mod compare;
+mod compensate;
+mod demo;
 mod gen_crate;
+mod identify;
 mod sim;
 
 /// Exit codes: 0 success (warnings may be printed), 1 the input is wrong (a spec error,
@@ -30,6 +35,16 @@ enum Command {
     Allan(allan::Args),
     /// Write a standalone crate with the spec's specialised simulator and compensator.
     Gen(gen_crate::Args),
+    /// Fit the thermal model (S0, ΔS_T, ΔS_Ṫ, b_T, b_Ṫ) to a chamber recording; write the spec.
+    Calibrate(calibrate::Args),
+    /// Identify the noise terms (Q, N, B, K, R) of a static recording; write them into a spec.
+    Identify(identify::Args),
+    /// Compensate a recording with a spec's thermal model: rate and per-sample flags.
+    Compensate(compensate::Args),
+    /// Compare a recording with the spec's simulation: averages, Allan curves, verdicts.
+    Compare(compare::Args),
+    /// The whole loop on the bundled VG910Q spec: simulate, identify, calibrate, compensate, compare.
+    Demo(demo::Args),
 }
 
 fn main() -> ExitCode {
@@ -39,6 +54,11 @@ fn main() -> ExitCode {
         Command::Sim(a) => sim::run(a),
         Command::Allan(a) => allan::run(a),
         Command::Gen(a) => gen_crate::run(a),
+        Command::Calibrate(a) => calibrate::run(a),
+        Command::Identify(a) => identify::run(a),
+        Command::Compensate(a) => compensate::run(a),
+        Command::Compare(a) => compare::run(a),
+        Command::Demo(a) => demo::run(a),
     };
     ExitCode::from(code)
 }

@@ -232,9 +232,8 @@ fn insert(
     render(&mut block, indent, &path[0], &v, note);
     let mut out = String::with_capacity(src.len() + block.len() + 1);
     out.push_str(&src[..at]);
-    if at == src.len() && !src.ends_with('\n') && !src.is_empty() {
-        out.push('\n');
-    } else if at < src.len() || src.ends_with('\n') {
+    // `at` is the newline ending the last entry's line (or the end of a file without one).
+    if at > 0 {
         out.push('\n');
     }
     out.push_str(block.trim_end_matches('\n'));
@@ -437,7 +436,8 @@ pub struct NoiseFit {
 pub fn noise_edits(fit: &NoiseFit, bi_is_map: bool, note: &str) -> Vec<Edit> {
     let mut edits = Vec::new();
     let mut se_entries = Vec::new();
-    let terms: [(&str, Option<(f64, Option<f64>)>, f64, &str); 5] = [
+    type Row<'a> = (&'a str, Option<(f64, Option<f64>)>, f64, &'a str);
+    let terms: [Row; 5] = [
         (
             "quantization",
             fit.quantization_rad,

@@ -24,6 +24,9 @@
 //! Samples at the output range (`|u| ≥ u_max`, clamped) or within `settle_s` of a change of the
 //! table rate are excluded from the fit.
 
+// Index loops mirror the matrix formulas (rows i, columns j); iterators would hide them.
+#![allow(clippy::needless_range_loop)]
+
 #[cfg(feature = "sim")]
 pub mod noise_cov;
 pub mod qr;
@@ -378,7 +381,7 @@ pub fn calibrate(rec: &Recording, opts: &Options) -> Result<Calibration, CalibEr
     for it in 0..12 {
         let (cols, resid) = jacobian(&theta, &z, &r, w, &y, &keep, opts.tdot_terms);
         let (eq, norms) = equilibrate(cols);
-        if norms.iter().any(|&s| s == 0.0) {
+        if norms.contains(&0.0) {
             let k = norms.iter().position(|&s| s == 0.0).unwrap_or(0);
             return Err(inseparable(f64::INFINITY, &[names[k]]));
         }

@@ -37,7 +37,7 @@ pub fn derivative(temp: &[f64], dt: f64, h: usize) -> Option<Vec<f64>> {
     };
     let (mut a, mut b) = direct(h);
     for k in h..n - h {
-        if (k - h) % REFRESH == 0 {
+        if (k - h).is_multiple_of(REFRESH) {
             (a, b) = direct(k);
         }
         out[k] = b / (sum_i2 * dt);
