@@ -48,15 +48,7 @@ pub(crate) fn read_table(
 
     let full = base_dir.join(&rel);
     let shown = full.display().to_string();
-    let bytes = match std::fs::metadata(&full).and_then(|m| {
-        if m.len() > MAX_CSV_BYTES {
-            Err(std::io::Error::other(format!(
-                "larger than {MAX_CSV_BYTES} bytes"
-            )))
-        } else {
-            std::fs::read(&full)
-        }
-    }) {
+    let bytes = match read_bounded(&full) {
         Ok(b) => b,
         Err(e) => {
             ctx.error(
@@ -96,7 +88,7 @@ pub(crate) fn read_table(
         // Also point at the spec, so the user sees which profile uses the file.
         ctx.error(
             file_node.span.clone(),
-            format!("CSV file `{shown}` has errors (reported above)"),
+            format!("CSV file `{shown}` has errors (listed below)"),
         );
         return None;
     }
@@ -109,6 +101,22 @@ pub(crate) fn read_table(
         t_s: t.iter().map(|x| x * ts + to).collect(),
         values: v.iter().map(|x| x * vs + vo).collect(),
     })
+}
+
+/// Read at most `MAX_CSV_BYTES`. The bound is applied while reading, not from the file's
+/// metadata, which says 0 bytes for devices such as `/dev/zero`.
+fn read_bounded(path: &Path) -> std::io::Result<Vec<u8>> {
+    use std::io::Read as _;
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)?
+        .take(MAX_CSV_BYTES + 1)
+        .read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > MAX_CSV_BYTES {
+        return Err(std::io::Error::other(format!(
+            "larger than {MAX_CSV_BYTES} bytes"
+        )));
+    }
+    Ok(bytes)
 }
 
 fn text(ctx: &mut Ctx, n: &Node, path: &str) -> Option<String> {

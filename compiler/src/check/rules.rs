@@ -170,8 +170,11 @@ fn scenes(ctx: &mut Ctx, ir: &Ir) {
             ctx.warning(
                 s.sample_rate.span.clone(),
                 format!(
-                    "scene `{}` samples at {}, below twice the output filter's bandwidth ({})",
-                    s.name, s.sample_rate.text, filter.text
+                    "scene `{}` samples at {}, below twice the output filter's bandwidth: 2 × {} Hz = {} Hz",
+                    s.name,
+                    s.sample_rate.text,
+                    filter.si,
+                    2.0 * filter.si
                 ),
             )
             .notes

@@ -114,11 +114,24 @@ fn check_scene(
         None => Some(0),
         Some(n) => match n.kind {
             Kind::Int(i) if (0..=i128::from(u64::MAX)).contains(&i) => Some(i as u64),
+            Kind::Int(i) => {
+                ctx.error(
+                    n.span.clone(),
+                    format!("`{}` must be from 0 to 2^64-1, found {i}", f.child("seed")),
+                );
+                None
+            }
             _ => {
                 ctx.wrong_type(n, &f.child("seed"), "an integer from 0 to 2^64-1");
                 None
             }
         },
+    };
+    let budget = match f.get("budget") {
+        Some((k, n)) if n.kind != Kind::Null => {
+            scene_budget(ctx, n, &f.child("budget"), k.span.clone()).map(Some)
+        }
+        _ => Some(None),
     };
     if !samples_ok {
         return None;
@@ -127,23 +140,10 @@ fn check_scene(
         name: name.to_owned(),
         span: key_span,
         sample_rate: fs?,
-    let budget = match f.get("budget") {
-        Some((k, n)) if n.kind != Kind::Null => {
-            scene_budget(ctx, n, &f.child("budget"), k.span.clone()).map(Some)
-        }
-        _ => Some(None),
-    };
         duration: duration?,
         rate: rate?,
         ambient: ambient?,
         seed: seed?,
-    })
-}
-
-/// Without an `ambient:` key the gyro sits at the thermal reference (25 degC without a
-/// thermal model, where the ambient does not matter).
-fn default_ambient(model: &Model) -> AmbientProfile {
-    let t = model.thermal.as_ref().map_or(298.15, |t| t.reference.si);
         budget: budget?,
     })
 }
@@ -160,6 +160,13 @@ fn scene_budget(ctx: &mut Ctx, node: &Node, path: &str, owner: Range<usize>) -> 
     Some(Budget {
         adev: adev.map_or(Some(None), |q| q.map(Some))?,
         bias: bias.map_or(Some(None), |q| q.map(Some))?,
+    })
+}
+
+/// Without an `ambient:` key the gyro sits at the thermal reference (25 degC without a
+/// thermal model, where the ambient does not matter).
+fn default_ambient(model: &Model) -> AmbientProfile {
+    let t = model.thermal.as_ref().map_or(298.15, |t| t.reference.si);
     AmbientProfile::Constant(Quantity::default_value(t))
 }
 
@@ -203,14 +210,22 @@ fn one_of<'n>(
         return None;
     }
     if entries.len() != 1 {
+        // Point at the second kind (the first one is labelled), or at the key if none.
+        let (span, first) = match entries {
+            [(k0, _), (k1, _), ..] => (k1.span.clone(), Some(k0.span.clone())),
+            _ => (owner, None),
+        };
         let d = ctx.error(
-            owner,
+            span,
             format!(
                 "`{path}` must name exactly one profile kind, found {}",
                 entries.len()
             ),
         );
         d.help.push(format!("one of: {}", kinds.join(", ")));
+        if let Some(first) = first {
+            d.labels.push((first, "the first kind".into()));
+        }
         return None;
     }
     Some(entries[0])

@@ -284,7 +284,7 @@ fn polynomial_degree_and_variable() {
     assert_eq!(under, "1e-12 K^-4");
     let (m, under, _) = one_error(&with("sf_t: 50 ppm/K*dT", "sf_t: [0, 50 ppm]"));
     assert!(
-        m.contains("expects temperature^-1, found dimensionless"),
+        m.contains("expects 1/temperature, found dimensionless"),
         "{m}"
     );
     assert_eq!(under, "50 ppm");

@@ -150,6 +150,14 @@ fn report_expr_error(ctx: &mut Ctx, node: &Node, base: usize, text: &str, path: 
 
 /// A single quantity with the expected dimension and sign.
 pub(crate) fn quantity(ctx: &mut Ctx, node: &Node, path: &str, ex: &Expect) -> Option<Quantity> {
+    // A bare 0 is zero in every unit (`rate_ramp: 0`), as in the coefficient-list form.
+    if ex.sign != Sign::Pos && (node.kind == Kind::Int(0) || node.kind == Kind::Float(0.0)) {
+        return Some(Quantity {
+            si: 0.0,
+            span: node.span.clone(),
+            text: ctx.src.get(node.span.clone()).unwrap_or("0").to_owned(),
+        });
+    }
     let expected = format!("a quantity like `{}`", ex.example);
     let (parsed, text) = parse_node(ctx, node, path, &expected)?;
     let q = match parsed {
@@ -438,6 +446,18 @@ pub(crate) fn poly(ctx: &mut Ctx, node: &Node, path: &str, pe: &PolyExpect) -> O
 
 /// A dimension as users read it: `angle/√time` rather than `angle/time^(1/2)`.
 pub(crate) fn dim_text(d: &Dim) -> String {
+    // Compound dimensions as a gyro engineer reads them, not in canonical order
+    // (a scale factor is `time·voltage/angle` canonically).
+    const READABLE: &[(&str, &str)] = &[
+        ("V/(rad/s)", "voltage/(angle/time)"),
+        ("Hz", "1/time"),
+        ("1/K", "1/temperature"),
+        ("1/(K/s)", "1/(temperature/time)"),
+        ("rad/s/(K/s)", "(angle/time)/(temperature/time)"),
+    ];
+    if let Some((_, text)) = READABLE.iter().find(|(u, _)| dim_of(u) == *d) {
+        return (*text).to_owned();
+    }
     let mut s = d.to_string();
     for b in ["angle", "time", "temperature", "voltage"] {
         s = s.replace(&format!("{b}^(1/2)"), &format!("√{b}"));

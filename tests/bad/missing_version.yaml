@@ -1,0 +1,8 @@
+# Missing format version: no `sagnac: 1`.
+gyro: NO-VERSION
+datasheet:
+  range: 150 deg/s
+  scale_factor: 7 mV/(deg/s)
+model:
+  noise:
+    arw: 0.04 deg/sqrt(h)

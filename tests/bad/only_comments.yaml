@@ -1,0 +1,4 @@
+# A spec with comments only.
+#
+# sagnac: 1
+# gyro: VG910Q
