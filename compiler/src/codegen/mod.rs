@@ -12,6 +12,7 @@
 //! [`GyroModel`] (+ [`Scene`]) and the spec's source texts, so a planner that transforms the
 //! model gets code for exactly the transformed model.
 
+mod api;
 mod comp;
 mod docs;
 mod lit;

@@ -18,8 +18,9 @@ use sagnac_runtime::scene::SceneSim;
 use sagnac_runtime::simulator::Simulator;
 use sagnac_runtime::thermal::ThermalCoeffs;
 
-use super::docs::{self, Docs, attrs, value};
-use super::{lit, profile};
+use super::api::{free_items, scene_items};
+use super::docs::{Docs, attrs, value};
+use super::lit;
 
 /// Where dt-dependent constants come from.
 #[derive(Clone, Copy)]
@@ -31,21 +32,21 @@ enum Dt {
 }
 
 #[derive(Default)]
-struct Parts {
+pub(super) struct Parts {
     /// State fields: doc, name, type.
-    fields: Vec<TokenStream>,
-    field_names: Vec<Ident>,
+    pub(super) fields: Vec<TokenStream>,
+    pub(super) field_names: Vec<Ident>,
     /// Statements of the constructor that bind every field name (and coefficient locals).
-    init: Vec<TokenStream>,
+    pub(super) init: Vec<TokenStream>,
     /// Runtime-mode coefficient fields and their initialisers.
-    coeff_fields: Vec<TokenStream>,
-    coeff_inits: Vec<TokenStream>,
+    pub(super) coeff_fields: Vec<TokenStream>,
+    pub(super) coeff_inits: Vec<TokenStream>,
     /// Per-sample statements, in the runtime's order.
-    step: Vec<TokenStream>,
+    pub(super) step: Vec<TokenStream>,
     /// Noise summands (locals), in fold order.
-    noise: Vec<Ident>,
+    pub(super) noise: Vec<Ident>,
     /// Doc lines listing the model's terms.
-    term_docs: Vec<String>,
+    pub(super) term_docs: Vec<String>,
 }
 
 impl Parts {
@@ -115,10 +116,6 @@ pub fn simulator(
         }
     };
     let mut p = Parts::default();
-    let known_dt = |dt: Dt| match dt {
-        Dt::Known(d) => Some(d),
-        Dt::Runtime => None,
-    };
     let s0 = model.scale_factor_v_per_rad_s;
     let nz = &model.noise;
     let th = model.thermal.as_ref();
@@ -141,6 +138,160 @@ pub fn simulator(
     let needs_tdot = tdot_in_model || scene.is_none();
 
     // 1. thermal
+    thermal(&mut p, rt, dt, th, docs, needs_tdot, needs_dtk)?;
+    // 2. noise, in the runtime's fold order
+    let needs_t = noise(&mut p, rt, dt, nz, docs)?;
+    // 3–4. bias and scale factor
+    let on = &model.turn_on;
+    let mut bias_terms: Vec<TokenStream> = Vec::new();
+    if on.bias_rad_s > 0.0 {
+        let sb = l(on.bias_rad_s);
+        p.field(
+            "bias_on",
+            quote!(f64),
+            "This run's turn-on bias draw, rad/s.",
+        );
+        p.init.push(quote! {
+            let bias_on = #sb * #rt::stream::Stream::new(seed, #rt::stream::TermId::TurnOnBias).normal();
+        });
+        bias_terms.push(quote!(self.bias_on));
+        p.term_docs.push(value(
+            "turn-on bias 1σ",
+            &docs.turn_on_bias,
+            on.bias_rad_s,
+            "rad/s",
+        ));
+    }
+    let mut scale = l(s0);
+    let sf_on = on.scale_factor > 0.0;
+    if sf_on {
+        let ss = l(on.scale_factor);
+        let s0l = l(s0);
+        p.field(
+            "sf_on",
+            quote!(f64),
+            "This run's turn-on scale-factor draw, relative.",
+        );
+        p.field("s_on", quote!(f64), "`S0·(1 + sf_on)`, V per rad/s.");
+        p.init.push(quote! {
+            let sf_on = #ss * #rt::stream::Stream::new(seed, #rt::stream::TermId::TurnOnScaleFactor).normal();
+            let s_on = #s0l * (1.0 + sf_on);
+        });
+        scale = quote!(self.s_on);
+        p.term_docs.push(value(
+            "turn-on scale factor 1σ",
+            &docs.turn_on_scale_factor,
+            on.scale_factor,
+            "",
+        ));
+    }
+    let dtk = quote!(dtk);
+    let tdot = quote!(tdot_k_s);
+    if !bias_t.is_empty() {
+        let h = horner(&bias_t, &dtk, false);
+        p.step.push(quote!(let b_t = #h;));
+        bias_terms.push(quote!(b_t));
+        p.term_docs.push(format!(
+            "b_T(dT) = {} (rad/s, dT in K)",
+            or_si(&docs.bias_t, &bias_t)
+        ));
+    }
+    if !bias_tdot.is_empty() {
+        let h = horner(&bias_tdot, &tdot, false);
+        p.step.push(quote!(let b_tdot = #h;));
+        bias_terms.push(quote!(b_tdot));
+        p.term_docs.push(format!(
+            "b_Ṫ(Ṫ) = {} (rad/s, Ṫ in K/s)",
+            or_si(&docs.bias_tdot, &bias_tdot)
+        ));
+    }
+    let mut scale_factors: Vec<TokenStream> = Vec::new();
+    if !sf_t.is_empty() {
+        let h = horner(&sf_t, &dtk, false);
+        p.step.push(quote!(let ds_t = #h;));
+        scale_factors.push(quote!((1.0 + ds_t)));
+        p.term_docs.push(format!(
+            "ΔS_T(dT) = {} (relative)",
+            or_si(&docs.sf_t, &sf_t)
+        ));
+    }
+    if !sf_tdot.is_empty() {
+        let h = horner(&sf_tdot, &tdot, false);
+        p.step.push(quote!(let ds_tdot = #h;));
+        scale_factors.push(quote!((1.0 + ds_tdot)));
+        p.term_docs.push(format!(
+            "ΔS_Ṫ(Ṫ) = {} (relative)",
+            or_si(&docs.sf_tdot, &sf_tdot)
+        ));
+    }
+    if !scale_factors.is_empty() {
+        p.step.push(quote!(let s = #scale #(* #scale_factors)*;));
+        scale = quote!(s);
+    }
+
+    // 5. u = S·ω + S0·(b + n)
+    // A single summand is used as it is (no `let n = n_arw;`).
+    match p.noise.as_slice() {
+        [] => {}
+        [one] => bias_terms.push(quote!(#one)),
+        many => {
+            let many = many.to_vec();
+            p.step.push(quote!(let n = #(#many)+*;));
+            bias_terms.push(quote!(n));
+        }
+    }
+    let s0l = l(s0);
+    if bias_terms.is_empty() {
+        p.step.push(quote!(let u = #scale * rate_true_rad_s;));
+    } else {
+        p.step.push(quote!(let a = #(#bias_terms)+*;));
+        p.step
+            .push(quote!(let u = #scale * rate_true_rad_s + #s0l * a;));
+    }
+
+    // 6. output chain
+    output_chain(&mut p, rt, dt, model, docs)?;
+
+    let mut head = vec![
+        format!(
+            "The {} simulator: one run (one seed) of the paper's error model.",
+            model.name
+        ),
+        String::new(),
+        format!(
+            "Same seed, same inputs ⇒ bit-identical output to \
+             `sagnac_runtime::simulator::Simulator` of this model. Scale factor S0 = {}.",
+            if docs.scale_factor.is_empty() {
+                format!("{s0:.4e} V/(rad/s)")
+            } else {
+                format!("{} ({s0:.4e} V/(rad/s))", docs.scale_factor)
+            }
+        ),
+        String::new(),
+        "Terms (as written in the spec, SI in brackets):".to_owned(),
+    ];
+    if p.term_docs.is_empty() {
+        head.push("- none: the output is S0·ω".to_owned());
+    }
+    head.extend(p.term_docs.iter().map(|d| format!("- {d}")));
+    let head = attrs(&head);
+
+    match (scene, dt) {
+        (Some(s), Dt::Known(dt)) => Ok(scene_items(rt, &p, s, dt, docs, head, samples)),
+        _ => Ok(free_items(&p, head, needs_t)),
+    }
+}
+
+/// Step 1: the warm-up lag (or T = T_e), Ṫ and dT = T − T_ref as far as they are used.
+fn thermal(
+    p: &mut Parts,
+    rt: &TokenStream,
+    dt: Dt,
+    th: Option<&sagnac_runtime::model::Thermal>,
+    docs: &Docs,
+    needs_tdot: bool,
+    needs_dtk: bool,
+) -> Result<(), String> {
     if let Some(th) = th {
         let tau = l(th.tau_warmup_s);
         let (phi, gamma) = match dt {
@@ -199,7 +350,21 @@ pub fn simulator(
         }
     }
 
-    // 2. noise, in the runtime's fold order
+    Ok(())
+}
+
+/// Step 2: each present noise term with its own stream; returns whether `t` is needed (ramp).
+fn noise(
+    p: &mut Parts,
+    rt: &TokenStream,
+    dt: Dt,
+    nz: &sagnac_runtime::model::Noise,
+    docs: &Docs,
+) -> Result<bool, String> {
+    let known_dt = |dt: Dt| match dt {
+        Dt::Known(d) => Some(d),
+        Dt::Runtime => None,
+    };
     if nz.quantization_rad > 0.0 {
         let q = l(nz.quantization_rad);
         let gain = match known_dt(dt) {
@@ -342,7 +507,7 @@ pub fn simulator(
             .map(|(j, &tc)| (j as u32, sigma, tc))
             .collect();
         gm_sum(
-            &mut p,
+            p,
             rt,
             dt,
             "bi",
@@ -380,7 +545,7 @@ pub fn simulator(
         .collect();
     if !gms.is_empty() {
         gm_sum(
-            &mut p,
+            p,
             rt,
             dt,
             "gm",
@@ -403,115 +568,18 @@ pub fn simulator(
         }
     }
 
-    // 3–4. bias and scale factor
-    let on = &model.turn_on;
-    let mut bias_terms: Vec<TokenStream> = Vec::new();
-    if on.bias_rad_s > 0.0 {
-        let sb = l(on.bias_rad_s);
-        p.field(
-            "bias_on",
-            quote!(f64),
-            "This run's turn-on bias draw, rad/s.",
-        );
-        p.init.push(quote! {
-            let bias_on = #sb * #rt::stream::Stream::new(seed, #rt::stream::TermId::TurnOnBias).normal();
-        });
-        bias_terms.push(quote!(self.bias_on));
-        p.term_docs.push(value(
-            "turn-on bias 1σ",
-            &docs.turn_on_bias,
-            on.bias_rad_s,
-            "rad/s",
-        ));
-    }
-    let mut scale = l(s0);
-    let sf_on = on.scale_factor > 0.0;
-    if sf_on {
-        let ss = l(on.scale_factor);
-        let s0l = l(s0);
-        p.field(
-            "sf_on",
-            quote!(f64),
-            "This run's turn-on scale-factor draw, relative.",
-        );
-        p.field("s_on", quote!(f64), "`S0·(1 + sf_on)`, V per rad/s.");
-        p.init.push(quote! {
-            let sf_on = #ss * #rt::stream::Stream::new(seed, #rt::stream::TermId::TurnOnScaleFactor).normal();
-            let s_on = #s0l * (1.0 + sf_on);
-        });
-        scale = quote!(self.s_on);
-        p.term_docs.push(value(
-            "turn-on scale factor 1σ",
-            &docs.turn_on_scale_factor,
-            on.scale_factor,
-            "",
-        ));
-    }
-    let dtk = quote!(dtk);
-    let tdot = quote!(tdot_k_s);
-    if !bias_t.is_empty() {
-        let h = horner(&bias_t, &dtk, false);
-        p.step.push(quote!(let b_t = #h;));
-        bias_terms.push(quote!(b_t));
-        p.term_docs.push(format!(
-            "b_T(dT) = {} (rad/s, dT in K)",
-            or_si(&docs.bias_t, &bias_t)
-        ));
-    }
-    if !bias_tdot.is_empty() {
-        let h = horner(&bias_tdot, &tdot, false);
-        p.step.push(quote!(let b_tdot = #h;));
-        bias_terms.push(quote!(b_tdot));
-        p.term_docs.push(format!(
-            "b_Ṫ(Ṫ) = {} (rad/s, Ṫ in K/s)",
-            or_si(&docs.bias_tdot, &bias_tdot)
-        ));
-    }
-    let mut scale_factors: Vec<TokenStream> = Vec::new();
-    if !sf_t.is_empty() {
-        let h = horner(&sf_t, &dtk, false);
-        p.step.push(quote!(let ds_t = #h;));
-        scale_factors.push(quote!((1.0 + ds_t)));
-        p.term_docs.push(format!(
-            "ΔS_T(dT) = {} (relative)",
-            or_si(&docs.sf_t, &sf_t)
-        ));
-    }
-    if !sf_tdot.is_empty() {
-        let h = horner(&sf_tdot, &tdot, false);
-        p.step.push(quote!(let ds_tdot = #h;));
-        scale_factors.push(quote!((1.0 + ds_tdot)));
-        p.term_docs.push(format!(
-            "ΔS_Ṫ(Ṫ) = {} (relative)",
-            or_si(&docs.sf_tdot, &sf_tdot)
-        ));
-    }
-    if !scale_factors.is_empty() {
-        p.step.push(quote!(let s = #scale #(* #scale_factors)*;));
-        scale = quote!(s);
-    }
+    Ok(needs_t)
+}
 
-    // 5. u = S·ω + S0·(b + n)
-    // A single summand is used as it is (no `let n = n_arw;`).
-    match p.noise.as_slice() {
-        [] => {}
-        [one] => bias_terms.push(quote!(#one)),
-        many => {
-            let many = many.to_vec();
-            p.step.push(quote!(let n = #(#many)+*;));
-            bias_terms.push(quote!(n));
-        }
-    }
-    let s0l = l(s0);
-    if bias_terms.is_empty() {
-        p.step.push(quote!(let u = #scale * rate_true_rad_s;));
-    } else {
-        p.step.push(quote!(let a = #(#bias_terms)+*;));
-        p.step
-            .push(quote!(let u = #scale * rate_true_rad_s + #s0l * a;));
-    }
-
-    // 6. output chain
+/// Step 6: bandwidth filter, saturation clamp, ADC rounding.
+fn output_chain(
+    p: &mut Parts,
+    rt: &TokenStream,
+    dt: Dt,
+    model: &GyroModel,
+    docs: &Docs,
+) -> Result<(), String> {
+    let s0 = model.scale_factor_v_per_rad_s;
     let out = &model.output;
     if let Some(fc) = out.filter_hz {
         let (phi, omp) = match dt {
@@ -569,34 +637,7 @@ pub fn simulator(
             .push(value("ADC LSB", &docs.adc_resolution, lsb, "V"));
     }
 
-    let mut head = vec![
-        format!(
-            "The {} simulator: one run (one seed) of the paper's error model.",
-            model.name
-        ),
-        String::new(),
-        format!(
-            "Same seed, same inputs ⇒ bit-identical output to \
-             `sagnac_runtime::simulator::Simulator` of this model. Scale factor S0 = {}.",
-            if docs.scale_factor.is_empty() {
-                format!("{s0:.4e} V/(rad/s)")
-            } else {
-                format!("{} ({s0:.4e} V/(rad/s))", docs.scale_factor)
-            }
-        ),
-        String::new(),
-        "Terms (as written in the spec, SI in brackets):".to_owned(),
-    ];
-    if p.term_docs.is_empty() {
-        head.push("- none: the output is S0·ω".to_owned());
-    }
-    head.extend(p.term_docs.iter().map(|d| format!("- {d}")));
-    let head = attrs(&head);
-
-    match (scene, dt) {
-        (Some(s), Dt::Known(dt)) => Ok(scene_items(rt, &p, s, dt, docs, head, samples)),
-        _ => Ok(free_items(&p, head, needs_t)),
-    }
+    Ok(())
 }
 
 fn or_si(text: &str, c: &[f64]) -> String {
@@ -646,9 +687,7 @@ fn gm_sum(
             let locals: Vec<Ident> = (0..sections.len())
                 .map(|j| format_ident!("{prefix}_{j}"))
                 .collect();
-            for (((&(_, sigma, tc), local), i), _) in
-                sections.iter().zip(&locals).zip(&ids).zip(&js)
-            {
+            for ((&(_, sigma, tc), local), i) in sections.iter().zip(&locals).zip(&ids) {
                 let (sl, tl) = (l(sigma), l(tc));
                 p.init.push(quote! {
                     let #local = #rt::noise::GmTerm::new(seed, #rt::stream::TermId::#id(#i), #sl, #tl, dt_s)?;
@@ -688,356 +727,4 @@ fn gm_sum(
     let n = format_ident!("n_{prefix}");
     p.step.push(quote!(let #n = #(self.#xs[#js])+*;));
     Ok(())
-}
-
-fn turn_on_accessor(p: &Parts) -> TokenStream {
-    let has = |n: &str| p.field_names.iter().any(|f| f == n);
-    let b = if has("bias_on") {
-        quote!(self.bias_on)
-    } else {
-        quote!(0.0)
-    };
-    let s = if has("sf_on") {
-        quote!(self.sf_on)
-    } else {
-        quote!(0.0)
-    };
-    quote! {
-        /// This run's turn-on draws: (bias, rad/s; scale-factor error, relative); 0.0 for an
-        /// absent term.
-        pub fn turn_on(&self) -> (f64, f64) {
-            (#b, #s)
-        }
-    }
-}
-
-/// Without a scene: `new(seed, dt_s)`, `step(rate, temp)`, `fill`.
-fn free_items(p: &Parts, head: Vec<TokenStream>, needs_t: bool) -> TokenStream {
-    let fields = &p.fields;
-    let names = &p.field_names;
-    let init = &p.init;
-    let step = &p.step;
-    let has_coeffs = !p.coeff_fields.is_empty();
-    let (coeff_struct, coeff_field, coeff_init) = if has_coeffs {
-        let cf = &p.coeff_fields;
-        let ci = &p.coeff_inits;
-        (
-            quote! {
-                /// The constants that depend on the sample period, from the runtime's own
-                /// constructors (the values its generic model uses).
-                #[derive(Debug, Clone, Copy)]
-                struct Coeffs {
-                    #(#cf)*
-                }
-            },
-            quote! {
-                /// Sample-period-dependent constants.
-                c: Coeffs,
-            },
-            quote!(c: Coeffs { #(#ci)* },),
-        )
-    } else {
-        (TokenStream::new(), TokenStream::new(), TokenStream::new())
-    };
-    let t = if needs_t {
-        quote!(let t = self.k as f64 * self.dt_s;)
-    } else {
-        TokenStream::new()
-    };
-    let turn_on = turn_on_accessor(p);
-    quote! {
-        /// One simulated sample.
-        #[derive(Debug, Clone, Copy, PartialEq, Default)]
-        pub struct Output {
-            /// Output voltage after the output chain, V.
-            pub u_v: f64,
-            /// Gyro temperature T, K.
-            pub temp_gyro_k: f64,
-            /// Ṫ, K/s.
-            pub tdot_k_s: f64,
-            /// The saturation clamp acted on this sample.
-            pub saturated: bool,
-        }
-
-        /// The slices given to [`Simulator::fill`] differ in length.
-        #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-        pub struct LengthMismatch {
-            /// Length of the true-rate slice.
-            pub rate: usize,
-            /// Length of the ambient-temperature slice.
-            pub temp_ambient_k: usize,
-            /// Length of the output slice.
-            pub out: usize,
-        }
-
-        impl core::fmt::Display for LengthMismatch {
-            fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-                write!(
-                    f,
-                    "batch lengths differ: rate {}, temperature {}, output {}",
-                    self.rate, self.temp_ambient_k, self.out
-                )
-            }
-        }
-
-        impl core::error::Error for LengthMismatch {}
-
-        #coeff_struct
-
-        #(#head)*
-        #[derive(Debug, Clone)]
-        pub struct Simulator {
-            /// Sample period, s.
-            dt_s: f64,
-            /// Index of the next sample.
-            k: u64,
-            #coeff_field
-            #(#fields)*
-        }
-
-        impl Simulator {
-            /// The simulator of one run with `seed`, sampled every `dt_s` seconds.
-            ///
-            /// # Panics
-            /// If `dt_s` is not positive and finite; [`Simulator::try_new`] returns the error
-            /// instead.
-            pub fn new(seed: u64, dt_s: f64) -> Self {
-                match Self::try_new(seed, dt_s) {
-                    Ok(sim) => sim,
-                    Err(e) => panic!("cannot simulate at dt = {dt_s} s: {e}"),
-                }
-            }
-
-            /// The simulator of one run with `seed`, sampled every `dt_s` seconds, or why
-            /// `dt_s` cannot be used.
-            pub fn try_new(seed: u64, dt_s: f64) -> Result<Self, rt::KernelError> {
-                if !(dt_s > 0.0 && dt_s.is_finite()) {
-                    return Err(rt::KernelError::NotPositive("sample period dt"));
-                }
-                #(#init)*
-                Ok(Self {
-                    dt_s,
-                    k: 0,
-                    #coeff_init
-                    #(#names,)*
-                })
-            }
-
-            /// Sample period, s.
-            pub fn dt_s(&self) -> f64 {
-                self.dt_s
-            }
-
-            /// Index of the next sample (its time is `index · dt_s`).
-            pub fn index(&self) -> u64 {
-                self.k
-            }
-
-            #turn_on
-
-            /// Simulate one sample from the true rate (rad/s) and the ambient temperature (K).
-            #[inline]
-            pub fn step(&mut self, rate_true_rad_s: f64, temp_ambient_k: f64) -> Output {
-                #t
-                self.k += 1;
-                #(#step)*
-                Output {
-                    u_v: u,
-                    temp_gyro_k,
-                    tdot_k_s,
-                    saturated,
-                }
-            }
-
-            /// Batch form of [`Simulator::step`]: `out[i]` from `rate_true_rad_s[i]` and
-            /// `temp_ambient_k[i]`; identical to calling `step` per sample.
-            pub fn fill(
-                &mut self,
-                rate_true_rad_s: &[f64],
-                temp_ambient_k: &[f64],
-                out: &mut [Output],
-            ) -> Result<(), LengthMismatch> {
-                if rate_true_rad_s.len() != out.len() || temp_ambient_k.len() != out.len() {
-                    return Err(LengthMismatch {
-                        rate: rate_true_rad_s.len(),
-                        temp_ambient_k: temp_ambient_k.len(),
-                        out: out.len(),
-                    });
-                }
-                for ((o, &w), &te) in out.iter_mut().zip(rate_true_rad_s).zip(temp_ambient_k) {
-                    *o = self.step(w, te);
-                }
-                Ok(())
-            }
-        }
-    }
-}
-
-/// With a scene: `new(seed)`, `next_sample`, `Iterator`, `fill`.
-fn scene_items(
-    rt: &TokenStream,
-    p: &Parts,
-    s: &Scene,
-    dt: f64,
-    docs: &Docs,
-    head: Vec<TokenStream>,
-    samples: u64,
-) -> TokenStream {
-    let fields = &p.fields;
-    let names = &p.field_names;
-    let init = &p.init;
-    let step = &p.step;
-    let rate = profile::rate(rt, &s.rate);
-    let ambient = profile::ambient(rt, &s.ambient);
-    let cursors: Vec<&Ident> = [&rate.cursor, &ambient.cursor]
-        .into_iter()
-        .flatten()
-        .collect();
-    let (rate_expr, ambient_expr) = (&rate.expr, &ambient.expr);
-    let (rate_statics, ambient_statics) = (&rate.statics, &ambient.statics);
-    let dtl = l(dt);
-    let name = &s.name;
-    let seed = s.seed;
-    let line = docs::scene_line(s, docs.scene.as_ref());
-    let scene_doc = format!(" Scene `{name}`: {line}.");
-    let dt_doc = format!(
-        " Sample period of scene `{name}`, s (1 / {} Hz).",
-        s.sample_rate_hz
-    );
-    let n_doc = format!(
-        " Samples in scene `{name}`: round(duration · rate) = {samples} ({} s).",
-        s.duration_s
-    );
-    let turn_on = turn_on_accessor(p);
-    quote! {
-        #[doc = #dt_doc]
-        pub const DT_S: f64 = #dtl;
-        #[doc = #n_doc]
-        pub const SAMPLES: u64 = #samples;
-        /// Name of the built-in scene.
-        pub const SCENE: &str = #name;
-        /// The scene's own seed (used by `Simulator::default()`).
-        pub const SCENE_SEED: u64 = #seed;
-
-        #rate_statics
-        #ambient_statics
-
-        /// One sample of the scene.
-        #[derive(Debug, Clone, Copy, PartialEq, Default)]
-        pub struct Sample {
-            /// Time of the sample, s (`index · DT_S`).
-            pub t_s: f64,
-            /// True angular rate ω, rad/s.
-            pub rate_true_rad_s: f64,
-            /// Ambient temperature T_e, K.
-            pub temp_ambient_k: f64,
-            /// Gyro temperature T, K.
-            pub temp_gyro_k: f64,
-            /// Output voltage after the output chain, V.
-            pub u_v: f64,
-            /// The saturation clamp acted on this sample.
-            pub saturated: bool,
-        }
-
-        #(#head)*
-        #[doc = ""]
-        #[doc = #scene_doc]
-        #[doc = " The iterator ends after `SAMPLES` samples; `next_sample` goes on past the end"]
-        #[doc = " with the profiles held at their last values."]
-        #[derive(Debug, Clone)]
-        pub struct Simulator {
-            /// Index of the next sample.
-            k: u64,
-            #(
-                /// Profile segment cache.
-                #cursors: usize,
-            )*
-            #(#fields)*
-        }
-
-        impl Default for Simulator {
-            /// The run with the scene's own seed.
-            fn default() -> Self {
-                Self::new(SCENE_SEED)
-            }
-        }
-
-        impl Simulator {
-            /// The scene run with `seed`.
-            pub fn new(seed: u64) -> Self {
-                #(#init)*
-                Self {
-                    k: 0,
-                    #(#cursors: 0,)*
-                    #(#names,)*
-                }
-            }
-
-            /// Sample period, s.
-            pub fn dt_s(&self) -> f64 {
-                DT_S
-            }
-
-            /// Index of the next sample.
-            pub fn index(&self) -> u64 {
-                self.k
-            }
-
-            /// Samples left before the end of the scene.
-            pub fn remaining(&self) -> u64 {
-                SAMPLES.saturating_sub(self.k)
-            }
-
-            #turn_on
-
-            /// The next sample (past the end of the scene the profiles hold their last values).
-            #[inline]
-            pub fn next_sample(&mut self) -> Sample {
-                let t = self.k as f64 * DT_S;
-                self.k += 1;
-                let rate_true_rad_s = #rate_expr;
-                let temp_ambient_k = #ambient_expr;
-                #(#step)*
-                Sample {
-                    t_s: t,
-                    rate_true_rad_s,
-                    temp_ambient_k,
-                    temp_gyro_k,
-                    u_v: u,
-                    saturated,
-                }
-            }
-
-            /// Fill `buf` with the next samples, up to the end of the scene; returns how many
-            /// were written (0 at the end).
-            pub fn fill(&mut self, buf: &mut [Sample]) -> usize {
-                let n = buf
-                    .len()
-                    .min(usize::try_from(self.remaining()).unwrap_or(usize::MAX));
-                for s in &mut buf[..n] {
-                    *s = self.next_sample();
-                }
-                n
-            }
-        }
-
-        impl Iterator for Simulator {
-            type Item = Sample;
-
-            fn next(&mut self) -> Option<Sample> {
-                if self.k >= SAMPLES {
-                    None
-                } else {
-                    Some(self.next_sample())
-                }
-            }
-
-            fn size_hint(&self) -> (usize, Option<usize>) {
-                let n = usize::try_from(self.remaining()).unwrap_or(usize::MAX);
-                (n, Some(n))
-            }
-        }
-
-        impl ExactSizeIterator for Simulator {}
-    }
 }

@@ -1,0 +1,366 @@
+//! The public API around the generated per-sample code: `Output`/`Sample`, `Simulator`'s
+//! constructors, `step` or `next_sample`, the batch `fill` and (with a scene) `Iterator`.
+
+use proc_macro2::{Ident, TokenStream};
+use quote::quote;
+use sagnac_runtime::model::Scene;
+
+use super::docs::{self, Docs};
+use super::sim::Parts;
+use super::{lit, profile};
+
+fn l(x: f64) -> TokenStream {
+    lit::f64(x)
+}
+
+fn turn_on_accessor(p: &Parts) -> TokenStream {
+    let has = |n: &str| p.field_names.iter().any(|f| f == n);
+    let b = if has("bias_on") {
+        quote!(self.bias_on)
+    } else {
+        quote!(0.0)
+    };
+    let s = if has("sf_on") {
+        quote!(self.sf_on)
+    } else {
+        quote!(0.0)
+    };
+    quote! {
+        /// This run's turn-on draws: (bias, rad/s; scale-factor error, relative); 0.0 for an
+        /// absent term.
+        pub fn turn_on(&self) -> (f64, f64) {
+            (#b, #s)
+        }
+    }
+}
+
+/// Without a scene: `new(seed, dt_s)`, `step(rate, temp)`, `fill`.
+pub(super) fn free_items(p: &Parts, head: Vec<TokenStream>, needs_t: bool) -> TokenStream {
+    let fields = &p.fields;
+    let names = &p.field_names;
+    let init = &p.init;
+    let step = &p.step;
+    let has_coeffs = !p.coeff_fields.is_empty();
+    let (coeff_struct, coeff_field, coeff_init) = if has_coeffs {
+        let cf = &p.coeff_fields;
+        let ci = &p.coeff_inits;
+        (
+            quote! {
+                /// The constants that depend on the sample period, from the runtime's own
+                /// constructors (the values its generic model uses).
+                #[derive(Debug, Clone, Copy)]
+                struct Coeffs {
+                    #(#cf)*
+                }
+            },
+            quote! {
+                /// Sample-period-dependent constants.
+                c: Coeffs,
+            },
+            quote!(c: Coeffs { #(#ci)* },),
+        )
+    } else {
+        (TokenStream::new(), TokenStream::new(), TokenStream::new())
+    };
+    let t = if needs_t {
+        quote!(let t = self.k as f64 * self.dt_s;)
+    } else {
+        TokenStream::new()
+    };
+    let turn_on = turn_on_accessor(p);
+    quote! {
+        /// One simulated sample.
+        #[derive(Debug, Clone, Copy, PartialEq, Default)]
+        pub struct Output {
+            /// Output voltage after the output chain, V.
+            pub u_v: f64,
+            /// Gyro temperature T, K.
+            pub temp_gyro_k: f64,
+            /// Ṫ, K/s.
+            pub tdot_k_s: f64,
+            /// The saturation clamp acted on this sample.
+            pub saturated: bool,
+        }
+
+        /// The slices given to [`Simulator::fill`] differ in length.
+        #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+        pub struct LengthMismatch {
+            /// Length of the true-rate slice.
+            pub rate: usize,
+            /// Length of the ambient-temperature slice.
+            pub temp_ambient_k: usize,
+            /// Length of the output slice.
+            pub out: usize,
+        }
+
+        impl core::fmt::Display for LengthMismatch {
+            fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+                write!(
+                    f,
+                    "batch lengths differ: rate {}, temperature {}, output {}",
+                    self.rate, self.temp_ambient_k, self.out
+                )
+            }
+        }
+
+        impl core::error::Error for LengthMismatch {}
+
+        #coeff_struct
+
+        #(#head)*
+        #[derive(Debug, Clone)]
+        pub struct Simulator {
+            /// Sample period, s.
+            dt_s: f64,
+            /// Index of the next sample.
+            k: u64,
+            #coeff_field
+            #(#fields)*
+        }
+
+        impl Simulator {
+            /// The simulator of one run with `seed`, sampled every `dt_s` seconds.
+            ///
+            /// # Panics
+            /// If `dt_s` is not positive and finite; [`Simulator::try_new`] returns the error
+            /// instead.
+            pub fn new(seed: u64, dt_s: f64) -> Self {
+                match Self::try_new(seed, dt_s) {
+                    Ok(sim) => sim,
+                    Err(e) => panic!("cannot simulate at dt = {dt_s} s: {e}"),
+                }
+            }
+
+            /// The simulator of one run with `seed`, sampled every `dt_s` seconds, or why
+            /// `dt_s` cannot be used.
+            pub fn try_new(seed: u64, dt_s: f64) -> Result<Self, rt::KernelError> {
+                if !(dt_s > 0.0 && dt_s.is_finite()) {
+                    return Err(rt::KernelError::NotPositive("sample period dt"));
+                }
+                #(#init)*
+                Ok(Self {
+                    dt_s,
+                    k: 0,
+                    #coeff_init
+                    #(#names,)*
+                })
+            }
+
+            /// Sample period, s.
+            pub fn dt_s(&self) -> f64 {
+                self.dt_s
+            }
+
+            /// Index of the next sample (its time is `index · dt_s`).
+            pub fn index(&self) -> u64 {
+                self.k
+            }
+
+            #turn_on
+
+            /// Simulate one sample from the true rate (rad/s) and the ambient temperature (K).
+            #[inline]
+            pub fn step(&mut self, rate_true_rad_s: f64, temp_ambient_k: f64) -> Output {
+                #t
+                self.k += 1;
+                #(#step)*
+                Output {
+                    u_v: u,
+                    temp_gyro_k,
+                    tdot_k_s,
+                    saturated,
+                }
+            }
+
+            /// Batch form of [`Simulator::step`]: `out[i]` from `rate_true_rad_s[i]` and
+            /// `temp_ambient_k[i]`; identical to calling `step` per sample.
+            pub fn fill(
+                &mut self,
+                rate_true_rad_s: &[f64],
+                temp_ambient_k: &[f64],
+                out: &mut [Output],
+            ) -> Result<(), LengthMismatch> {
+                if rate_true_rad_s.len() != out.len() || temp_ambient_k.len() != out.len() {
+                    return Err(LengthMismatch {
+                        rate: rate_true_rad_s.len(),
+                        temp_ambient_k: temp_ambient_k.len(),
+                        out: out.len(),
+                    });
+                }
+                for ((o, &w), &te) in out.iter_mut().zip(rate_true_rad_s).zip(temp_ambient_k) {
+                    *o = self.step(w, te);
+                }
+                Ok(())
+            }
+        }
+    }
+}
+
+/// With a scene: `new(seed)`, `next_sample`, `Iterator`, `fill`.
+pub(super) fn scene_items(
+    rt: &TokenStream,
+    p: &Parts,
+    s: &Scene,
+    dt: f64,
+    docs: &Docs,
+    head: Vec<TokenStream>,
+    samples: u64,
+) -> TokenStream {
+    let fields = &p.fields;
+    let names = &p.field_names;
+    let init = &p.init;
+    let step = &p.step;
+    let rate = profile::rate(rt, &s.rate);
+    let ambient = profile::ambient(rt, &s.ambient);
+    let cursors: Vec<&Ident> = [&rate.cursor, &ambient.cursor]
+        .into_iter()
+        .flatten()
+        .collect();
+    let (rate_expr, ambient_expr) = (&rate.expr, &ambient.expr);
+    let (rate_statics, ambient_statics) = (&rate.statics, &ambient.statics);
+    let dtl = l(dt);
+    let name = &s.name;
+    let seed = s.seed;
+    let line = docs::scene_line(s, docs.scene.as_ref());
+    let scene_doc = format!(" Scene `{name}`: {line}.");
+    let dt_doc = format!(
+        " Sample period of scene `{name}`, s (1 / {} Hz).",
+        s.sample_rate_hz
+    );
+    let n_doc = format!(
+        " Samples in scene `{name}`: round(duration · rate) = {samples} ({} s).",
+        s.duration_s
+    );
+    let turn_on = turn_on_accessor(p);
+    quote! {
+        #[doc = #dt_doc]
+        pub const DT_S: f64 = #dtl;
+        #[doc = #n_doc]
+        pub const SAMPLES: u64 = #samples;
+        /// Name of the built-in scene.
+        pub const SCENE: &str = #name;
+        /// The scene's own seed (used by `Simulator::default()`).
+        pub const SCENE_SEED: u64 = #seed;
+
+        #rate_statics
+        #ambient_statics
+
+        /// One sample of the scene.
+        #[derive(Debug, Clone, Copy, PartialEq, Default)]
+        pub struct Sample {
+            /// Time of the sample, s (`index · DT_S`).
+            pub t_s: f64,
+            /// True angular rate ω, rad/s.
+            pub rate_true_rad_s: f64,
+            /// Ambient temperature T_e, K.
+            pub temp_ambient_k: f64,
+            /// Gyro temperature T, K.
+            pub temp_gyro_k: f64,
+            /// Output voltage after the output chain, V.
+            pub u_v: f64,
+            /// The saturation clamp acted on this sample.
+            pub saturated: bool,
+        }
+
+        #(#head)*
+        #[doc = ""]
+        #[doc = #scene_doc]
+        #[doc = " The iterator ends after `SAMPLES` samples; `next_sample` goes on past the end"]
+        #[doc = " with the profiles held at their last values."]
+        #[derive(Debug, Clone)]
+        pub struct Simulator {
+            /// Index of the next sample.
+            k: u64,
+            #(
+                /// Profile segment cache.
+                #cursors: usize,
+            )*
+            #(#fields)*
+        }
+
+        impl Default for Simulator {
+            /// The run with the scene's own seed.
+            fn default() -> Self {
+                Self::new(SCENE_SEED)
+            }
+        }
+
+        impl Simulator {
+            /// The scene run with `seed`.
+            pub fn new(seed: u64) -> Self {
+                #(#init)*
+                Self {
+                    k: 0,
+                    #(#cursors: 0,)*
+                    #(#names,)*
+                }
+            }
+
+            /// Sample period, s.
+            pub fn dt_s(&self) -> f64 {
+                DT_S
+            }
+
+            /// Index of the next sample.
+            pub fn index(&self) -> u64 {
+                self.k
+            }
+
+            /// Samples left before the end of the scene.
+            pub fn remaining(&self) -> u64 {
+                SAMPLES.saturating_sub(self.k)
+            }
+
+            #turn_on
+
+            /// The next sample (past the end of the scene the profiles hold their last values).
+            #[inline]
+            pub fn next_sample(&mut self) -> Sample {
+                let t = self.k as f64 * DT_S;
+                self.k += 1;
+                let rate_true_rad_s = #rate_expr;
+                let temp_ambient_k = #ambient_expr;
+                #(#step)*
+                Sample {
+                    t_s: t,
+                    rate_true_rad_s,
+                    temp_ambient_k,
+                    temp_gyro_k,
+                    u_v: u,
+                    saturated,
+                }
+            }
+
+            /// Fill `buf` with the next samples, up to the end of the scene; returns how many
+            /// were written (0 at the end).
+            pub fn fill(&mut self, buf: &mut [Sample]) -> usize {
+                let n = buf
+                    .len()
+                    .min(usize::try_from(self.remaining()).unwrap_or(usize::MAX));
+                for s in &mut buf[..n] {
+                    *s = self.next_sample();
+                }
+                n
+            }
+        }
+
+        impl Iterator for Simulator {
+            type Item = Sample;
+
+            fn next(&mut self) -> Option<Sample> {
+                if self.k >= SAMPLES {
+                    None
+                } else {
+                    Some(self.next_sample())
+                }
+            }
+
+            fn size_hint(&self) -> (usize, Option<usize>) {
+                let n = usize::try_from(self.remaining()).unwrap_or(usize::MAX);
+                (n, Some(n))
+            }
+        }
+
+        impl ExactSizeIterator for Simulator {}
+    }
+}
