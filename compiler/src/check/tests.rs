@@ -148,7 +148,10 @@ fn wrong_yaml_types() {
     );
     assert_eq!(under, "");
     let (m, under, _) = one_error(&with("duration: 1 h", "duration: 1 h\n    seed: -3"));
-    assert!(m.contains("`scenes.s.seed` must be an integer"), "{m}");
+    assert!(
+        m.contains("`scenes.s.seed` must be from 0 to 2^64-1, found -3"),
+        "{m}"
+    );
     assert_eq!(under, "-3");
     let (m, ..) = one_error(&with(
         "  noise:\n",
