@@ -16,7 +16,7 @@ const TAU_LO: f64 = 0.1;
 const TAU_HI: f64 = 1e4;
 const B: f64 = std::f64::consts::PI / 180.0 / 3600.0;
 /// Samples per timed run of the GM sum.
-const N: usize = 1 << 20;
+const N: usize = 1 << 22;
 
 /// Largest |ADEV/(0.664 B) − 1| of the exact expected AVAR of the GM sum (point-sampled AR(1)
 /// sections, math-reference §1.2) on a 50-per-decade τ grid over [τ_lo, τ_hi], and its τ.

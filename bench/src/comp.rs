@@ -17,6 +17,9 @@ use crate::timing::{g3, machine_line, median_s};
 const DEG_H: f64 = std::f64::consts::PI / 180.0 / 3600.0;
 /// Temperature-sensor noise, K (1σ white per sample; math-reference §4.3's sensor).
 const SENSOR_K: f64 = 0.01;
+/// Passes over the scene per timed run (a run of ≥ 0.1 s keeps the CPU clock's tick
+/// granularity below a few %).
+const PASSES: usize = 8;
 
 struct Rec {
     u: Vec<f64>,
@@ -94,7 +97,7 @@ pub fn run() -> Result<(), String> {
         let (rms, mx, used) = residual(est, &rec.rate);
         println!(
             "| {name} | {tdot} | {} | {} | {} | {used} |",
-            g3(t / n as f64 * 1e9),
+            g3(t / (PASSES * n) as f64 * 1e9),
             g3(rms),
             g3(mx)
         );
@@ -136,35 +139,41 @@ pub fn run() -> Result<(), String> {
     ));
     for (name, tdot, p) in variants {
         let mut run = || {
-            let mut c = Compensator::new(p, dt).expect("valid compensator");
-            for i in 0..n {
-                let e = c.compensate(rec.u[i], rec.temp[i]);
-                est[i] = (e.rate_rad_s, e.flags.is_empty());
+            for _ in 0..PASSES {
+                let mut c = Compensator::new(p, dt).expect("valid compensator");
+                for i in 0..n {
+                    let e = c.compensate(rec.u[i], rec.temp[i]);
+                    est[i] = (e.rate_rad_s, e.flags.is_empty());
+                }
+                black_box(&est);
             }
-            black_box(&est);
         };
         let t = median_s(&mut run);
         row(&name, &tdot, t, &est);
     }
 
     let t = median_s(|| {
-        let mut c = comp_f64::Compensator::new(dt);
-        for i in 0..n {
-            let e = c.compensate(rec.u[i], rec.temp[i]);
-            est[i] = (e.rate_rad_s, e.flags.is_empty());
+        for _ in 0..PASSES {
+            let mut c = comp_f64::Compensator::new(dt);
+            for i in 0..n {
+                let e = c.compensate(rec.u[i], rec.temp[i]);
+                est[i] = (e.rate_rad_s, e.flags.is_empty());
+            }
+            black_box(&est);
         }
-        black_box(&est);
     });
     row("generated f64", "1 s blocks × 120 (default)", t, &est);
     let f64_est = est.clone();
 
     let t = median_s(|| {
-        let mut c = comp_f32::Compensator::new(dt);
-        for i in 0..n {
-            let e = c.compensate(rec.u[i] as f32, rec.temp[i] as f32);
-            est[i] = (f64::from(e.rate_rad_s), e.flags.is_empty());
+        for _ in 0..PASSES {
+            let mut c = comp_f32::Compensator::new(dt);
+            for i in 0..n {
+                let e = c.compensate(rec.u[i] as f32, rec.temp[i] as f32);
+                est[i] = (f64::from(e.rate_rad_s), e.flags.is_empty());
+            }
+            black_box(&est);
         }
-        black_box(&est);
     });
     row("generated f32", "1 s blocks × 120 (default)", t, &est);
     let diff = est
@@ -174,9 +183,9 @@ pub fn run() -> Result<(), String> {
         .map(|(a, b)| ((a.0 - b.0) / DEG_H).abs())
         .fold(0.0, f64::max);
     println!(
-        "\nf32 against f64 (same input, both unflagged): max |ω′_f32 − ω′_f64| = {} deg/h. The \
-         f32 path rounds u (≈ 1 V) to 2^-24 relative, i.e. ≈ 6e-8 V ≈ 0.03 deg/h at S0 = \
-         7 mV/(deg/s), and T (≈ 300 K) to ≈ 2e-5 K.\n",
+        "\nf32 against f64 (same input, both unflagged): max |ω′_f32 − ω′_f64| = {} deg/h. f32 \
+         carries 2^-24 relative precision: at 150 deg/s one ulp of ω′ is ≈ 0.032 deg/h, and u, \
+         T (one ulp ≈ 3e-5 K at 300 K) and the polynomial arithmetic each add rounding.\n",
         g3(diff)
     );
     Ok(())

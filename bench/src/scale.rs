@@ -12,7 +12,7 @@ use sagnac_runtime::scene::{Sample, SceneSim};
 
 use crate::scenes::SCALE;
 use crate::sim::load;
-use crate::timing::g3;
+use crate::timing::{g3, median};
 
 const CHUNK: usize = 1 << 16;
 
@@ -31,11 +31,39 @@ fn scene(label: &str, hours: f64) -> Scene {
     }
 }
 
+/// `scale LABEL [pruned|gen|generic2] [REPS]`: median stage times of REPS runs (default 1).
 pub fn run(args: &[String]) -> Result<(), String> {
     let label = args
         .first()
-        .ok_or("usage: sagnac-bench scale LABEL [gen|generic2]")?;
+        .ok_or("usage: sagnac-bench scale LABEL [pruned|gen|generic2] [REPS]")?;
     let variant = args.get(1).map_or("pruned", String::as_str);
+    let reps: usize = match args.get(2) {
+        Some(r) => r.parse().map_err(|e| format!("REPS: {e}"))?,
+        None => 1,
+    };
+    let mut times = [vec![], vec![], vec![]];
+    let mut last = String::new();
+    for _ in 0..reps.max(1) {
+        let (t, row) = once(label, variant)?;
+        for (v, x) in times.iter_mut().zip(t) {
+            v.push(x);
+        }
+        last = row;
+    }
+    let [a, b, c] = times.map(|mut v| median(&mut v));
+    println!(
+        "| {label} | {variant} | {last} | {} | {} | {} | {} | {} |",
+        reps.max(1),
+        g3(a),
+        g3(b),
+        g3(c),
+        g3(a + b + c)
+    );
+    Ok(())
+}
+
+/// One run: stage wall times (simulate+θ, OADEV with CIs, identify) and the row's middle.
+fn once(label: &str, variant: &str) -> Result<([f64; 3], String), String> {
     let sb = SCALE
         .iter()
         .find(|s| s.label == label)
@@ -103,7 +131,7 @@ pub fn run(args: &[String]) -> Result<(), String> {
     let fit = identify(&fit_points(&pts, n as usize), Kind::Oadev).map_err(|e| e.to_string())?;
     let t_id = t2.elapsed().as_secs_f64();
 
-    let c = fit.coefficients();
+    let c = [fit.q.value, fit.n.value, fit.b.value, fit.k.value];
     // Q [arcsec], N [deg/√h], B [deg/h], K [deg/h/√h] from rad-based SI.
     let deg = 180.0 / std::f64::consts::PI;
     let ident = format!(
@@ -117,13 +145,8 @@ pub fn run(args: &[String]) -> Result<(), String> {
         "gen" => sagnac_compiler::plan::draws(&model),
         _ => p.draws.1,
     };
-    println!(
-        "| {label} | {variant} | {n} | {draws} | {} | {} ({} τ) | {} | {} | {ident} |",
-        g3(t_sim),
-        g3(t_allan),
-        pts.len(),
-        g3(t_id),
-        g3(t_sim + t_allan + t_id)
-    );
-    Ok(())
+    Ok((
+        [t_sim, t_allan, t_id],
+        format!("{n} | {draws} | {} | {ident}", pts.len()),
+    ))
 }

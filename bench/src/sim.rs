@@ -15,7 +15,7 @@ use crate::scenes::SCENES;
 use crate::timing::{g3, machine_line, median_s};
 
 /// Samples per timed run (or the whole scene if shorter).
-const N_TIME: usize = 400_000;
+const N_TIME: usize = 2_000_000;
 /// Samples of the measured-error runs (or the whole scene if shorter).
 const N_ERR: usize = 8_640_000;
 const DEG_H: f64 = std::f64::consts::PI / 180.0 / 3600.0;
