@@ -13,6 +13,7 @@ mod compensate;
 mod demo;
 mod gen_crate;
 mod identify;
+mod plan;
 mod sim;
 
 /// Exit codes: 0 success (warnings may be printed), 1 the input is wrong (a spec error,
@@ -45,6 +46,8 @@ enum Command {
     Compare(compare::Args),
     /// The whole loop on the bundled VG910Q spec: simulate, identify, calibrate, compensate, compare.
     Demo(demo::Args),
+    /// Plan a scene: which terms it needs, which fold or drop, and the predicted error.
+    Plan(plan::Args),
 }
 
 fn main() -> ExitCode {
@@ -59,6 +62,7 @@ fn main() -> ExitCode {
         Command::Compensate(a) => compensate::run(a),
         Command::Compare(a) => compare::run(a),
         Command::Demo(a) => demo::run(a),
+        Command::Plan(a) => plan::run(a),
     };
     ExitCode::from(code)
 }
