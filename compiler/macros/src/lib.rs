@@ -130,7 +130,9 @@ fn expand(krate: TokenStream, simulator: bool, args: Args) -> TokenStream {
             }
         }
         Err(diags) => {
-            let msg = diags.render_plain();
+            // rustc prefixes `error: ` itself.
+            let rendered = diags.render_plain();
+            let msg = rendered.strip_prefix("error: ").unwrap_or(&rendered);
             let err = syn::Error::new(span, msg).to_compile_error();
             // A stub module so that one bad spec gives one error, not one per use of the module.
             let stub = codegen::stub_module(&stub_name.to_string(), &opts);
