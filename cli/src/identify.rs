@@ -109,7 +109,7 @@ pub(crate) fn report(header: &str, f: &NoiseFit) -> String {
         let status = if t.identified {
             "identified"
         } else {
-            "not identified (upper bound ci95_hi)"
+            "not identified"
         };
         let _ = writeln!(
             s,
