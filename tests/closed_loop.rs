@@ -2,8 +2,6 @@
 //! simulator → OADEV at octave τ → WNNLS identification → the spec's noise terms back.
 //! N must come back within 2 %, Q, B and K inside their 95 % intervals.
 
-
-
 use sagnac_runtime::analysis::{AllanOptions, Kind, Theta, allan, fit_points, identify};
 use sagnac_runtime::scene::{Sample, SceneSim};
 use sagnac_tests::root;
@@ -32,15 +30,29 @@ fn static_day_identifies_the_spec_noise_terms() {
     let noise = &model.noise;
     let report = format!(
         "Q {:.4e} [{:.4e}, {:.4e}] true {:.4e}\nN {:.6e} true {:.6e}\nB {:.4e} [{:.4e}, {:.4e}] true {:.4e}\nK {:.4e} [{:.4e}, {:.4e}] true {:.4e}\nR {:.4e}",
-        fit.q.value, fit.q.ci95.0, fit.q.ci95.1, noise.quantization_rad,
-        fit.n.value, noise.arw_rad_per_sqrt_s,
-        fit.b.value, fit.b.ci95.0, fit.b.ci95.1, noise.bias_instability_rad_s,
-        fit.k.value, fit.k.ci95.0, fit.k.ci95.1, noise.rrw_rad_per_s_sqrt_s,
+        fit.q.value,
+        fit.q.ci95.0,
+        fit.q.ci95.1,
+        noise.quantization_rad,
+        fit.n.value,
+        noise.arw_rad_per_sqrt_s,
+        fit.b.value,
+        fit.b.ci95.0,
+        fit.b.ci95.1,
+        noise.bias_instability_rad_s,
+        fit.k.value,
+        fit.k.ci95.0,
+        fit.k.ci95.1,
+        noise.rrw_rad_per_s_sqrt_s,
         fit.r.value,
     );
     println!("{report}");
     let rel_n = fit.n.value / noise.arw_rad_per_sqrt_s - 1.0;
-    assert!(rel_n.abs() < 0.02, "N off by {:.2} %\n{report}", rel_n * 100.0);
+    assert!(
+        rel_n.abs() < 0.02,
+        "N off by {:.2} %\n{report}",
+        rel_n * 100.0
+    );
     for (name, term, truth) in [
         ("Q", &fit.q, noise.quantization_rad),
         ("B", &fit.b, noise.bias_instability_rad_s),

@@ -28,7 +28,13 @@ fn generated_vg910q_is_up_to_date() {
     let fresh = std::env::temp_dir().join(format!("sagnac-gen-check-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&fresh);
     let status = sagnac()
-        .args(["gen", "spec/vg910q.yaml", "--runtime-path", "../../runtime", "--out"])
+        .args([
+            "gen",
+            "spec/vg910q.yaml",
+            "--runtime-path",
+            "../../runtime",
+            "--out",
+        ])
         .arg(&fresh)
         .status()
         .unwrap();
@@ -49,7 +55,10 @@ fn generated_vg910q_is_up_to_date() {
             }
         }
     }
-    for f in have.iter().filter(|f| !want.contains(f) && !f.starts_with("target")) {
+    for f in have
+        .iter()
+        .filter(|f| !want.contains(f) && !f.starts_with("target"))
+    {
         stale.push(format!("{} (not generated any more)", f.display()));
     }
     let _ = std::fs::remove_dir_all(&fresh);

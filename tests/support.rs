@@ -18,7 +18,16 @@ pub fn sagnac() -> Command {
     let bin = BIN.get_or_init(|| {
         let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
         let status = Command::new(cargo)
-            .args(["build", "--quiet", "--profile", "test", "-p", "sagnac-cli", "--bin", "sagnac"])
+            .args([
+                "build",
+                "--quiet",
+                "--profile",
+                "test",
+                "-p",
+                "sagnac-cli",
+                "--bin",
+                "sagnac",
+            ])
             .current_dir(root())
             .status()
             .expect("run cargo build");

@@ -8,12 +8,14 @@ use sagnac_compiler::standalone::{self, RuntimeDep};
 use crate::atomic;
 
 #[derive(clap::Args)]
-#[command(after_help = "Examples:\n  sagnac gen spec/vg910q.yaml --out generated/vg910q\n  \
+#[command(
+    after_help = "Examples:\n  sagnac gen spec/vg910q.yaml --out generated/vg910q\n  \
 sagnac gen spec/vg910q.yaml --out /tmp/vg_static --scene static_day\n\n\
 The crate depends on sagnac-runtime by path when this sagnac was built from its repository \
 (the path is made relative to --out), otherwise by version; --runtime-path overrides.\n\
 Files are rewritten only when their contents change. An existing --out folder is only written \
-into if it is empty or was written by `sagnac gen` before.")]
+into if it is empty or was written by `sagnac gen` before."
+)]
 pub struct Args {
     /// The gyro spec (YAML).
     pub spec: PathBuf,
@@ -122,7 +124,11 @@ fn default_runtime_dep(out: &Path) -> RuntimeDep {
 }
 
 fn absolute(p: &Path) -> Option<PathBuf> {
-    let abs = if p.is_absolute() { p.to_path_buf() } else { std::env::current_dir().ok()?.join(p) };
+    let abs = if p.is_absolute() {
+        p.to_path_buf()
+    } else {
+        std::env::current_dir().ok()?.join(p)
+    };
     // The folder may not exist yet: canonicalize its deepest existing ancestor.
     let mut existing = abs.as_path();
     let mut tail = Vec::new();
@@ -145,8 +151,13 @@ fn relative_path(from: &Path, to: &Path) -> Option<String> {
     if common == 0 {
         return None;
     }
-    let mut parts: Vec<String> = std::iter::repeat_n("..".to_string(), from.len() - common).collect();
-    parts.extend(to[common..].iter().map(|c| c.as_os_str().to_string_lossy().into_owned()));
+    let mut parts: Vec<String> =
+        std::iter::repeat_n("..".to_string(), from.len() - common).collect();
+    parts.extend(
+        to[common..]
+            .iter()
+            .map(|c| c.as_os_str().to_string_lossy().into_owned()),
+    );
     Some(parts.join("/"))
 }
 
@@ -156,7 +167,10 @@ fn check_out_dir(out: &Path, spec: &Path) -> Result<(), String> {
         && s.starts_with(&o)
         && !o.join("Cargo.toml").exists()
     {
-        return Err(format!("--out {} contains the spec; choose another folder", out.display()));
+        return Err(format!(
+            "--out {} contains the spec; choose another folder",
+            out.display()
+        ));
     }
     let Ok(mut entries) = std::fs::read_dir(out) else {
         return Ok(());

@@ -19,7 +19,11 @@ mod sim;
 /// Exit codes: 0 success (warnings may be printed), 1 the input is wrong (a spec error,
 /// a bad recording), 2 usage error (clap), 3 an I/O or internal failure.
 #[derive(Parser)]
-#[command(name = "sagnac", version, about = "Compile FOG error-model specs into simulators and compensators; analyse gyro recordings")]
+#[command(
+    name = "sagnac",
+    version,
+    about = "Compile FOG error-model specs into simulators and compensators; analyse gyro recordings"
+)]
 #[command(propagate_version = true)]
 struct Cli {
     #[command(subcommand)]

@@ -65,11 +65,21 @@ pub fn standalone_crate(
          #![deny(warnings)]\n\n"
     );
     let (ctor, step) = if opts.scene.is_some() {
-        ("Simulator::new(42)", "let out = sim.next_sample();\n        let (u_v, temp_k) = (out.u_v, out.temp_gyro_k);")
+        (
+            "Simulator::new(42)",
+            "let out = sim.next_sample();\n        let (u_v, temp_k) = (out.u_v, out.temp_gyro_k);",
+        )
     } else {
-        ("Simulator::new(42, 1e-3)", "let out = sim.step(0.0, 298.15);\n        let (u_v, temp_k) = (out.u_v, out.temp_gyro_k);")
+        (
+            "Simulator::new(42, 1e-3)",
+            "let out = sim.step(0.0, 298.15);\n        let (u_v, temp_k) = (out.u_v, out.temp_gyro_k);",
+        )
     };
-    let dt = if opts.scene.is_some() { "sim.dt_s()" } else { "1e-3" };
+    let dt = if opts.scene.is_some() {
+        "sim.dt_s()"
+    } else {
+        "1e-3"
+    };
     let example = format!(
         "//! Simulates the {gyro} at rest and compensates its output with the matching compensator.\n\n\
          use {name}::{name}::{{Compensator, Simulator}};\n\n\
@@ -100,11 +110,26 @@ pub fn standalone_crate(
         Some((first, rest)) if first.starts_with("// @generated") => (format!("{first}\n"), rest),
         _ => (String::new(), lib.as_str()),
     };
+    // prettyplease, not rustfmt, formats generated code (deterministically per version): keep
+    // `cargo fmt` from rewriting the committed copy.
+    let body = body.replacen("\npub mod ", "\n#[rustfmt::skip]\npub mod ", 1);
     let lib_rs = format!("{header}{crate_doc}{body}");
     Ok(vec![
-        CrateFile { path: "Cargo.toml".into(), contents: cargo },
-        CrateFile { path: "README.md".into(), contents: readme },
-        CrateFile { path: "src/lib.rs".into(), contents: lib_rs },
-        CrateFile { path: "examples/simulate.rs".into(), contents: example },
+        CrateFile {
+            path: "Cargo.toml".into(),
+            contents: cargo,
+        },
+        CrateFile {
+            path: "README.md".into(),
+            contents: readme,
+        },
+        CrateFile {
+            path: "src/lib.rs".into(),
+            contents: lib_rs,
+        },
+        CrateFile {
+            path: "examples/simulate.rs".into(),
+            contents: example,
+        },
     ])
 }

@@ -1,3 +1,5 @@
 fn main() {
-    sagnac_build::Builder::new().spec("../../spec/vg910q.yaml").compile_or_exit();
+    sagnac_build::Builder::new()
+        .spec("../../spec/vg910q.yaml")
+        .compile_or_exit();
 }

@@ -49,14 +49,22 @@ pub enum Error {
     Spec { spec: PathBuf, rendered: String },
     /// `OUT_DIR` is not set and no `out_dir` was given.
     NoOutDir,
-    Io { path: PathBuf, source: std::io::Error },
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
 }
 
 impl fmt::Display for Error {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Error::Spec { spec, rendered } => write!(f, "{} has errors:\n{rendered}", spec.display()),
-            Error::NoOutDir => write!(f, "OUT_DIR is not set (run from build.rs or call .out_dir())"),
+            Error::Spec { spec, rendered } => {
+                write!(f, "{} has errors:\n{rendered}", spec.display())
+            }
+            Error::NoOutDir => write!(
+                f,
+                "OUT_DIR is not set (run from build.rs or call .out_dir())"
+            ),
             Error::Io { path, source } => write!(f, "{}: {source}", path.display()),
         }
     }
@@ -77,7 +85,11 @@ impl Builder {
 
     /// Adds a spec; the path is relative to the package root (`CARGO_MANIFEST_DIR`).
     pub fn spec(mut self, path: impl AsRef<Path>) -> Self {
-        self.jobs.push(Job { spec: path.as_ref().to_path_buf(), scene: None, name: None });
+        self.jobs.push(Job {
+            spec: path.as_ref().to_path_buf(),
+            scene: None,
+            name: None,
+        });
         self
     }
 
@@ -126,20 +138,27 @@ impl Builder {
     pub fn compile(&self) -> Result<Vec<PathBuf>, Error> {
         let out_dir = match &self.out_dir {
             Some(d) => d.clone(),
-            None => PathBuf::from(std::env::var_os("OUT_DIR").ok_or(Error::NoOutDir)?).join("sagnac"),
+            None => {
+                PathBuf::from(std::env::var_os("OUT_DIR").ok_or(Error::NoOutDir)?).join("sagnac")
+            }
         };
-        let root = std::env::var_os("CARGO_MANIFEST_DIR").map(PathBuf::from).unwrap_or_default();
-        let runtime: proc_macro2::TokenStream = self
-            .runtime_path
-            .parse()
-            .map_err(|_| Error::Spec { spec: PathBuf::new(), rendered: format!("invalid runtime path `{}`", self.runtime_path) })?;
+        let root = std::env::var_os("CARGO_MANIFEST_DIR")
+            .map(PathBuf::from)
+            .unwrap_or_default();
+        let runtime: proc_macro2::TokenStream =
+            self.runtime_path.parse().map_err(|_| Error::Spec {
+                spec: PathBuf::new(),
+                rendered: format!("invalid runtime path `{}`", self.runtime_path),
+            })?;
         let mut written = Vec::new();
         for job in &self.jobs {
             let path = root.join(&job.spec);
             // Print rerun-if-changed for the spec itself first, so a broken spec still reruns.
             println!("cargo::rerun-if-changed={}", path.display());
-            let checked = sagnac_compiler::compile_file(&path)
-                .map_err(|d| Error::Spec { spec: job.spec.clone(), rendered: d.render_plain() })?;
+            let checked = sagnac_compiler::compile_file(&path).map_err(|d| Error::Spec {
+                spec: job.spec.clone(),
+                rendered: d.render_plain(),
+            })?;
             for file in &checked.ir.files_read {
                 println!("cargo::rerun-if-changed={}", file.display());
             }
@@ -151,8 +170,10 @@ impl Builder {
                 spec_label: job.spec.display().to_string(),
                 simulator: self.simulator,
             };
-            let generated = codegen::generate(&checked, &opts)
-                .map_err(|d| Error::Spec { spec: job.spec.clone(), rendered: d.render_plain() })?;
+            let generated = codegen::generate(&checked, &opts).map_err(|d| Error::Spec {
+                spec: job.spec.clone(),
+                rendered: d.render_plain(),
+            })?;
             let text = codegen::format_file(&generated, &opts);
             let target = out_dir.join(format!("{}.rs", generated.module_name));
             write_if_changed(&target, &text)?;
@@ -191,7 +212,10 @@ pub fn write_if_changed(path: &Path, text: &str) -> Result<bool, Error> {
     if std::fs::read_to_string(path).is_ok_and(|old| old == text) {
         return Ok(false);
     }
-    let io = |source| Error::Io { path: path.to_path_buf(), source };
+    let io = |source| Error::Io {
+        path: path.to_path_buf(),
+        source,
+    };
     if let Some(dir) = path.parent() {
         std::fs::create_dir_all(dir).map_err(io)?;
     }

@@ -43,8 +43,13 @@ fn split_krate(input: TokenStream) -> (TokenStream, TokenStream) {
 /// `no_std` compensator is emitted.
 fn split_sim_flag(input: TokenStream) -> (bool, TokenStream) {
     let tokens: Vec<TokenTree> = input.clone().into_iter().collect();
-    if let [TokenTree::Ident(key), TokenTree::Punct(eq), TokenTree::Ident(val), TokenTree::Punct(comma), rest @ ..] =
-        tokens.as_slice()
+    if let [
+        TokenTree::Ident(key),
+        TokenTree::Punct(eq),
+        TokenTree::Ident(val),
+        TokenTree::Punct(comma),
+        rest @ ..,
+    ] = tokens.as_slice()
         && key == "sim"
         && eq.as_char() == '='
         && comma.as_char() == ','
@@ -64,7 +69,12 @@ struct Args {
 impl Parse for Args {
     fn parse(input: ParseStream) -> syn::Result<Self> {
         let path: LitStr = input.parse()?;
-        let mut args = Args { path, scene: None, name: None, float: Float::F64 };
+        let mut args = Args {
+            path,
+            scene: None,
+            name: None,
+            float: Float::F64,
+        };
         while !input.is_empty() {
             input.parse::<Token![,]>()?;
             if input.is_empty() {
@@ -86,7 +96,9 @@ impl Parse for Args {
                 other => {
                     return Err(syn::Error::new(
                         key.span(),
-                        format!("unknown argument `{other}`; expected `scene = \"...\"`, `name = ident` or `float = f32|f64`"),
+                        format!(
+                            "unknown argument `{other}`; expected `scene = \"...\"`, `name = ident` or `float = f32|f64`"
+                        ),
                     ));
                 }
             }
@@ -98,7 +110,9 @@ impl Parse for Args {
 fn expand(krate: TokenStream, simulator: bool, args: Args) -> TokenStream {
     let span = args.path.span();
     let rel = args.path.value();
-    let root = std::env::var_os("CARGO_MANIFEST_DIR").map(PathBuf::from).unwrap_or_default();
+    let root = std::env::var_os("CARGO_MANIFEST_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_default();
     let path = root.join(&rel);
     let stub_name = args
         .name
@@ -121,7 +135,9 @@ fn expand(krate: TokenStream, simulator: bool, args: Args) -> TokenStream {
             let includes = checked.ir.files_read.iter().filter_map(|f| {
                 let abs = f.canonicalize().ok()?;
                 let abs = abs.to_str()?.to_owned();
-                Some(quote!(const _: &str = include_str!(#abs);))
+                Some(quote!(
+                    const _: &str = include_str!(#abs);
+                ))
             });
             // include_str! makes cargo rebuild the user's crate when a spec or CSV changes.
             quote! {
@@ -152,7 +168,13 @@ fn stub_module_name(rel: &str) -> String {
         .unwrap_or("gyro");
     let mut out: String = stem
         .chars()
-        .map(|c| if c.is_ascii_alphanumeric() { c.to_ascii_lowercase() } else { '_' })
+        .map(|c| {
+            if c.is_ascii_alphanumeric() {
+                c.to_ascii_lowercase()
+            } else {
+                '_'
+            }
+        })
         .collect();
     if out.is_empty() || out.starts_with(|c: char| c.is_ascii_digit()) {
         out.insert(0, '_');

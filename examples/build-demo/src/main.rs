@@ -13,5 +13,7 @@ fn main() {
         sum += comp.compensate(out.u_v, out.temp_gyro_k).rate_rad_s;
     }
     let mean_dph = sum / n as f64 * 180.0 / core::f64::consts::PI * 3600.0;
-    println!("VG910Q at rest, 100 s: mean compensated rate {mean_dph:.3} deg/h (turn-on bias draw included)");
+    println!(
+        "VG910Q at rest, 100 s: mean compensated rate {mean_dph:.3} deg/h (turn-on bias draw included)"
+    );
 }

@@ -16,5 +16,7 @@ fn main() {
         sum += est.rate_rad_s;
     }
     let mean_dph = sum / n as f64 * 180.0 / core::f64::consts::PI * 3600.0;
-    println!("VG910Q at rest, 100 s: mean compensated rate {mean_dph:.3} deg/h (turn-on bias draw included)");
+    println!(
+        "VG910Q at rest, 100 s: mean compensated rate {mean_dph:.3} deg/h (turn-on bias draw included)"
+    );
 }

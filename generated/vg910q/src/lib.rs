@@ -9,7 +9,8 @@
 ///
 /// Interferometric closed-loop FOG, analog voltage output (paper's test gyro)
 ///
-/// `Simulator` is the paper's error model with every constant folded in (bit-identical to the runtime's generic model for the same seed and inputs); `Compensator` inverts it (`no_std`).
+/// `Simulator` is the paper's error model with every constant folded in (bit-identical to the
+/// runtime's generic model for the same seed and inputs); `Compensator` inverts it (`no_std`).
 ///
 /// Units are SI throughout: rad, s, K, V.
 #[allow(
@@ -19,6 +20,7 @@
     clippy::neg_cmp_op_on_partial_ord,
     clippy::too_many_lines
 )]
+#[rustfmt::skip]
 pub mod vg910q {
     use ::sagnac_runtime as rt;
     /// Gyro name as written in the spec.
@@ -38,11 +40,16 @@ pub mod vg910q {
         /// What was clamped or is not to be trusted in this sample.
         pub flags: Flags,
     }
-    /// The VG910Q compensator (`no_std`, f64): ω′ = (u − S0·b′(T,Ṫ)) / S′(T,Ṫ), the spec's thermal model as the calibration estimates b′, S′.
+    /// The VG910Q compensator (`no_std`, f64): ω′ = (u − S0·b′(T,Ṫ)) / S′(T,Ṫ), the spec's thermal
+    /// model as the calibration estimates b′, S′.
     ///
-    /// Per sample: Ṫ from a causal estimator on the measured temperature (1 s blocks, 120-block least-squares slope); T clamped to the calibrated range (`Flags::OUT_OF_RANGE`); S′/S0 held within ±5 % (`Flags::SF_GUARD`); |u| ≥ U_MAX_V flagged `Flags::SATURATED`.
+    /// Per sample: Ṫ from a causal estimator on the measured temperature (1 s blocks, 120-block
+    /// least-squares slope) if the model has Ṫ terms; T clamped to the calibrated range
+    /// (`Flags::OUT_OF_RANGE`); S′/S0 held within ±5 % (`Flags::SF_GUARD`); |u| ≥ U_MAX_V flagged
+    /// `Flags::SATURATED`.
     ///
-    /// reference temperature = 25 degC (2.9815e2 K); calibrated range -40 degC .. 60 degC (2.3315e2 K .. 3.3315e2 K).
+    /// reference temperature = 25 degC (2.9815e2 K); calibrated range -40 degC .. 60 degC (2.3315e2
+    /// K .. 3.3315e2 K).
     /// - b_T(dT) = `0.5 deg/h + 0.08 deg/h/K*dT - 2e-3 deg/h/K^2*dT^2 + 5e-5 deg/h/K^3*dT^3`
     /// - b_Ṫ(Ṫ) = `1.5 deg/h/(K/min)*Tdot`
     /// - ΔS_T(dT) = `50 ppm/K*dT + 0.2 ppm/K^2*dT^2 - 0.01 ppm/K^3*dT^3`
@@ -60,7 +67,7 @@ pub mod vg910q {
         /// The compensator for samples every `dt_s` seconds.
         ///
         /// # Panics
-        /// If `dt_s` is not positive and finite (or too small for the Ṫ estimator's
+        /// If `dt_s` is not positive and finite (or too long for the Ṫ estimator's
         /// blocks); [`Compensator::try_new`] returns the error instead.
         pub fn new(dt_s: f64) -> Self {
             match Self::try_new(dt_s) {
@@ -186,7 +193,8 @@ pub mod vg910q {
     }
     /// The VG910Q simulator: one run (one seed) of the paper's error model.
     ///
-    /// Same seed, same inputs ⇒ bit-identical output to `sagnac_runtime::simulator::Simulator` of this model. Scale factor S0 = 7 mV/(deg/s) (4.0107e-1 V/(rad/s)).
+    /// Same seed, same inputs ⇒ bit-identical output to `sagnac_runtime::simulator::Simulator` of
+    /// this model. Scale factor S0 = 7 mV/(deg/s) (4.0107e-1 V/(rad/s)).
     ///
     /// Terms (as written in the spec, SI in brackets):
     /// - warm-up time constant = 600 s (6.0000e2 s)
@@ -194,10 +202,12 @@ pub mod vg910q {
     /// - quantization Q = 0.14 arcsec (6.7874e-7 rad)
     /// - angle random walk N = 0.04 deg/sqrt(h) (1.1636e-5 rad/√s)
     /// - rate random walk K = 1.25 deg/h/sqrt(h) (1.0100e-7 rad/s/√s)
-    /// - bias instability B = 1 deg/h (4.8481e-6 rad/s), as 16 Gauss–Markov sections (Tc 5.263e-3 s … 1.664e5 s, 2 per decade, flat floor over τ 1.000e-1 s .. 1.000e4 s)
+    /// - bias instability B = 1 deg/h (4.8481e-6 rad/s), as 16 Gauss–Markov sections (Tc 5.263e-3 s
+    ///   … 1.664e5 s, 2 per decade, flat floor over τ 1.000e-1 s .. 1.000e4 s)
     /// - turn-on bias 1σ = 10 deg/h (4.8481e-5 rad/s)
     /// - turn-on scale factor 1σ = 0.1 % (1.0000e-3)
-    /// - b_T(dT) = `0.5 deg/h + 0.08 deg/h/K*dT - 2e-3 deg/h/K^2*dT^2 + 5e-5 deg/h/K^3*dT^3` (rad/s, dT in K)
+    /// - b_T(dT) = `0.5 deg/h + 0.08 deg/h/K*dT - 2e-3 deg/h/K^2*dT^2 + 5e-5 deg/h/K^3*dT^3`
+    ///   (rad/s, dT in K)
     /// - b_Ṫ(Ṫ) = `1.5 deg/h/(K/min)*Tdot` (rad/s, Ṫ in K/s)
     /// - ΔS_T(dT) = `50 ppm/K*dT + 0.2 ppm/K^2*dT^2 - 0.01 ppm/K^3*dT^3` (relative)
     /// - ΔS_Ṫ(Ṫ) = `20 ppm/(K/min)*Tdot` (relative)
@@ -239,8 +249,8 @@ pub mod vg910q {
         /// The simulator of one run with `seed`, sampled every `dt_s` seconds.
         ///
         /// # Panics
-        /// If `dt_s` is not positive and finite (or too small or large for a constant);
-        /// [`Simulator::try_new`] returns the error instead.
+        /// If `dt_s` is not positive and finite; [`Simulator::try_new`] returns the error
+        /// instead.
         pub fn new(seed: u64, dt_s: f64) -> Self {
             match Self::try_new(seed, dt_s) {
                 Ok(sim) => sim,
