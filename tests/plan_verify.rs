@@ -2,9 +2,9 @@
 //! scenes, simulate the full and the pruned model from the same seed with the generic model and
 //! measure what the plan changed, against the budget and against the plan's own predictions.
 //!
-//! Signals (per sample, from `Simulator::step_terms`): the rate noise `n = Q + N + K + R + BI
-//! + GM` (the Allan-domain quantities are defined on it) and the rate error before the output
-//! chain `e = u_ideal/S0 − ω` (bias and SF included). The output chain is the same in both
+//! Signals (per sample, from `Simulator::step_terms`): the rate noise `n`, the sum of the
+//! Q, N, K, R, BI and GM terms (the Allan-domain quantities are defined on it), and the rate
+//! error before the output chain `e = u_ideal/S0 − ω` (bias and SF included). The output chain is the same in both
 //! models; its nonlinearity (ADC rounding, clamp) is left out so a one-LSB flip caused by a
 //! 1e-12 difference does not count as a modelling error.
 //!

@@ -23,6 +23,9 @@
 //! away from its start value, a white fold misses nothing but the tiny change of the mean's
 //! variance. Dropped thermal terms count with their deterministic scene mean.
 
+// `!(x > 0.0)` is deliberate: unlike `x <= 0.0` it also catches NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 mod report;
 pub mod theory;
 
