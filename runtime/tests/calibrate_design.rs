@@ -200,6 +200,10 @@ fn white_noise_standard_errors_cover_the_truth() {
             );
         }
     }
+    // A model with no noise term at all falls back to the residual (never SE = 0).
+    let empty = fit(&s, true, Some(model(0.0).noise)).unwrap();
+    assert_eq!(empty.std_err, StdErrMethod::WhiteResidual);
+    assert_eq!(empty.bias_t, white.bias_t);
     let pred = modelled.predicted_rms_rad_s.unwrap();
     assert!((modelled.residual_rms_rad_s / pred - 1.0).abs() < 0.05);
 }

@@ -72,7 +72,8 @@ pub struct Options {
     pub half_width: Option<usize>,
     /// Fit the Ṫ terms (b_Ṫ, ΔS_Ṫ). Off only to show what they are worth.
     pub tdot_terms: bool,
-    /// Noise model for the standard errors; `None`: white residual.
+    /// Noise model for the standard errors; `None` (or a model without any term): white
+    /// residual.
     pub noise: Option<Noise>,
     /// Exclude samples within this many seconds of a change of the table rate.
     pub settle_s: f64,
@@ -426,7 +427,9 @@ pub fn calibrate(rec: &Recording, opts: &Options) -> Result<Calibration, CalibEr
 
     // 4. Covariance in the equilibrated basis, then unscaled.
     let ginv = qr::gram_inverse(&qr_last.r).ok_or_else(|| inseparable(condition, &names))?;
-    let (cov_eq, method) = match &opts.noise {
+    // A noise model without any term would give zero standard errors: use the residual.
+    let noise = opts.noise.as_ref().filter(|nz| !noise_is_empty(nz));
+    let (cov_eq, method) = match noise {
         #[cfg(feature = "sim")]
         Some(noise) => {
             let m = noise_cov::jt_sigma_j(noise, &eq, dt).ok_or_else(|| {
@@ -511,7 +514,7 @@ pub fn calibrate(rec: &Recording, opts: &Options) -> Result<Calibration, CalibEr
         calibrated_k: (t_min, t_max),
         tdot_max_k_s: tdot_max,
         residual_rms_rad_s: residual_rms,
-        predicted_rms_rad_s: predicted_rms(opts.noise.as_ref(), dt),
+        predicted_rms_rad_s: predicted_rms(noise, dt),
         samples: n,
         used,
         excluded_saturated,
@@ -546,6 +549,16 @@ impl Calibration {
             calibrated_k: self.calibrated_k,
         }
     }
+}
+
+/// True if `n` has no noise term at all.
+fn noise_is_empty(n: &Noise) -> bool {
+    n.quantization_rad == 0.0
+        && n.arw_rad_per_sqrt_s == 0.0
+        && n.bias_instability_rad_s == 0.0
+        && n.rrw_rad_per_s_sqrt_s == 0.0
+        && n.rate_ramp_rad_s2 == 0.0
+        && n.gauss_markov.iter().all(|g| g.sigma_rad_s == 0.0)
 }
 
 #[cfg(feature = "sim")]
