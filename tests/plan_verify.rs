@@ -76,8 +76,22 @@ fn mean(v: &[f64]) -> f64 {
     v.iter().sum::<f64>() / v.len() as f64
 }
 
+/// What one verification measured.
+struct Measured {
+    plan: Plan,
+    /// Worst measured curve error over the τs with ν ≥ 100.
+    curve: f64,
+    /// Measured bias error over the scene, rad/s.
+    bias: f64,
+    summary: String,
+}
+
 /// Simulate, measure, check; returns a one-line summary for the log.
 fn verify(label: &str, model: &GyroModel, scene: &Scene, budget: BudgetSpec) -> String {
+    measure(label, model, scene, budget).summary
+}
+
+fn measure(label: &str, model: &GyroModel, scene: &Scene, budget: BudgetSpec) -> Measured {
     let p: Plan = plan(model, scene, budget).unwrap_or_else(|e| panic!("{label}: {e}"));
     let dt = p.dt;
     let (nf, ef, ton_f) = run(&p.full, scene);
@@ -171,7 +185,7 @@ fn verify(label: &str, model: &GyroModel, scene: &Scene, budget: BudgetSpec) -> 
         assert!(rms < 1e-12, "{label}: nothing pruned yet rate rms {rms:e}");
     }
     let deg_h = 180.0 / std::f64::consts::PI * 3600.0;
-    format!(
+    let summary = format!(
         "{label}: kept {}/{} terms, draws {}->{}; curve err (ν ≥ 100) {:.3e} (pred {:.3e}, budget {}); D/F ratio {:.2}..{:.2} x pred; bias {:.2e} deg/h (budget {:.2e})",
         p.with_fate(Fate::Kept).count(),
         p.terms.len(),
@@ -184,7 +198,13 @@ fn verify(label: &str, model: &GyroModel, scene: &Scene, budget: BudgetSpec) -> 
         worst_ratio.1,
         bias * deg_h,
         p.budget.bias_rad_s * deg_h
-    )
+    );
+    Measured {
+        plan: p,
+        curve: worst_curve,
+        bias,
+        summary,
+    }
 }
 
 fn example_scenes(max_samples: f64) {
@@ -305,4 +325,117 @@ fn hard_scenes() {
     );
     eprintln!("{}", verify("vg910q/shock", &vg, &shock, tight));
     eprintln!("{}", verify("full/shock", &full, &shock, tight));
+}
+
+/// Wall time per sample of `Simulator::fill` for each model (median of `runs`, runs of the
+/// models interleaved so both see the same machine load; one untimed warm-up run each, so
+/// page faults of the output buffer are not counted), ns.
+fn ns_per_sample(models: [&GyroModel; 2], scene: &Scene, len: usize, runs: usize) -> [f64; 2] {
+    let dt = 1.0 / scene.sample_rate_hz;
+    let (mut rate, mut amb) = (Rate::new(&scene.rate), Ambient::new(&scene.ambient));
+    let w: Vec<f64> = (0..len).map(|k| rate.at(k as f64 * dt)).collect();
+    let te: Vec<f64> = (0..len).map(|k| amb.at(k as f64 * dt)).collect();
+    let mut out = vec![Default::default(); len];
+    let mut times = [Vec::new(), Vec::new()];
+    for run in 0..=runs {
+        for (i, model) in models.iter().enumerate() {
+            let mut sim = Simulator::new(model, scene.seed, dt).expect("simulator");
+            let t0 = std::time::Instant::now();
+            sim.fill(&w, &te, &mut out).expect("fill");
+            std::hint::black_box(&out);
+            if run > 0 {
+                times[i].push(t0.elapsed().as_secs_f64() * 1e9 / len as f64);
+            }
+        }
+    }
+    times.map(|mut t| {
+        t.sort_by(f64::total_cmp);
+        t[t.len() / 2]
+    })
+}
+
+/// The BENCHMARKS.md table "Scenes: full vs pruned" (generic model, 1 thread).
+/// `cargo test -p sagnac-tests --test plan_verify -- --ignored --nocapture bench_full_vs_pruned`
+#[test]
+#[ignore = "benchmark: prints the BENCHMARKS.md table; about a minute"]
+fn bench_full_vs_pruned() {
+    let deg_h = 180.0 / std::f64::consts::PI * 3600.0;
+    let mut cases: Vec<(String, GyroModel, Scene, BudgetSpec)> = Vec::new();
+    for spec in ["minimal.yaml", "vg910q.yaml", "full.yaml"] {
+        let c = load(spec);
+        for name in c.ir.scene_names().map(str::to_owned).collect::<Vec<_>>() {
+            let s = c.ir.scene(&name).unwrap();
+            let n = s.duration_s * s.sample_rate_hz;
+            let scene = if n > MAX_SAMPLES {
+                c.ir.scene_with_duration(&name, MAX_SAMPLES / s.sample_rate_hz)
+                    .unwrap()
+                    .unwrap()
+            } else {
+                s
+            };
+            cases.push((
+                format!("{spec}/{name}"),
+                c.ir.model(),
+                scene,
+                BudgetSpec::default(),
+            ));
+        }
+    }
+    let vg = load("vg910q.yaml").ir.model();
+    let full = load("full.yaml").ir.model();
+    let fast = hard_scene(
+        "10kHz_10s",
+        1e4,
+        10.0,
+        RateProfile::Static,
+        constant(298.15),
+    );
+    let slow = hard_scene(
+        "1Hz_30d",
+        1.0,
+        30.0 * 86_400.0,
+        RateProfile::Static,
+        constant(293.15),
+    );
+    cases.push((
+        "full.yaml/10kHz_10s".into(),
+        full.clone(),
+        fast.clone(),
+        BudgetSpec::default(),
+    ));
+    cases.push((
+        "vg910q.yaml/10kHz_10s".into(),
+        vg.clone(),
+        fast,
+        BudgetSpec::default(),
+    ));
+    cases.push((
+        "vg910q.yaml/1Hz_30d".into(),
+        vg,
+        slow,
+        BudgetSpec::default(),
+    ));
+    println!(
+        "| scene | samples | terms kept / total | normals per sample full → pruned | ns/sample full | ns/sample pruned | speed-up | ADEV error measured (budget) | bias error measured, deg/h (budget, 3σ) |"
+    );
+    println!("|---|---|---|---|---|---|---|---|---|");
+    for (label, model, scene, budget) in cases {
+        let m = measure(&label, &model, &scene, budget);
+        let p = &m.plan;
+        let len = (p.samples as usize).min(1_000_000);
+        let [tf, tp] = ns_per_sample([&p.full, &p.pruned], &scene, len, 5);
+        println!(
+            "| {label} | {} | {} / {} | {} → {} | {tf:.1} | {tp:.1} | {:.2}x | {:.2} % ({:.1} %) | {:.1e} ({:.1e}) |",
+            p.samples,
+            p.with_fate(Fate::Kept).count(),
+            p.terms.len(),
+            p.draws.0,
+            p.draws.1,
+            tf / tp,
+            100.0 * m.curve,
+            100.0 * p.budget.adev_rel,
+            m.bias.abs() * deg_h,
+            p.budget.bias_rad_s * deg_h,
+        );
+    }
 }
