@@ -115,3 +115,42 @@ fn errors_exit_1() {
         .unwrap();
     assert_eq!(out.status.code(), Some(3));
 }
+
+/// The code generator consumes a pruned model as it is: one GM term per kept slot, each with
+/// its slot index (its stream id), none for the zeroed ones, and the folded ARW.
+#[test]
+fn pruned_models_generate_with_their_stream_slots() {
+    use sagnac_compiler::codegen::{Docs, Options, format_file, generate_model};
+    for (spec, scene) in [("vg910q.yaml", "ins_flight"), ("full.yaml", "manoeuvre")] {
+        let c = sagnac_compiler::compile_file(&root().join("spec").join(spec))
+            .unwrap_or_else(|d| panic!("{}", d.render_plain()));
+        let p = sagnac_compiler::plan::plan_scene(&c.ir, scene)
+            .unwrap()
+            .unwrap();
+        let rt_scene = c.ir.scene(scene).unwrap();
+        let g = generate_model(
+            &p.pruned,
+            Some(&rt_scene),
+            &Docs::default(),
+            &Options::new(spec),
+        )
+        .unwrap_or_else(|d| panic!("{}", d.render_plain()));
+        let src = format_file(&g, &Options::new(spec));
+        for (i, gm) in p.pruned.noise.gauss_markov.iter().enumerate() {
+            let doc = format!("Gauss–Markov term {i}:");
+            assert_eq!(
+                src.contains(&doc),
+                gm.sigma_rad_s > 0.0,
+                "{spec}/{scene}: slot {i} (σ {:e})",
+                gm.sigma_rad_s
+            );
+        }
+        assert!(
+            p.pruned
+                .noise
+                .gauss_markov
+                .iter()
+                .any(|g| g.sigma_rad_s == 0.0)
+        );
+    }
+}
