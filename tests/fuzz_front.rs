@@ -224,13 +224,20 @@ fn front_end(src: &str) -> Result<(), TestCaseError> {
             prop_assert!(!checked.warnings.has_errors());
             let _ = checked.warnings.render_plain();
             let _ = checked.ir.to_string();
-            let model = format!("{:?}", checked.ir.model());
+            // Debug prints a non-finite f64 as `NaN`/`inf`; blank the names, which are free text.
+            let mut model = checked.ir.model();
+            model.name.clear();
+            let model = format!("{model:?}");
             prop_assert!(
                 !model.contains("NaN") && !model.contains("inf"),
                 "non-finite model: {model}"
             );
             for name in checked.ir.scene_names() {
-                let scene = format!("{:?}", checked.ir.scene(name));
+                let mut scene = checked.ir.scene(name);
+                if let Some(s) = scene.as_mut() {
+                    s.name.clear();
+                }
+                let scene = format!("{scene:?}");
                 prop_assert!(
                     !scene.contains("NaN") && !scene.contains("inf"),
                     "non-finite scene {name}"
