@@ -39,6 +39,87 @@ def num(s):
         return float("nan")
 
 
+def svg(path, title, xlabel, ylabel, series):
+    """A log-log scatter/line plot as plain SVG. series: [(name, colour, [(x, y, label)])]."""
+    import math
+    pts = [(x, y) for _, _, ps in series for x, y, _ in ps if x > 0 and y > 0]
+    if not pts:
+        return False
+    lx = [math.log10(x) for x, _ in pts]
+    ly = [math.log10(y) for _, y in pts]
+    x0, x1 = math.floor(min(lx)), math.ceil(max(lx))
+    y0, y1 = math.floor(min(ly)), math.ceil(max(ly))
+    x1, y1 = max(x1, x0 + 1), max(y1, y0 + 1)
+    W, H, L, R, T, B = 640, 420, 70, 170, 40, 50
+
+    def X(v):
+        return L + (math.log10(v) - x0) / (x1 - x0) * (W - L - R)
+
+    def Y(v):
+        return H - B - (math.log10(v) - y0) / (y1 - y0) * (H - T - B)
+
+    o = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{W}" height="{H}" '
+         f'font-family="sans-serif" font-size="12">',
+         f'<rect width="{W}" height="{H}" fill="white"/>',
+         f'<text x="{W / 2}" y="20" text-anchor="middle" font-size="14">{title}</text>']
+    for e in range(x0, x1 + 1):
+        x = L + (e - x0) / (x1 - x0) * (W - L - R)
+        o.append(f'<line x1="{x}" y1="{T}" x2="{x}" y2="{H - B}" stroke="#ddd"/>')
+        o.append(f'<text x="{x}" y="{H - B + 16}" text-anchor="middle">1e{e}</text>')
+    for e in range(y0, y1 + 1):
+        y = H - B - (e - y0) / (y1 - y0) * (H - T - B)
+        o.append(f'<line x1="{L}" y1="{y}" x2="{W - R}" y2="{y}" stroke="#ddd"/>')
+        o.append(f'<text x="{L - 6}" y="{y + 4}" text-anchor="end">1e{e}</text>')
+    o.append(f'<text x="{(L + W - R) / 2}" y="{H - 12}" text-anchor="middle">{xlabel}</text>')
+    o.append(f'<text x="16" y="{(T + H - B) / 2}" text-anchor="middle" '
+             f'transform="rotate(-90 16 {(T + H - B) / 2})">{ylabel}</text>')
+    for i, (name, colour, ps) in enumerate(series):
+        ps = [(x, y, lab) for x, y, lab in ps if x > 0 and y > 0]
+        if len(ps) > 1:
+            d = " ".join(f"{X(x):.1f},{Y(y):.1f}" for x, y, _ in ps)
+            o.append(f'<polyline points="{d}" fill="none" stroke="{colour}"/>')
+        for x, y, lab in ps:
+            o.append(f'<circle cx="{X(x):.1f}" cy="{Y(y):.1f}" r="4" fill="{colour}"/>')
+            if lab:
+                o.append(f'<text x="{X(x) + 6:.1f}" y="{Y(y) - 6:.1f}" fill="{colour}">{lab}</text>')
+        o.append(f'<circle cx="{W - R + 14}" cy="{T + 10 + 18 * i}" r="4" fill="{colour}"/>')
+        o.append(f'<text x="{W - R + 22}" y="{T + 14 + 18 * i}">{name}</text>')
+    o.append("</svg>")
+    with open(path, "w") as f:
+        f.write("\n".join(o) + "\n")
+    return True
+
+
+def rows(md, prefix):
+    return [[c.strip() for c in line.strip().strip("|").split("|")]
+            for line in md.splitlines() if line.startswith("| " + prefix)]
+
+
+def plots(sec, root):
+    """SVG plots next to BENCHMARKS.md (bench/plots/); returns Markdown image links."""
+    import os
+    os.makedirs(f"{root}/bench/plots", exist_ok=True)
+    links = {}
+    gm = rows(sec["1"], "GM sum")
+    ka = rows(sec["1"], "Kasdin")
+    win = [(num(r[2]), num(r[4]), r[0].replace("GM sum, ", "").replace(" (default)", "")) for r in gm]
+    inner = [(num(r[2]), num(r[6]), "") for r in gm]
+    kas = [(num(r[1 + 1]), 0.02, "Kasdin " + r[0].split("2^")[-1]) for r in ka]
+    if svg(f"{root}/bench/plots/bias_instability.svg",
+           "Bias-instability generator: cost against ADEV error",
+           "ns per sample (thread CPU time)", "max |ADEV/(0.664 B) - 1| [%]",
+           [("GM sum, window 0.1-1e4 s", "#1f77b4", win),
+            ("GM sum, 1-1000 s", "#ff7f0e", inner),
+            ("Kasdin FFT (table bound)", "#2ca02c", kas)]):
+        links["1"] = "![BI generator: cost against error](bench/plots/bias_instability.svg)\n"
+    sc = rows(sec["6"], "")
+    pr = [(num(r[2]), num(r[10]), r[0]) for r in sc if len(r) > 10 and r[1] == "pruned"]
+    if svg(f"{root}/bench/plots/scaling.svg", "Simulate + OADEV + identify at 1 kHz (pruned, generated)",
+           "samples", "wall time [s]", [("total", "#d62728", pr)]):
+        links["6"] = "![Scaling](bench/plots/scaling.svg)\n"
+    return links
+
+
 def main():
     out, target = sys.argv[1], sys.argv[2]
     sec = {k: open(f"{out}/{k}.md").read() for k in ["1", "2", "4", "5", "6"]}
@@ -76,8 +157,12 @@ def main():
                 "with each table. The user-facing summary is docs/accuracy.md.\n\n"
                 "## Goals\n\n| goal | measured | |\n|---|---|---|\n")
         f.write("\n".join(goals) + "\n\n")
+        import os
+        links = plots(sec, os.path.dirname(os.path.abspath(target)))
         for k in ["1", "2", "4", "5", "6"]:
             f.write(sec[k].rstrip() + "\n\n")
+            if k in links:
+                f.write(links[k] + "\n")
         f.write(KEPT)
 
 

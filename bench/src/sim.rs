@@ -58,12 +58,17 @@ pub fn floor_s(n: usize, d: usize) -> f64 {
 /// Measured same-seed errors of the pruned model: max over the plan's τ grid of
 /// ADEV(full − pruned)/ADEV_full(theory). (The bias side is measured over many seeds in the
 /// planner's own section of BENCHMARKS.md.)
-fn measured(p: &Plan, scene: &Scene) -> Result<(f64, usize), String> {
+fn measured(p: &Plan, scene: &Scene, adc: bool) -> Result<(f64, usize), String> {
     let n = (p.samples as usize).min(N_ERR);
     let mut full = vec![0.0; n];
     let mut pruned = vec![0.0; n];
-    generic(&p.full, scene, scene.seed, &mut full);
-    generic(&p.pruned, scene, scene.seed, &mut pruned);
+    let (mut mf, mut mp) = (p.full.clone(), p.pruned.clone());
+    if !adc {
+        mf.output.adc_lsb_v = None;
+        mp.output.adc_lsb_v = None;
+    }
+    generic(&mf, scene, scene.seed, &mut full);
+    generic(&mp, scene, scene.seed, &mut pruned);
     let s0 = p.full.scale_factor_v_per_rad_s;
     let d: Vec<f64> = full
         .iter()
@@ -143,16 +148,24 @@ pub fn run() -> Result<(), String> {
          Measured: one run of the plan's full and pruned models with the scene's seed \
          (generic model, up to {N_ERR} samples): max over the plan's τ grid of \
          ADEV(full − pruned) / ADEV(full, theory). One seed: the measured ratio scatters \
-         around the prediction by its own χ² spread (largest at the longest τ).\n"
+         around the prediction by its own χ² spread (largest at the longest τ). The \
+         *ADC rounding off* column repeats the run with the output chain's ADC removed from \
+         both models: rounding two slightly different signals to the LSB adds a difference \
+         the plan does not model.\n"
     );
     println!(
-        "| spec | scene | samples | budget ADEV / 3σ bias [deg/h] | predicted max ADEV change | predicted diff/ADEV | measured diff/ADEV | predicted 3σ bias [deg/h] |"
+        "| spec | scene | samples | budget ADEV / 3σ bias [deg/h] | predicted max ADEV change | predicted diff/ADEV | measured diff/ADEV | measured, ADC rounding off | predicted 3σ bias [deg/h] |"
     );
-    println!("|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|");
     for (spec, name, p, scene) in &errs {
-        let (ratio, n) = measured(p, scene)?;
+        let (ratio, n) = measured(p, scene, true)?;
+        let no_adc = if p.full.output.adc_lsb_v.is_some() {
+            format!("{} %", g3(measured(p, scene, false)?.0 * 100.0))
+        } else {
+            "(no ADC)".to_owned()
+        };
         println!(
-            "| {spec} | {name} | {n} | {} % / {} | {} % | {} % | {} % | {} |",
+            "| {spec} | {name} | {n} | {} % / {} | {} % | {} % | {} % | {no_adc} | {} |",
             g3(p.budget.adev_rel * 100.0),
             g3(p.budget.bias_rad_s / DEG_H),
             g3(p.max_curve_err().0 * 100.0),
