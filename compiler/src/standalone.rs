@@ -80,6 +80,13 @@ pub fn standalone_crate(
     } else {
         "1e-3"
     };
+    // An f32 compensator takes and returns f32; the example's sum stays f64.
+    let compensate_line = match opts.float {
+        codegen::Float::F64 => "sum += comp.compensate(u_v, temp_k).rate_rad_s;",
+        codegen::Float::F32 => {
+            "sum += f64::from(comp.compensate(u_v as f32, temp_k as f32).rate_rad_s);"
+        }
+    };
     let example = format!(
         "//! Simulates the {gyro} at rest and compensates its output with the matching compensator.\n\n\
          use {name}::{name}::{{Compensator, Simulator}};\n\n\
@@ -90,7 +97,7 @@ pub fn standalone_crate(
              let mut sum = 0.0;\n    \
              for _ in 0..n {{\n        \
                  {step}\n        \
-                 sum += comp.compensate(u_v, temp_k).rate_rad_s;\n    \
+                 {compensate_line}\n    \
              }}\n    \
              let mean_dph = sum / n as f64 * 180.0 / core::f64::consts::PI * 3600.0;\n    \
              println!(\"{gyro}: mean compensated rate over {{n}} samples: {{mean_dph:.3}} deg/h\");\n\
