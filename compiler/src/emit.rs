@@ -22,6 +22,9 @@ use crate::syntax::{self, Kind, Node};
 pub enum Val {
     Text(String),
     Map(Vec<(String, Val)>),
+    /// Keep the value; set the trailing comment of the key's line to the edit's note (for a
+    /// section whose old comment, e.g. "ILLUSTRATIVE", no longer holds).
+    KeyComment,
 }
 
 /// Set `path` (keys from the root) to `value`, with an optional trailing comment.
@@ -83,6 +86,7 @@ fn apply_one(
                 owner_key = Some(k);
                 node = v;
             }
+            None if *value == Val::KeyComment => return Ok(src.to_string()),
             None => {
                 return insert(src, node, owner_key, &path[depth..], value, note);
             }
@@ -90,6 +94,10 @@ fn apply_one(
     }
     match value {
         Val::Text(t) => Ok(replace(src, node, t, note)),
+        Val::KeyComment => match (owner_key, note) {
+            (Some(k), Some(note)) => Ok(key_comment(src, k, note)),
+            _ => Ok(src.to_string()),
+        },
         Val::Map(entries) => {
             let mut out = src.to_string();
             for (k, v) in entries {
@@ -185,6 +193,21 @@ fn replace(src: &str, n: &Node, text: &str, note: Option<&str>) -> String {
     out
 }
 
+/// Set the comment at the end of the line holding key `k` to `note`.
+fn key_comment(src: &str, k: &Node, note: &str) -> String {
+    let eol = line_end(src, k.span.end);
+    let line = &src[k.span.end..eol];
+    // Only a key whose value starts on the next line (`key:` + comment) is touched.
+    let after_colon = line.trim_start().strip_prefix(':').map(str::trim_start);
+    match after_colon {
+        Some(rest) if rest.is_empty() || rest.starts_with('#') => {
+            let colon = k.span.end + line.find(':').unwrap_or(0) + 1;
+            format!("{}  # {note}{}", &src[..colon], &src[eol..])
+        }
+        _ => src.to_string(),
+    }
+}
+
 /// Insert `path` (its first key missing from the mapping `map`) with `value`.
 fn insert(
     src: &str,
@@ -261,6 +284,8 @@ fn render(out: &mut String, indent: usize, key: &str, v: &Val, note: Option<&str
                 render(out, indent + 2, k, v, note);
             }
         }
+        // Nothing to insert for a key that does not exist.
+        Val::KeyComment => {}
     }
 }
 
@@ -368,6 +393,13 @@ pub fn thermal_edits(fit: &ThermalFit, has_thermal: bool, note: &str) -> Vec<Edi
             path: p("reference"),
             value: Val::Text(format!("{} degC", num(fit.t_ref_k - KELVIN_0C))),
             note: None,
+        });
+    }
+    if has_thermal {
+        edits.push(Edit {
+            path: vec!["model".into(), "thermal".into()],
+            value: Val::KeyComment,
+            note: Some(format!("eq. 7-8 — {note}")),
         });
     }
     // Round the range outwards at 1 mK so the written range contains every fitted sample.
@@ -482,6 +514,11 @@ pub fn noise_edits(fit: &NoiseFit, bi_is_map: bool, note: &str) -> Vec<Edit> {
             ));
         }
     }
+    edits.push(Edit {
+        path: vec!["model".into(), "noise".into()],
+        value: Val::KeyComment,
+        note: Some(note.into()),
+    });
     if !se_entries.is_empty() {
         edits.push(Edit {
             path: vec!["model".into(), "noise".into(), "std_err".into()],
@@ -522,6 +559,17 @@ mod tests {
         assert!(
             out.ends_with("    sf_tdot: [0, 20 ppm/(K/min)]  # fitted\n"),
             "{out}"
+        );
+        let edits = vec![Edit {
+            path: vec!["model".into(), "thermal".into()],
+            value: Val::KeyComment,
+            note: Some("calibrated".into()),
+        }];
+        let src = SPEC.replace("  thermal:\n", "  thermal:   # ILLUSTRATIVE\n");
+        let out2 = apply("t.yaml", &src, Path::new("."), &edits).unwrap();
+        assert!(
+            out2.contains("  thermal:  # calibrated\n    warmup"),
+            "{out2}"
         );
         let ir = crate::compile_str("t.yaml", &out, Path::new("."))
             .unwrap()
