@@ -123,6 +123,9 @@ def plots(sec, root):
 def main():
     out, target = sys.argv[1], sys.argv[2]
     sec = {k: open(f"{out}/{k}.md").read() for k in ["1", "2", "4", "5", "6"]}
+    global LOAD6
+    m = re.search(r"load average ([0-9.]+)", sec["6"])
+    LOAD6 = m.group(1) if m else "?"
     goals = []
     r = cells(sec["2"], "spec/vg910q.yaml", "static_day")
     if r:
@@ -132,17 +135,19 @@ def main():
                      f"for {r[2].split('→')[-1]} draws) | {'met' if ratio <= 2 else 'missed'} |")
     r = cells(sec["5"], "| 1e+07")
     if r:
-        ratio, rel = num(r[4]), num(r[7])
-        ok = ratio >= 10 and rel <= 1e-9
+        ratio, wall, rel = num(r[4]), num(r[6]), num(r[8])
+        verdict = ("met" if ratio >= 10 else "met with 2 threads (wall), missed on 1 thread"
+                   if wall >= 10 else "missed") if rel <= 1e-9 else "missed (values differ)"
         goals.append(f"| OADEV ≥ 10× faster than allantools at ≤ 1e-9 relative, 1e7 samples "
-                     f"| {r[4]} (CPU time, 1 thread), max relative difference {r[7]} "
-                     f"| {'met' if ok else 'missed'} |")
+                     f"| {r[4]} on 1 thread (CPU time), {r[6]} with 2 threads (wall, same load); "
+                     f"max relative difference {r[8]} | {verdict} |")
     r = cells(sec["6"], "| 24h | pruned")
     if r:
         total = num(r[10])
         goals.append(f"| 24 h at 1 kHz: simulate + all-octave OADEV + identify < 10 s wall "
-                     f"| {r[10]} s ({r[7]} + {r[8]} + {r[9]} s), peak RSS {r[11]} MB "
-                     f"| {'met' if total < 10 else 'missed'} |")
+                     f"| {r[10]} s wall ({r[7]} + {r[8]} + {r[9]} s) at load {LOAD6}; process CPU "
+                     f"{r[12] if len(r) > 12 else '?'} s per run; peak RSS {r[11]} MB "
+                     f"| {'met' if total < 10 else 'missed (see §6)'} |")
     with open(target, "w") as f:
         f.write("# Benchmarks: speed against error\n\n"
                 "Regenerate everything with **`bash bench/run.sh`** (from the repository root; "
@@ -168,4 +173,5 @@ def main():
 
 if __name__ == "__main__":
     KEPT = kept(sys.argv[2])
+    LOAD6 = "?"
     main()

@@ -35,9 +35,10 @@ row() { # label variant reps
     local t="$OUT/time-$1-$2.txt"
     local r
     r="$(/usr/bin/time -v "$BIN" scale "$1" "$2" "$3" 2> "$t")"
-    local rss
+    local rss cpu
     rss="$(awk -F': ' '/Maximum resident set size/ {printf "%.0f", $2/1024}' "$t")"
-    echo "$r $rss |"
+    cpu="$(awk -F': ' '/User time/ {u=$2} /System time/ {s=$2} END {printf "%.3g", (u+s)/'"$3"'}' "$t")"
+    echo "$r $rss | $cpu |"
 }
 {
     echo "## 6. Scaling: simulate + all-octave OADEV + identify at 1 kHz"
@@ -50,16 +51,21 @@ row() { # label variant reps
     echo "and \`identify\` (weighted NNLS, m ≤ N/4). *pruned*: generated simulator of the plan's"
     echo "pruned model; *gen*: generated simulator of the spec's model; *generic2*: runtime model"
     echo "of the pruned plan with \`fill_parallel\` on 2 threads. Stage times are wall-clock medians of"
-    echo "REPS runs in one process; peak RSS is that process's maximum."
+    echo "REPS runs in one process; peak RSS is that process's maximum; process CPU is"
+    echo "(user + system) / REPS from \`/usr/bin/time\` — on the shared machine it is the load-independent"
+    echo "figure (the sum over both threads where two are used)."
     echo
-    echo "| duration | variant | samples | draws/sample | τ | identified (true: Q 0.14, N 0.04, B 1, K 1.25) | runs | simulate + θ s | OADEV + CIs s | identify s | total s | peak RSS MB |"
-    echo "|---|---|---|---|---|---|---|---|---|---|---|---|"
+    echo "| duration | variant | samples | draws/sample | τ | identified (true: Q 0.14, N 0.04, B 1, K 1.25) | runs | simulate + θ s | OADEV + CIs s | identify s | total s | peak RSS MB | process CPU s |"
+    echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|"
     row 1h pruned 5
     row 24h pruned 5
     row 24h gen 1
     row 24h generic2 1
     if [ -z "${SKIP_7D:-}" ]; then
         row 7d pruned 1
+    elif grep -q '^| 7d |' BENCHMARKS.md 2>/dev/null; then
+        # Keep the last measured 7-day row, marked as such.
+        grep '^| 7d |' BENCHMARKS.md | sed 's/| 7d |/| 7d (earlier run of this script) |/'
     fi
     echo
 } > "$OUT/6.md"

@@ -76,14 +76,16 @@ def main():
           "`deviations(Oadev, octave)` on the same .npy file (white noise + random walk + "
           "offset 10, f64). Medians of 5 runs after a warm-up. CPU = process CPU time "
           "(allantools, single-threaded numpy) or thread CPU time (sagnac, 1 thread); the "
-          "machine is shared, so CPU times are the comparable figures.\n\n")
+          "machine is shared, so CPU times are the comparable single-thread figures; the wall "
+          "ratio sets sagnac's default 2 threads against allantools under the same load.\n\n")
         w("| N | τ compared (sagnac τ) | allantools CPU s (wall) | sagnac 1 thread CPU s (wall) "
-          "| CPU ratio | sagnac 2 threads wall s | sagnac + CIs (EDF, noise id), 2 threads wall s "
-          "| max rel. difference |\n|---|---|---|---|---|---|---|---|\n")
+          "| CPU ratio | sagnac 2 threads wall s | wall ratio, 2 threads | sagnac + CIs (EDF, noise id), 2 threads wall s "
+          "| max rel. difference |\n|---|---|---|---|---|---|---|---|---|\n")
         for n, nc, nt, cpu, wall, s, rel, _rs, _cg in rows:
             w(f"| {n:.0e} | {nc} ({nt}) | {cpu:.3g} ({wall:.3g}) | {s['oadev_1thread_cpu_s']:.3g} "
               f"({s['oadev_1thread_wall_s']:.3g}) | {cpu / s['oadev_1thread_cpu_s']:.3g}× "
-              f"| {s['oadev_2threads_wall_s']:.3g} | {s['allan_with_ci_2threads_wall_s']:.3g} "
+              f"| {s['oadev_2threads_wall_s']:.3g} | {wall / s['oadev_2threads_wall_s']:.3g}× "
+              f"| {s['allan_with_ci_2threads_wall_s']:.3g} "
               f"| {rel:.2e} |\n")
         w("\nStrided overlap (difference every m/8 samples), 2 threads, against the fully "
           "overlapping OADEV: speed against confidence-interval width (Greenhall EDF with the "

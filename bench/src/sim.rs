@@ -97,8 +97,8 @@ pub fn run() -> Result<(), String> {
     println!("## 2–3. The whole simulator per example scene, and the floor\n");
     println!("Machine: {}.", machine_line());
     println!(
-        "Command: `sagnac-bench sim` (bench/src/sim.rs). Per scene: {N_TIME} samples (or the \
-         whole scene) of `u`, median of 5 runs, single thread. *generic*: the runtime's \
+        "Command: `sagnac-bench sim` (bench/src/sim.rs). Per scene: {N_TIME} samples of `u` (short scenes: \
+         repeated runs of the whole scene), thread CPU time, median of 5 runs, single thread. *generic*: the runtime's \
          `SceneSim` over the spec's model; *gen*: the code generator's scene simulator of the \
          same model (bit-identical — checked here on every run); *pruned*: the generated \
          simulator of the planner's pruned model (default budget; its values are in the next table). \
@@ -114,17 +114,31 @@ pub fn run() -> Result<(), String> {
         let (model, scene) = load(sb.spec, sb.scene)?;
         let p = plan(&model, &scene, BudgetSpec::default())?;
         let n = (p.samples as usize).min(N_TIME);
+        // Short scenes are run several times so every timed run has ≥ N_TIME samples.
+        let passes = N_TIME.div_ceil(n);
         let mut a = vec![0.0; n];
         let mut b = vec![0.0; n];
-        let t_generic = median_s(|| generic(&model, &scene, scene.seed, &mut a));
-        let t_gen = median_s(|| (sb.generated)(scene.seed, &mut b));
+        let t_generic = median_s(|| {
+            for _ in 0..passes {
+                generic(&model, &scene, scene.seed, &mut a)
+            }
+        });
+        let t_gen = median_s(|| {
+            for _ in 0..passes {
+                (sb.generated)(scene.seed, &mut b)
+            }
+        });
         let same = a.iter().zip(&b).all(|(x, y)| x.to_bits() == y.to_bits());
-        let t_pruned = median_s(|| (sb.pruned)(scene.seed, &mut b));
+        let t_pruned = median_s(|| {
+            for _ in 0..passes {
+                (sb.pruned)(scene.seed, &mut b)
+            }
+        });
         let d_full = draws(&model);
         let d_pruned = p.draws.1;
-        let f_full = floor_s(n, d_full);
-        let f_pruned = floor_s(n, d_pruned);
-        let ns = |t: f64| t / n as f64 * 1e9;
+        let f_full = floor_s(n * passes, d_full);
+        let f_pruned = floor_s(n * passes, d_pruned);
+        let ns = |t: f64| t / (n * passes) as f64 * 1e9;
         let ratio = |t: f64, f: f64| if f > 0.0 { g3(t / f) } else { "—".into() };
         println!(
             "| {} | {} | {d_full}→{d_pruned} | {} | {} | {} | {} / {} | {} | {} | {} |",
