@@ -297,8 +297,8 @@ fn run_inner(args: &Args) -> Result<(), (u8, String)> {
             if n == 0 {
                 break;
             }
-            for i in 0..n {
-                row(&samples[i], terms.get(i), &mut values);
+            for (i, sample) in samples[..n].iter().enumerate() {
+                row(sample, terms.get(i), &mut values);
                 sink.write_row(&values)?;
             }
             bar.inc(n as u64);

@@ -1,13 +1,10 @@
 //! build.rs API of sagnac.
 //!
+//! In `build.rs`:
 //! ```no_run
-//! // build.rs
-//! fn main() {
-//!     sagnac_build::Builder::new().spec("specs/vg910q.yaml").compile_or_exit();
-//! }
-//! // src/lib.rs
-//! // include!(concat!(env!("OUT_DIR"), "/sagnac/vg910q.rs"));
+//! sagnac_build::Builder::new().spec("specs/vg910q.yaml").compile_or_exit();
 //! ```
+//! and in `src/lib.rs`: `include!(concat!(env!("OUT_DIR"), "/sagnac/vg910q.rs"));`
 //!
 //! Each spec becomes `$OUT_DIR/sagnac/<module>.rs`, written only when its contents change so
 //! downstream crates are not rebuilt needlessly; `cargo::rerun-if-changed` is printed for every
