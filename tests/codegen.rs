@@ -36,6 +36,7 @@ fn options(spec: &str, scene: Option<&str>, float: Float, simulator: bool) -> Op
         float,
         spec_label: format!("spec/{spec}"),
         simulator,
+        plan: false,
     }
 }
 

@@ -31,6 +31,9 @@ pub struct Args {
     /// Precision of the compensator.
     #[arg(long, value_enum, default_value_t = Precision::F64)]
     pub float: Precision,
+    /// With --scene: generate the scene's pruned model (see `sagnac plan`).
+    #[arg(long, requires = "scene")]
+    pub plan: bool,
     /// Path dependency on sagnac-runtime, relative to --out.
     #[arg(long)]
     pub runtime_path: Option<String>,
@@ -63,6 +66,7 @@ pub fn run(args: Args) -> u8 {
         },
         spec_label: display_spec(&args.spec),
         simulator: true,
+        plan: args.plan,
     };
     let runtime = match &args.runtime_path {
         Some(p) => RuntimeDep::Path(p.clone()),

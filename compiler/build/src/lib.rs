@@ -21,6 +21,7 @@ struct Job {
     spec: PathBuf,
     scene: Option<String>,
     name: Option<String>,
+    plan: bool,
 }
 
 /// Configures and runs code generation from build.rs.
@@ -86,6 +87,7 @@ impl Builder {
             spec: path.as_ref().to_path_buf(),
             scene: None,
             name: None,
+            plan: false,
         });
         self
     }
@@ -94,6 +96,15 @@ impl Builder {
     pub fn scene(mut self, scene: impl Into<String>) -> Self {
         if let Some(job) = self.jobs.last_mut() {
             job.scene = Some(scene.into());
+        }
+        self
+    }
+
+    /// Generates the last added spec's scene as planned: only what the scene needs (see
+    /// `sagnac plan`). Needs [`scene`](Self::scene).
+    pub fn plan(mut self) -> Self {
+        if let Some(job) = self.jobs.last_mut() {
+            job.plan = true;
         }
         self
     }
@@ -166,6 +177,7 @@ impl Builder {
                 float: self.float,
                 spec_label: job.spec.display().to_string(),
                 simulator: self.simulator,
+                plan: job.plan,
             };
             let generated = codegen::generate(&checked, &opts).map_err(|d| Error::Spec {
                 spec: job.spec.clone(),

@@ -64,6 +64,7 @@ struct Args {
     scene: Option<LitStr>,
     name: Option<Ident>,
     float: Float,
+    plan: bool,
 }
 
 impl Parse for Args {
@@ -74,6 +75,7 @@ impl Parse for Args {
             scene: None,
             name: None,
             float: Float::F64,
+            plan: false,
         };
         while !input.is_empty() {
             input.parse::<Token![,]>()?;
@@ -85,6 +87,7 @@ impl Parse for Args {
             match key.to_string().as_str() {
                 "scene" => args.scene = Some(input.parse()?),
                 "name" => args.name = Some(input.parse()?),
+                "plan" => args.plan = input.parse::<syn::LitBool>()?.value,
                 "float" => {
                     let ty: Ident = input.parse()?;
                     args.float = match ty.to_string().as_str() {
@@ -97,7 +100,7 @@ impl Parse for Args {
                     return Err(syn::Error::new(
                         key.span(),
                         format!(
-                            "unknown argument `{other}`; expected `scene = \"...\"`, `name = ident` or `float = f32|f64`"
+                            "unknown argument `{other}`; expected `scene = \"...\"`, `name = ident`, `float = f32|f64` or `plan = true`"
                         ),
                     ));
                 }
@@ -126,6 +129,7 @@ fn expand(krate: TokenStream, simulator: bool, args: Args) -> TokenStream {
         float: args.float,
         spec_label: rel.clone(),
         simulator,
+        plan: args.plan,
     };
     let result = sagnac_compiler::compile_file_named(&path, &rel)
         .and_then(|checked| codegen::generate(&checked, &opts).map(|g| (checked, g)));

@@ -57,6 +57,9 @@ pub struct Options {
     pub spec_label: String,
     /// `false`: emit only the `no_std` compensator (firmware builds).
     pub simulator: bool,
+    /// Generate the scene's pruned model (`crate::plan`): terms the scene cannot see are
+    /// folded or dropped against its budget. Needs `scene`.
+    pub plan: bool,
 }
 
 impl Options {
@@ -69,6 +72,7 @@ impl Options {
             float: Float::F64,
             spec_label: spec_label.into(),
             simulator: true,
+            plan: false,
         }
     }
 }
@@ -102,6 +106,27 @@ pub fn generate(checked: &Checked, opts: &Options) -> Result<Generated, Diagnost
         },
     };
     let docs = Docs::from_ir(ir, opts.scene.as_deref());
+    if opts.plan {
+        let Some(name) = opts.scene.as_deref() else {
+            return Err(error(Diagnostic::error(
+                &ir.file,
+                0..0,
+                "`plan` needs a scene: the plan decides what that scene needs",
+            )));
+        };
+        let plan = match crate::plan::plan_scene(ir, name) {
+            Some(Ok(plan)) => plan,
+            Some(Err(m)) => {
+                let msg = format!("cannot plan scene `{name}`: {m}");
+                return Err(error(Diagnostic::error(&ir.file, 0..0, msg)));
+            }
+            None => {
+                let msg = format!("no scene named `{name}`");
+                return Err(error(Diagnostic::error(&ir.file, 0..0, msg)));
+            }
+        };
+        return generate_model(&plan.pruned, scene.as_ref(), &docs, opts);
+    }
     generate_model(&ir.model(), scene.as_ref(), &docs, opts)
 }
 
