@@ -108,7 +108,9 @@ fn noisy_curve_within_confidence_interval() {
         let fit = identify(&pts, Kind::Oadev).unwrap();
         for (t, want) in [(fit.q, Q), (fit.n, N), (fit.b, B), (fit.k, K)] {
             total += 1;
-            if t.std_err.is_some_and(|se| (t.value - want).abs() <= 3.29 * se) {
+            if t.std_err
+                .is_some_and(|se| (t.value - want).abs() <= 3.29 * se)
+            {
                 inside += 1;
             }
         }

@@ -9,7 +9,14 @@ use super::value::{Expect, Sign, quantity};
 use crate::ir::{AmbientProfile, Budget, Model, Quantity, RateProfile, Scene, SineComponent};
 use crate::syntax::{Kind, Node};
 
-const SCENE_KEYS: &[&str] = &["sample_rate", "duration", "rate", "ambient", "seed", "budget"];
+const SCENE_KEYS: &[&str] = &[
+    "sample_rate",
+    "duration",
+    "rate",
+    "ambient",
+    "seed",
+    "budget",
+];
 const SAMPLE_RATE: Expect = Expect::new("sample rate", "Hz", "100 Hz", Sign::Pos);
 const DURATION: Expect = Expect::new("duration", "s", "24 h", Sign::Pos);
 const RATE: Expect = Expect::new("angular rate", "rad/s", "10 deg/s", Sign::Any);
