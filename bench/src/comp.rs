@@ -1,5 +1,7 @@
 //! (4) Compensator: generic f64, generated f64 and f32, and the Ṫ estimator settings, as
 //! ns/sample against the residual error on the thermal-chamber scene of spec/vg910q.yaml.
+// The timed loops index the recording and the output in step, like firmware would.
+#![allow(clippy::needless_range_loop)]
 
 use std::hint::black_box;
 

@@ -1,5 +1,5 @@
-//! (6) Scaling: simulate (1 kHz, VG910Q at rest) + all-octave OADEV with confidence intervals
-//! + identification, streaming the simulator into θ so only θ (8 B/sample) is held.
+//! (6) Scaling: simulate (1 kHz, VG910Q at rest), then all-octave OADEV with confidence
+//! intervals and identification, streaming the simulator into θ so only θ (8 B/sample) is held.
 //! `scale LABEL [gen|generic2]` prints one Markdown row (bench/run.sh adds wall time and peak
 //! memory from `/usr/bin/time -v`).
 
