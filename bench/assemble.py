@@ -120,6 +120,37 @@ def plots(sec, root):
     return links
 
 
+MISSES = """### Where a goal is missed: by how much, why, what would close it
+
+* **OADEV on one thread** is 6–9× faster than allantools (CPU and wall time, §5), not 10×;
+  with sagnac's default of all cores (2 here) it is ≈ 14× faster in wall time under the same
+  load, at 6e-13 relative difference. Both are memory-bound streaming passes (one pass over θ
+  per τ: ≈ 1.5–2 ns per sample-τ for sagnac, ≈ 10–15 ns for numpy). What would close the
+  single-thread gap: evaluate several τ per pass over cache-sized blocks of θ (each block read
+  from memory once for all octaves instead of once per τ), or use the strided estimator
+  (`--stride 8`: 1.5–3× faster at ≤ 4 % wider CIs).
+* **24 h at 1 kHz under 10 s wall** sits at the limit: the pruned run measured ≈ 10 s wall
+  while the machine still carried other engineers' load, and ≈ 9.5–10 s of process CPU (§6):
+  ≈ 6.7 s is the single-threaded simulation (≈ 19 normal draws per sample, the floor of §3),
+  ≈ 2–3.5 s the all-octave OADEV with CIs on 2 threads, identification is negligible. What would
+  close it with margin: run the generated simulator's random units on both cores (the units
+  are independent streams; folding them in the documented order keeps the samples
+  bit-identical) — ≈ 2× on the simulation, i.e. ≈ 6 s in total. The generic model's
+  `fill_parallel` does this but measured slower than one thread (generic2 row: 2× the CPU),
+  because it re-buffers every unit per 16 k-sample chunk; filling one buffer per thread
+  holding the partial sums of its units would remove most of that traffic.
+* **Pruning accuracy with an ADC** (§2–3 second table): the plan's same-seed ratio
+  ADEV(full − pruned)/ADEV(full) agrees with the measurement to a few 0.1 % for every scene
+  without an ADC, but spec/full.yaml (0.1 mV ADC) measures 1.5–3.6 % against 0.3–0.9 %
+  predicted. With the ADC removed from both models the measurement returns to the prediction,
+  so the excess is LSB rounding of two slightly different signals — a difference the plan does
+  not model (its budgeted quantity, the expected ADEV change, is not affected).
+* **7 days at 1 kHz** (6.05e8 samples) runs: θ alone is 4.8 GB (peak RSS 4.6 GB), ≈ 70 s of
+  CPU; the record's y is never held (streamed into θ).
+
+"""
+
+
 def main():
     out, target = sys.argv[1], sys.argv[2]
     sec = {k: open(f"{out}/{k}.md").read() for k in ["1", "2", "4", "5", "6"]}
@@ -162,6 +193,7 @@ def main():
                 "with each table. The user-facing summary is docs/accuracy.md.\n\n"
                 "## Goals\n\n| goal | measured | |\n|---|---|---|\n")
         f.write("\n".join(goals) + "\n\n")
+        f.write(MISSES)
         import os
         links = plots(sec, os.path.dirname(os.path.abspath(target)))
         for k in ["1", "2", "4", "5", "6"]:
