@@ -7,11 +7,8 @@
 //!
 //! Review a changed snapshot by reading it: the caret must sit under the offending value.
 
+use sagnac_tests::sagnac;
 use std::path::{Path, PathBuf};
-use std::process::Command;
-use std::sync::OnceLock;
-
-use assert_cmd::prelude::*;
 
 /// One corpus file: its name (without `.yaml`), the exit status `sagnac check` must give, and
 /// the `line:col` of every diagnostic in rendering order. A location in another file (a CSV
@@ -126,33 +123,6 @@ fn rendered(name: &str) -> (String, bool) {
         text.replace(&format!("{}/", root.display()), ""),
         has_errors,
     )
-}
-
-/// Build the `sagnac` binary once (this crate cannot depend on a binary) with the cargo that
-/// runs the tests, into the same target dir and profile, where `cargo_bin` finds it.
-fn sagnac() -> Command {
-    static BUILT: OnceLock<()> = OnceLock::new();
-    BUILT.get_or_init(|| {
-        let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-        let status = Command::new(cargo)
-            .args([
-                "build",
-                "--quiet",
-                "--profile",
-                "test",
-                "-p",
-                "sagnac-cli",
-                "--bin",
-                "sagnac",
-            ])
-            .current_dir(workspace())
-            .status()
-            .expect("run cargo build");
-        assert!(status.success(), "building the sagnac binary failed");
-    });
-    let mut c = Command::cargo_bin("sagnac").expect("the sagnac binary was just built");
-    c.current_dir(workspace());
-    c
 }
 
 /// `sagnac check` on one corpus file: exit status, stderr equal to the library's rendering,

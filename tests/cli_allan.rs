@@ -1,34 +1,9 @@
 //! `sagnac allan` end to end: CSV and .npy inputs agree with each other and with the library,
 //! bad CSV lines and NaN samples are reported with their line, the plot is written.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
-use std::sync::OnceLock;
-
 use assert_cmd::assert::OutputAssertExt;
-
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
-}
-
-/// The `sagnac` binary: this crate cannot depend on a binary, so build it once with the cargo
-/// that runs the tests (same target dir and profile directory).
-fn sagnac() -> Command {
-    static BIN: OnceLock<PathBuf> = OnceLock::new();
-    let bin = BIN.get_or_init(|| {
-        let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-        let status = Command::new(cargo)
-            .args(["build", "--quiet", "-p", "sagnac-cli", "--bin", "sagnac"])
-            .current_dir(root())
-            .status()
-            .expect("run cargo build");
-        assert!(status.success(), "building the sagnac binary failed");
-        let exe = std::env::current_exe().expect("test executable path");
-        let dir = exe.parent().and_then(Path::parent).expect("target dir");
-        dir.join(format!("sagnac{}", std::env::consts::EXE_SUFFIX))
-    });
-    Command::new(bin)
-}
+use sagnac_tests::sagnac;
+use std::path::{Path, PathBuf};
 
 fn tmp(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("sagnac-cli-allan-{}", std::process::id()));

@@ -1,45 +1,8 @@
 //! `sagnac check` end to end: the bundled specs pass with the documented summary, bad specs
 //! exit 1 with `file:line:col`, an unreadable file exits 3.
 
+use sagnac_tests::sagnac;
 use std::path::{Path, PathBuf};
-use std::process::Command;
-use std::sync::OnceLock;
-
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
-}
-
-/// The `sagnac` binary. This crate cannot depend on a binary, so build it once with the
-/// cargo that runs the tests, in the test profile (its libraries are already built for
-/// these tests, so only the CLI crate compiles; cargo releases its lock while tests run).
-fn sagnac() -> Command {
-    static BIN: OnceLock<PathBuf> = OnceLock::new();
-    let bin = BIN.get_or_init(|| {
-        let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-        let status = Command::new(cargo)
-            .args([
-                "build",
-                "--quiet",
-                "--profile",
-                "test",
-                "-p",
-                "sagnac-cli",
-                "--bin",
-                "sagnac",
-            ])
-            .current_dir(root())
-            .status()
-            .expect("run cargo build");
-        assert!(status.success(), "building the sagnac binary failed");
-        let exe = std::env::current_exe().expect("test executable path");
-        // target/<profile>/deps/cli_check-HASH → target/<profile>/sagnac
-        let dir = exe.parent().and_then(Path::parent).expect("target dir");
-        dir.join(format!("sagnac{}", std::env::consts::EXE_SUFFIX))
-    });
-    let mut c = Command::new(bin);
-    c.current_dir(root());
-    c
-}
 
 #[test]
 fn vg910q_passes_and_shows_arw_in_both_units() {
