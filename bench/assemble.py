@@ -123,16 +123,17 @@ def plots(sec, root):
 MISSES = """### Where a goal is missed: by how much, why, what would close it
 
 * **OADEV on one thread** is 6–9× faster than allantools (CPU and wall time, §5), not 10×;
-  with sagnac's default of all cores (2 here) it was 8–14× faster in wall time under the same
-  load (8× when the other engineers' load peaked during the run, 14× at load ≈ 3.5; the two
-  threads then compete with them for the 2 cores), at 6e-13 relative difference. Both are memory-bound streaming passes (one pass over θ
+  with sagnac's default of all cores (2 here) it was 5–14× faster in wall time over four runs
+  of this script on the shared machine (the second thread competes with other processes for
+  the 2 cores, and the 2-thread wall time moved 0.19–0.92 s), at 6e-13 relative difference.
+  The goal is therefore not reliably met. Both are memory-bound streaming passes (one pass over θ
   per τ: ≈ 1.5–2 ns per sample-τ for sagnac, ≈ 10–15 ns for numpy). What would close the
   single-thread gap: evaluate several τ per pass over cache-sized blocks of θ (each block read
   from memory once for all octaves instead of once per τ), or use the strided estimator
   (`--stride 8`: 1.5–3× faster at ≤ 4 % wider CIs).
-* **24 h at 1 kHz under 10 s wall** is missed by 3–25 %: the pruned run measured 10.3 s and
-  12.4 s wall in two runs while the machine still carried other engineers' load (load average
-  3.5–5 on 2 cores), and 9.1–9.5 s of process CPU (§6): ≈ 6.7 s is the single-threaded
+* **24 h at 1 kHz under 10 s wall** is at the limit: the pruned run (median of 5) measured
+  9.8 s wall at load average ≈ 1–3 (the table), but 10.3 s and 12.4 s in earlier runs at load
+  3.5–5, with 9.1–9.5 s of process CPU every time (§6): ≈ 6.7 s is the single-threaded
   simulation (≈ 19 normal draws per sample, the floor of §3),
   ≈ 2–3.5 s the all-octave OADEV with CIs on 2 threads, identification is negligible. What would
   close it with margin: run the generated simulator's random units on both cores (the units
