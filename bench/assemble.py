@@ -132,7 +132,7 @@ MISSES = """### Where a goal is missed: by how much, why, what would close it
   from memory once for all octaves instead of once per τ), or use the strided estimator
   (`--stride 8`: 1.5–3× faster at ≤ 4 % wider CIs).
 * **24 h at 1 kHz under 10 s wall** is at the limit: the pruned run (median of 5) measured
-  9.8 s wall at load average ≈ 1–3 (the table), but 10.3 s and 12.4 s in earlier runs at load
+  9.8 s wall at load average ≈ 3 (the table), but 10.3 s and 12.4 s in earlier runs at load
   3.5–5, with 9.1–9.5 s of process CPU every time (§6): ≈ 6.7 s is the single-threaded
   simulation (≈ 19 normal draws per sample, the floor of §3),
   ≈ 2–3.5 s the all-octave OADEV with CIs on 2 threads, identification is negligible. What would
