@@ -4,7 +4,7 @@
 
 use std::vec::Vec;
 
-use super::nnls::nnls;
+use crate::math::nnls::nnls;
 use super::{AllanPoint, Alpha, AnalysisError, Kind};
 
 /// One point of the fit: τ, the variance estimate and its EDF.

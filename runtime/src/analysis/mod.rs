@@ -8,22 +8,20 @@
 //! Units: whatever the rate samples are in (rad/s, deg/s, V …); τ in seconds. The deviations
 //! are in rate units, the identified Q, N, B, K, R in the matching angle/rate units.
 
-mod chi2;
 mod edf;
 mod error;
 mod estimators;
 mod identify;
-mod nnls;
 mod noise_id;
 mod taus;
 mod theta;
 
-pub use chi2::{chi2_cdf, chi2_quantile};
+pub use crate::math::chi2::{chi2_cdf, chi2_quantile};
 pub use edf::{edf, edf_greenhall, edf_simple, edf_strided, edf_table5_oadev, edf_totdev};
 pub use error::AnalysisError;
 pub use estimators::{Kind, RawPoint, deviations, deviations_strided};
 pub use identify::{FitPoint, NoiseFit, Term, fit_points, identify};
-pub use nnls::nnls;
+pub use crate::math::nnls::nnls;
 pub use noise_id::lag1_alpha;
 pub use taus::{ALL_TAUS_LIMIT_S, TauSet, estimated_seconds, max_m, resolve_taus};
 pub use theta::{Phase, RateMean, Theta, ThetaBuilder, rounded_mean};

@@ -29,7 +29,6 @@
 
 #[cfg(feature = "sim")]
 pub mod noise_cov;
-pub mod qr;
 pub mod savgol;
 
 use std::format;
@@ -40,6 +39,9 @@ use std::vec::Vec;
 use crate::model::{Noise, Thermal};
 
 pub use savgol::WindowChoice;
+
+/// Dense least squares; kept at its former path `calibrate::qr`.
+pub use crate::math::qr;
 
 /// Equilibrated condition number above which the fit is refused. A well-designed chamber run
 /// (soaks at both ends, ramps at two rates and both signs, rate steps of both signs) gives

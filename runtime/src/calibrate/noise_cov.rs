@@ -20,7 +20,7 @@ use std::vec;
 use std::vec::Vec;
 
 use crate::model::Noise;
-use crate::noise::{bi_correlation_times, bi_section_sigma};
+use crate::sim::noise::{bi_correlation_times, bi_section_sigma};
 
 /// Accumulate `JᵀΣJ` for `noise` over the columns `cols` (equal length, period `dt`).
 /// Returns `None` if the bias-instability generator settings are unusable.
@@ -67,7 +67,7 @@ pub fn jt_sigma_j(noise: &Noise, cols: &[Vec<f64>], dt: f64) -> Option<Vec<Vec<f
     // One forward pass: JᵀJ (white part), quantization differences, GM cross terms, ramp.
     let phis: Vec<f64> = sections
         .iter()
-        .map(|&(_, tc)| crate::gm::decay(dt / tc))
+        .map(|&(_, tc)| crate::kernel::gm::decay(dt / tc))
         .collect();
     let s2: Vec<f64> = sections.iter().map(|&(s, _)| s * s).collect();
     let mut g = vec![vec![0.0; p]; sections.len()];

@@ -5,9 +5,9 @@
 
 use std::vec::Vec;
 
-use crate::KernelError;
-use crate::gm::{GmSection, check_dt};
-use crate::stream::{Stream, TermId};
+use crate::kernel::KernelError;
+use crate::kernel::gm::{GmSection, check_dt};
+use crate::sim::stream::{Stream, TermId};
 
 /// Quantization (angle) noise: `y_k = (Q/dt)·(w_{k+1} − w_k)`, i.e. differenced white angle
 /// noise `e = Q·w`; AVAR = 3Q²/τ² exactly. The first `w` is drawn at construction.

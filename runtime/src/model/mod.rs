@@ -6,6 +6,9 @@
 //!
 //! Zero means "term absent" for every noise intensity.
 
+mod from_model;
+pub mod profile;
+
 use std::string::String;
 use std::vec::Vec;
 

@@ -37,7 +37,7 @@ pub fn bias_instability_floor(b: f64) -> f64 {
 /// with `1−φ = −expm1(−x)` and `1−φᵐ = −expm1(−m x)`.
 pub fn gm_discrete(s: f64, x: f64, m: u64) -> f64 {
     let mf = m as f64;
-    if x > crate::gm::PHI_CLAMP_X {
+    if x > crate::kernel::gm::PHI_CLAMP_X {
         // White: AVAR of m-averages of white noise.
         return s * s / mf;
     }

@@ -1,14 +1,14 @@
 //! The scene driver: runs a [`Simulator`] over a [`Scene`] (profiles, duration, rate).
 //!
 //! Sample `k` is at `t = k as f64 · dt`, `dt = 1/sample_rate`, `k = 0..round(duration·rate)`;
-//! ω and T_e are the profiles evaluated at `t` ([`crate::profile`]). Output is identical
+//! ω and T_e are the profiles evaluated at `t` ([`crate::model::profile`]). Output is identical
 //! whatever the chunk sizes passed to [`SceneSim::fill`].
 
 use std::vec::Vec;
 
 use crate::model::{GyroModel, Scene};
-use crate::profile::{Ambient, Rate};
-use crate::simulator::{SimError, Simulator, Terms};
+use crate::model::profile::{Ambient, Rate};
+use crate::sim::simulator::{SimError, Simulator, Terms};
 
 /// One sample of a scene.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -100,7 +100,7 @@ impl<'a> SceneSim<'a> {
         (t, self.rate.at(t), self.ambient.at(t))
     }
 
-    fn sample(t: f64, w: f64, te: f64, o: crate::simulator::Output) -> Sample {
+    fn sample(t: f64, w: f64, te: f64, o: crate::sim::simulator::Output) -> Sample {
         Sample {
             t_s: t,
             rate_true_rad_s: w,
@@ -134,7 +134,7 @@ impl<'a> SceneSim<'a> {
             w.push(b);
             te.push(c);
         }
-        let mut out = vec![crate::simulator::Output::default(); n];
+        let mut out = vec![crate::sim::simulator::Output::default(); n];
         // Lengths are equal by construction, so this cannot fail.
         if self.sim.fill_parallel(&w, &te, &mut out, threads).is_err() {
             return 0;

@@ -25,9 +25,9 @@
 //!
 //! Build the same kernels with the same arguments (constants may be folded, but compute
 //! them with these constructors so the bits agree): [`Stream::new`]`(seed, TermId::…)`,
-//! [`Quantization::new`], [`Arw::new`], [`Rrw::new`], [`crate::noise::bias_instability`]
-//! (or [`GmTerm::new`] per section with [`crate::noise::bi_correlation_times`] and
-//! [`crate::noise::bi_section_sigma`]), [`GmTerm::new`] with `TermId::GaussMarkov(i)` for the
+//! [`Quantization::new`], [`Arw::new`], [`Rrw::new`], [`crate::sim::noise::bias_instability`]
+//! (or [`GmTerm::new`] per section with [`crate::sim::noise::bi_correlation_times`] and
+//! [`crate::sim::noise::bi_section_sigma`]), [`GmTerm::new`] with `TermId::GaussMarkov(i)` for the
 //! i-th model GM term (index in the model's list, even if an earlier one has σ = 0),
 //! [`Lag::new`], [`ThermalCoeffs::new`], [`Bandwidth::new`]; `u_max = |S0|·range`.
 //! Constructors draw their start values (Q's first `w`, each GM's stationary `x_0`) from
@@ -39,13 +39,13 @@
 use std::string::String;
 use std::vec::Vec;
 
-use crate::KernelError;
-use crate::lag::Lag;
+use crate::kernel::KernelError;
+use crate::kernel::lag::Lag;
 use crate::model::GyroModel;
-use crate::noise::{Arw, GmSum, GmTerm, Quantization, Rrw, bias_instability};
-use crate::output::{Bandwidth, adc, saturate};
-use crate::stream::{Stream, TermId};
-use crate::thermal::{ThermalCoeffs, add};
+use crate::sim::noise::{Arw, GmSum, GmTerm, Quantization, Rrw, bias_instability};
+use crate::kernel::output::{Bandwidth, adc, saturate};
+use crate::sim::stream::{Stream, TermId};
+use crate::kernel::thermal::{ThermalCoeffs, add};
 
 /// A model or parameter the simulator cannot run.
 #[derive(Debug, Clone, PartialEq)]

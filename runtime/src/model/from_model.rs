@@ -1,10 +1,10 @@
 //! Compensator parameters from the shared model contract.
 
-use crate::KernelError;
-use crate::compensator::{Compensator, CompensatorParams};
+use crate::kernel::KernelError;
+use crate::kernel::compensator::{Compensator, CompensatorParams};
 use crate::model::GyroModel;
-use crate::tdot::TdotConfig;
-use crate::thermal::ThermalCoeffs;
+use crate::kernel::tdot::TdotConfig;
+use crate::kernel::thermal::ThermalCoeffs;
 
 /// Default S′ guard: a FOG's scale factor moves < 1 %, so 5 % means corrupted coefficients
 /// or a wild extrapolation.

@@ -5,11 +5,11 @@
 //! b = b_on + b_T(dT) + b_Ṫ(Ṫ)                                  added left to right
 //! ```
 //!
-//! `dT = T − T_ref`. Each polynomial is evaluated by [`crate::poly::horner`] over its
+//! `dT = T − T_ref`. Each polynomial is evaluated by [`crate::kernel::poly::horner`] over its
 //! trimmed coefficients; an all-zero polynomial is absent and its factor or summand is skipped
 //! (not multiplied by 1.0 or added as 0.0), so generated code that omits it is bit-identical.
 
-use crate::poly::{horner, trimmed};
+use crate::kernel::poly::{horner, trimmed};
 
 /// A polynomial of degree < N, stored with its effective length (trailing zeros trimmed).
 #[derive(Debug, Clone, Copy, PartialEq)]

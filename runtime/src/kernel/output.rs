@@ -1,8 +1,8 @@
 //! The analog output chain after `u = S·ω + S0·(b + n)`: optional bandwidth filter, then the
 //! saturation clamp, then optional ADC rounding (math-reference §1.5).
 
-use crate::KernelError;
-use crate::gm::{PHI_CLAMP_X, check_dt};
+use crate::kernel::KernelError;
+use crate::kernel::gm::{PHI_CLAMP_X, check_dt};
 
 /// Exact first-order low-pass (corner `f_c`, τ_f = 1/(2π f_c)), step-invariant (ZOH) form:
 /// `y_k = φ·y_{k−1} + (1 − φ)·u_k`, `φ = exp(−h/τ_f)`, `1 − φ = −expm1(−h/τ_f)`.

@@ -3,7 +3,7 @@
 //!
 //! `H(z) = (1 − z⁻¹)^(−1/2)`: impulse response `h_0 = 1`, `h_k = h_{k−1}(k − 1/2)/k`; the
 //! innovations have variance `B²` (IEEE 952 two-sided `B²/(2πf)` ⇔ one-sided `B²/(πf)`), so
-//! the AVAR floor is `(2 ln2/π)B²` for large m (small-m table in [`crate::theory::kasdin_ratio`]).
+//! the AVAR floor is `(2 ln2/π)B²` for large m (small-m table in [`crate::kernel::theory::kasdin_ratio`]).
 //! Linear convolution by zero-padded real FFTs (length a power of two ≥ 2n), first n kept.
 //! O(n) memory: use the GM sum for long records.
 
@@ -11,8 +11,8 @@ use std::vec::Vec;
 
 use realfft::RealFftPlanner;
 
-use crate::KernelError;
-use crate::stream::Stream;
+use crate::kernel::KernelError;
+use crate::sim::stream::Stream;
 
 /// `n` samples of flicker rate noise with coefficient `b`, drawing `n` normals from `stream`.
 pub fn flicker(stream: &mut Stream, n: usize, b: f64) -> Result<Vec<f64>, KernelError> {

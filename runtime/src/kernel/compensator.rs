@@ -4,7 +4,7 @@
 //! turn-on draws are unknown to the compensator and stay in the residual, as in the paper's
 //! δω = Δb + δS·ω + ε. Per sample:
 //!
-//! 1. Ṫ from the causal estimator ([`crate::tdot`]) fed with the measured temperature.
+//! 1. Ṫ from the causal estimator ([`crate::kernel::tdot`]) fed with the measured temperature.
 //! 2. T clamped to the calibrated range (a cubic extrapolates like z³); flag
 //!    [`Flags::OUT_OF_RANGE`]. A non-finite temperature is flagged the same way and replaced
 //!    by the last finite one (T_ref before any).
@@ -12,9 +12,9 @@
 //!    [`Flags::SF_GUARD`] set — never a division by ~0, ±inf or a sign flip.
 //! 4. `|u| ≥ u_max` sets [`Flags::SATURATED`]: the estimate of such a sample is not trusted.
 
-use crate::KernelError;
-use crate::tdot::{TdotConfig, TdotEstimator};
-use crate::thermal::ThermalCoeffs;
+use crate::kernel::KernelError;
+use crate::kernel::tdot::{TdotConfig, TdotEstimator};
+use crate::kernel::thermal::ThermalCoeffs;
 
 /// Per-sample flags, a bit set.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
@@ -89,7 +89,7 @@ impl Compensator {
                 (Some(TdotEstimator::new(p.tdot, dt)?), th.t_ref_k)
             }
             None => {
-                crate::gm::check_dt(dt)?;
+                crate::kernel::gm::check_dt(dt)?;
                 (None, 0.0)
             }
         };
