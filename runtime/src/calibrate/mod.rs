@@ -27,7 +27,6 @@
 // Index loops mirror the matrix formulas (rows i, columns j); iterators would hide them.
 #![allow(clippy::needless_range_loop)]
 
-#[cfg(feature = "sim")]
 pub mod noise_cov;
 pub mod savgol;
 
@@ -432,18 +431,11 @@ pub fn calibrate(rec: &Recording, opts: &Options) -> Result<Calibration, CalibEr
     // A noise model without any term would give zero standard errors: use the residual.
     let noise = opts.noise.as_ref().filter(|nz| !noise_is_empty(nz));
     let (cov_eq, method) = match noise {
-        #[cfg(feature = "sim")]
         Some(noise) => {
             let m = noise_cov::jt_sigma_j(noise, &eq, dt).ok_or_else(|| {
                 CalibError::Input("the noise model's bias-instability settings are unusable".into())
             })?;
             (qr::abat(&ginv, &m), StdErrMethod::NoiseModel)
-        }
-        #[cfg(not(feature = "sim"))]
-        Some(_) => {
-            return Err(CalibError::Input(
-                "noise-model standard errors need the runtime's `sim` feature".into(),
-            ));
         }
         None => {
             let s2 = rss / (used - p) as f64;
@@ -563,15 +555,10 @@ fn noise_is_empty(n: &Noise) -> bool {
         && n.gauss_markov.iter().all(|g| g.sigma_rad_s == 0.0)
 }
 
-#[cfg(feature = "sim")]
 fn predicted_rms(noise: Option<&Noise>, dt: f64) -> Option<f64> {
     noise.map(|nz| noise_cov::stationary_sigma(nz, dt))
 }
 
-#[cfg(not(feature = "sim"))]
-fn predicted_rms(_: Option<&Noise>, _: f64) -> Option<f64> {
-    None
-}
 
 /// Coefficients of `P(a·x + c)` in powers of x from those of `P(z)`:
 /// `M[k][j] = C(j,k)·a^k·c^(j−k)` for j ≥ k.

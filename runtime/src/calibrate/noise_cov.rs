@@ -20,7 +20,7 @@ use std::vec;
 use std::vec::Vec;
 
 use crate::model::Noise;
-use crate::sim::noise::{bi_correlation_times, bi_section_sigma};
+use crate::model::{bi_correlation_times, bi_section_sigma};
 
 /// Accumulate `JᵀΣJ` for `noise` over the columns `cols` (equal length, period `dt`).
 /// Returns `None` if the bias-instability generator settings are unusable.

@@ -1,7 +1,10 @@
 //! Lawson–Hanson active-set non-negative least squares (Solving Least Squares Problems,
 //! 1974, ch. 23) for small dense problems, with Householder QR for each passive-set solve.
 
+use std::vec;
 use std::vec::Vec;
+
+use super::qr;
 
 /// Solve min ‖A x − b‖ subject to x ≥ 0. `a` is column-major: `a[j]` is column j (all of
 /// length `b.len()`). Returns x and the passive (positive) set.
@@ -81,53 +84,19 @@ fn solve_passive(a: &[Vec<f64>], b: &[f64], passive: &[bool]) -> Vec<f64> {
     z
 }
 
-/// min ‖C y − b‖ by Householder QR; rank-deficient directions get 0.
-pub(crate) fn lstsq(cols: &[Vec<f64>], b: &[f64]) -> Vec<f64> {
-    let n = cols.len();
-    let rows = b.len();
-    let mut c: Vec<Vec<f64>> = cols.to_vec();
-    let mut y = b.to_vec();
-    let mut diag = vec![0.0; n];
-    for k in 0..n.min(rows) {
-        let norm = c[k][k..].iter().map(|v| v * v).sum::<f64>().sqrt();
-        if norm == 0.0 {
-            continue;
-        }
-        let alpha = if c[k][k] > 0.0 { -norm } else { norm };
-        let mut v: Vec<f64> = c[k][k..].to_vec();
-        v[0] -= alpha;
-        let vn2: f64 = v.iter().map(|t| t * t).sum();
-        if vn2 == 0.0 {
-            diag[k] = alpha;
-            continue;
-        }
-        let reflect = |col: &mut [f64]| {
-            let dot: f64 = col.iter().zip(&v).map(|(a, b)| a * b).sum();
-            let f = 2.0 * dot / vn2;
-            for (a, b) in col.iter_mut().zip(&v) {
-                *a -= f * b;
-            }
-        };
-        for col in c.iter_mut().skip(k) {
-            reflect(&mut col[k..]);
-        }
-        reflect(&mut y[k..]);
-        diag[k] = c[k][k];
+/// min ‖C y − b‖ by the shared Householder QR; rank-deficient directions get 0. Fewer rows
+/// than columns are padded with zero rows, which leaves the problem unchanged.
+fn lstsq(cols: &[Vec<f64>], b: &[f64]) -> Vec<f64> {
+    let rows = b.len().max(cols.len());
+    let pad = |v: &[f64]| {
+        let mut v = v.to_vec();
+        v.resize(rows, 0.0);
+        v
+    };
+    match qr::householder(cols.iter().map(|c| pad(c)).collect(), pad(b)) {
+        Some(f) => qr::solve_upper_rank_deficient(&f.r, &f.qtb, 1e-13),
+        None => vec![0.0; cols.len()],
     }
-    // Back substitution with R (upper triangle stored in c[j][i], i ≤ j).
-    let rmax = diag.iter().fold(0.0f64, |s, v| s.max(v.abs()));
-    let mut x = vec![0.0; n];
-    for i in (0..n.min(rows)).rev() {
-        if diag[i].abs() <= 1e-13 * rmax {
-            continue;
-        }
-        let mut s = y[i];
-        for j in i + 1..n {
-            s -= c[j][i] * x[j];
-        }
-        x[i] = s / diag[i];
-    }
-    x
 }
 
 #[cfg(test)]

@@ -102,6 +102,25 @@ pub fn solve_upper(r: &[Vec<f64>], y: &[f64]) -> Option<Vec<f64>> {
     Some(x)
 }
 
+/// Solve `R x = y`, giving 0 to every direction whose diagonal entry is at most
+/// `rel_tol · max|R_ii|` (numerically rank-deficient columns).
+pub fn solve_upper_rank_deficient(r: &[Vec<f64>], y: &[f64], rel_tol: f64) -> Vec<f64> {
+    let p = y.len();
+    let rmax = (0..p).fold(0.0f64, |s, i| s.max(r[i][i].abs()));
+    let mut x = vec![0.0; p];
+    for i in (0..p).rev() {
+        if r[i][i].abs() <= rel_tol * rmax {
+            continue;
+        }
+        let mut s = y[i];
+        for k in i + 1..p {
+            s -= r[i][k] * x[k];
+        }
+        x[i] = s / r[i][i];
+    }
+    x
+}
+
 /// `R⁻¹` (upper triangular), `None` if singular.
 pub fn inverse_upper(r: &[Vec<f64>]) -> Option<Vec<Vec<f64>>> {
     let p = r.len();

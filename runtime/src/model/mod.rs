@@ -6,8 +6,13 @@
 //!
 //! Zero means "term absent" for every noise intensity.
 
+mod bias_instability;
 mod from_model;
 pub mod profile;
+mod validate;
+
+pub use bias_instability::{bi_correlation_times, bi_section_sigma};
+pub use validate::{SceneTiming, SimError, validate_scene, validate_simulator};
 
 use std::string::String;
 use std::vec::Vec;

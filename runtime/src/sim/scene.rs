@@ -6,7 +6,7 @@
 
 use std::vec::Vec;
 
-use crate::model::{GyroModel, Scene};
+use crate::model::{GyroModel, Scene, SceneTiming, validate_scene};
 use crate::model::profile::{Ambient, Rate};
 use crate::sim::simulator::{SimError, Simulator, Terms};
 
@@ -40,35 +40,14 @@ impl<'a> SceneSim<'a> {
         seed: Option<u64>,
         duration_s: Option<f64>,
     ) -> Result<Self, SimError> {
-        let fs = scene.sample_rate_hz;
-        if !(fs > 0.0 && fs.is_finite()) {
-            return Err(SimError::Invalid(format!(
-                "sample rate must be positive, got {fs} Hz"
-            )));
-        }
-        let duration = duration_s.unwrap_or(scene.duration_s);
-        if !(duration >= 0.0 && duration.is_finite()) {
-            return Err(SimError::Invalid(format!(
-                "duration must be finite and non-negative, got {duration} s"
-            )));
-        }
-        let n = (duration * fs).round();
-        if n >= 2f64.powi(53) {
-            return Err(SimError::Invalid(format!("{n} samples is too many")));
-        }
-        if scene.ambient.t_s.is_empty() || scene.ambient.t_s.len() != scene.ambient.temp_k.len() {
-            return Err(SimError::Invalid(
-                "ambient profile needs matching, non-empty time and temperature lists".into(),
-            ));
-        }
-        let dt = 1.0 / fs;
+        let SceneTiming { dt, len } = validate_scene(model, scene, duration_s)?;
         Ok(Self {
             sim: Simulator::new(model, seed.unwrap_or(scene.seed), dt)?,
             rate: Rate::new(&scene.rate),
             ambient: Ambient::new(&scene.ambient),
             dt,
             k: 0,
-            len: n as u64,
+            len,
         })
     }
 

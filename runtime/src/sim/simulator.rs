@@ -36,40 +36,17 @@
 //! No fused multiply-add anywhere; the turn-on draws `b_on = σ_b·w`, `s_on = σ_s·w` are the
 //! first normals of their streams, drawn at construction (absent when σ = 0).
 
-use std::string::String;
 use std::vec::Vec;
 
-use crate::kernel::KernelError;
 use crate::kernel::lag::Lag;
-use crate::model::GyroModel;
+use crate::model::{GyroModel, validate_simulator};
 use crate::sim::noise::{Arw, GmSum, GmTerm, Quantization, Rrw, bias_instability};
 use crate::kernel::output::{Bandwidth, adc, saturate};
 use crate::sim::stream::{Stream, TermId};
 use crate::kernel::thermal::{ThermalCoeffs, add};
 
-/// A model or parameter the simulator cannot run.
-#[derive(Debug, Clone, PartialEq)]
-pub enum SimError {
-    Kernel(KernelError),
-    Invalid(String),
-}
-
-impl std::fmt::Display for SimError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            SimError::Kernel(e) => write!(f, "{e}"),
-            SimError::Invalid(s) => write!(f, "{s}"),
-        }
-    }
-}
-
-impl std::error::Error for SimError {}
-
-impl From<KernelError> for SimError {
-    fn from(e: KernelError) -> Self {
-        SimError::Kernel(e)
-    }
-}
+// The error type lives with the validation (no rand); kept at this path.
+pub use crate::model::SimError;
 
 /// One simulated sample of the gyro.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -247,49 +224,12 @@ impl Unit for GmTerm {
 /// Samples per chunk of the parallel path (bounds its buffer memory: units × 16384 × 8 B).
 const PAR_CHUNK: usize = 1 << 14;
 
-fn positive(x: f64) -> bool {
-    x > 0.0 && x.is_finite()
-}
-
-fn check_intensity(x: f64, what: &str) -> Result<(), SimError> {
-    if x.is_finite() && x >= 0.0 {
-        Ok(())
-    } else {
-        Err(SimError::Invalid(format!(
-            "{what} must be finite and non-negative, got {x}"
-        )))
-    }
-}
-
 impl Simulator {
     /// Build the simulator of `model` for one run with `seed`, sampled every `dt` seconds.
     pub fn new(model: &GyroModel, seed: u64, dt: f64) -> Result<Self, SimError> {
-        if !positive(dt) {
-            return Err(SimError::Invalid(format!(
-                "sample period must be positive and finite, got {dt}"
-            )));
-        }
+        validate_simulator(model, dt)?;
         let s0 = model.scale_factor_v_per_rad_s;
-        if !(s0.is_finite() && s0 != 0.0) {
-            return Err(SimError::Invalid(format!(
-                "scale factor must be finite and non-zero, got {s0}"
-            )));
-        }
-        if !positive(model.range_rad_s) {
-            return Err(SimError::Invalid(
-                "range must be positive and finite".into(),
-            ));
-        }
         let nz = &model.noise;
-        check_intensity(nz.quantization_rad, "quantization Q")?;
-        check_intensity(nz.arw_rad_per_sqrt_s, "ARW N")?;
-        check_intensity(nz.bias_instability_rad_s, "bias instability B")?;
-        check_intensity(nz.rrw_rad_per_s_sqrt_s, "RRW K")?;
-        check_intensity(model.turn_on.bias_rad_s, "turn-on bias")?;
-        check_intensity(model.turn_on.scale_factor, "turn-on scale factor")?;
-        if !nz.rate_ramp_rad_s2.is_finite() {
-            return Err(SimError::Invalid("rate ramp R must be finite".into()));
-        }
 
         let draw =
             |id: TermId, sigma: f64| (sigma > 0.0).then(|| sigma * Stream::new(seed, id).normal());
@@ -300,17 +240,6 @@ impl Simulator {
             Some(th) => {
                 let c =
                     ThermalCoeffs::new(th.t_ref_k, th.bias_t, th.bias_tdot, th.sf_t, th.sf_tdot);
-                let all = th
-                    .bias_t
-                    .iter()
-                    .chain(&th.bias_tdot)
-                    .chain(&th.sf_t)
-                    .chain(&th.sf_tdot);
-                if !th.t_ref_k.is_finite() || all.into_iter().any(|x| !x.is_finite()) {
-                    return Err(SimError::Invalid(
-                        "thermal coefficients must be finite".into(),
-                    ));
-                }
                 Some((Lag::new(th.tau_warmup_s, dt)?, c))
             }
             None => None,
@@ -341,7 +270,6 @@ impl Simulator {
         };
         let mut gm_terms = Vec::new();
         for (i, g) in nz.gauss_markov.iter().enumerate() {
-            check_intensity(g.sigma_rad_s, "Gauss-Markov sigma")?;
             if g.sigma_rad_s > 0.0 {
                 gm_terms.push(GmTerm::new(
                     seed,
@@ -356,13 +284,6 @@ impl Simulator {
 
         let out = &model.output;
         let filter = out.filter_hz.map(|f| Bandwidth::new(f, dt)).transpose()?;
-        if let Some(lsb) = out.adc_lsb_v
-            && !positive(lsb)
-        {
-            return Err(SimError::Invalid(format!(
-                "ADC LSB must be positive and finite, got {lsb}"
-            )));
-        }
         Ok(Self {
             core: Core {
                 dt,
@@ -434,14 +355,7 @@ impl Simulator {
         temp_ambient_k: &[f64],
         out: &mut [Output],
     ) -> Result<(), SimError> {
-        if rate.len() != out.len() || temp_ambient_k.len() != out.len() {
-            return Err(SimError::Invalid(format!(
-                "batch lengths differ: rate {}, temperature {}, output {}",
-                rate.len(),
-                temp_ambient_k.len(),
-                out.len()
-            )));
-        }
+        check_batch(rate, temp_ambient_k, out)?;
         let mut scratch = Terms::default();
         for ((o, &w), &te) in out.iter_mut().zip(rate).zip(temp_ambient_k) {
             *o = self
@@ -462,14 +376,7 @@ impl Simulator {
         out: &mut [Output],
         threads: usize,
     ) -> Result<(), SimError> {
-        if rate.len() != out.len() || temp_ambient_k.len() != out.len() {
-            return Err(SimError::Invalid(format!(
-                "batch lengths differ: rate {}, temperature {}, output {}",
-                rate.len(),
-                temp_ambient_k.len(),
-                out.len()
-            )));
-        }
+        check_batch(rate, temp_ambient_k, out)?;
         let threads = threads.max(1);
         let chunk = PAR_CHUNK.min(out.len());
         let g = &self.gens;
@@ -499,6 +406,18 @@ impl Simulator {
         }
         Ok(())
     }
+}
+
+fn check_batch(rate: &[f64], temp_ambient_k: &[f64], out: &[Output]) -> Result<(), SimError> {
+    if rate.len() != out.len() || temp_ambient_k.len() != out.len() {
+        return Err(SimError::Invalid(format!(
+            "batch lengths differ: rate {}, temperature {}, output {}",
+            rate.len(),
+            temp_ambient_k.len(),
+            out.len()
+        )));
+    }
+    Ok(())
 }
 
 /// Fill the first `n` values of every unit's buffer, units spread round-robin over threads.
@@ -552,6 +471,17 @@ fn generate(gens: &mut Gens, bufs: &mut Buffers, n: usize, threads: usize) {
     });
 }
 
+/// Add a present noise term to the running sum `n` (and report it when `TERMS`).
+#[inline(always)]
+fn noise_term<const TERMS: bool>(n: &mut Option<f64>, y: Option<f64>, slot: &mut f64) {
+    if let Some(y) = y {
+        *n = add(*n, Some(y));
+        if TERMS {
+            *slot = y;
+        }
+    }
+}
+
 impl Core {
     #[inline(always)]
     fn advance<const TERMS: bool, S: NoiseSrc>(
@@ -575,43 +505,12 @@ impl Core {
 
         // 2. noise, fixed order
         let mut n: Option<f64> = None;
-        if let Some(y) = src.q() {
-            n = add(n, Some(y));
-            if TERMS {
-                terms.quantization = y;
-            }
-        }
-        if let Some(y) = src.arw() {
-            n = add(n, Some(y));
-            if TERMS {
-                terms.arw = y;
-            }
-        }
-        if let Some(y) = src.rrw() {
-            n = add(n, Some(y));
-            if TERMS {
-                terms.rrw = y;
-            }
-        }
-        if let Some(r) = self.ramp {
-            let y = r * t;
-            n = add(n, Some(y));
-            if TERMS {
-                terms.ramp = y;
-            }
-        }
-        if let Some(y) = src.bi() {
-            n = add(n, Some(y));
-            if TERMS {
-                terms.bias_instability = y;
-            }
-        }
-        if let Some(y) = src.gm() {
-            n = add(n, Some(y));
-            if TERMS {
-                terms.gauss_markov = y;
-            }
-        }
+        noise_term::<TERMS>(&mut n, src.q(), &mut terms.quantization);
+        noise_term::<TERMS>(&mut n, src.arw(), &mut terms.arw);
+        noise_term::<TERMS>(&mut n, src.rrw(), &mut terms.rrw);
+        noise_term::<TERMS>(&mut n, self.ramp.map(|r| r * t), &mut terms.ramp);
+        noise_term::<TERMS>(&mut n, src.bi(), &mut terms.bias_instability);
+        noise_term::<TERMS>(&mut n, src.gm(), &mut terms.gauss_markov);
 
         // 3–4. bias and scale factor
         let mut s = self.s0;
