@@ -55,11 +55,26 @@ pub(crate) trait Ph: Copy + Send + Sync {
     fn reflect(p: Self, v: Self) -> Self;
     /// Window sums of second differences for MDEV: exact i128 for integers, f64
     /// (periodically re-summed) otherwise.
-    type W: Copy + Send + Sync;
+    type W: Copy
+        + Send
+        + Sync
+        + Default
+        + core::ops::Add<Output = Self::W>
+        + core::ops::Sub<Output = Self::W>;
     fn d2w(a: Self, b: Self, c: Self) -> Self::W;
-    fn wzero() -> Self::W;
-    fn wadd(a: Self::W, b: Self::W) -> Self::W;
-    fn wsub(a: Self::W, b: Self::W) -> Self::W;
+    /// The zero of `W` (0.0 or 0).
+    #[inline(always)]
+    fn wzero() -> Self::W {
+        Self::W::default()
+    }
+    #[inline(always)]
+    fn wadd(a: Self::W, b: Self::W) -> Self::W {
+        a + b
+    }
+    #[inline(always)]
+    fn wsub(a: Self::W, b: Self::W) -> Self::W {
+        a - b
+    }
     fn wf(w: Self::W) -> f64;
     const EXACT: bool;
 }
@@ -81,17 +96,6 @@ impl Ph for f64 {
     #[inline(always)]
     fn d2w(a: f64, b: f64, c: f64) -> f64 {
         (c - b) - (b - a)
-    }
-    fn wzero() -> f64 {
-        0.0
-    }
-    #[inline(always)]
-    fn wadd(a: f64, b: f64) -> f64 {
-        a + b
-    }
-    #[inline(always)]
-    fn wsub(a: f64, b: f64) -> f64 {
-        a - b
     }
     #[inline(always)]
     fn wf(w: f64) -> f64 {
@@ -117,17 +121,6 @@ impl Ph for i64 {
     #[inline(always)]
     fn d2w(a: i64, b: i64, c: i64) -> i128 {
         i128::from(c - 2 * b + a)
-    }
-    fn wzero() -> i128 {
-        0
-    }
-    #[inline(always)]
-    fn wadd(a: i128, b: i128) -> i128 {
-        a + b
-    }
-    #[inline(always)]
-    fn wsub(a: i128, b: i128) -> i128 {
-        a - b
     }
     #[inline(always)]
     fn wf(w: i128) -> f64 {
@@ -355,13 +348,7 @@ pub fn deviations_strided(
     let scale2 = theta.scale() * theta.scale();
     let mut out = Vec::with_capacity(ms.len());
     for &m in ms {
-        if m == 0 || m > limit {
-            return Err(AnalysisError::TauOutOfRange {
-                tau: m as f64 * theta.dt(),
-                m,
-                max_m: limit,
-            });
-        }
+        check_m(theta, m, limit)?;
         let s = (m / per_tau).max(1);
         if s == 1 {
             out.extend(deviations(theta, kind, &[m], threads)?);
@@ -387,6 +374,17 @@ pub fn deviations_strided(
     Ok(out)
 }
 
+fn check_m(theta: &Theta, m: usize, limit: usize) -> Result<(), AnalysisError> {
+    if m == 0 || m > limit {
+        return Err(AnalysisError::TauOutOfRange {
+            tau: m as f64 * theta.dt(),
+            m,
+            max_m: limit,
+        });
+    }
+    Ok(())
+}
+
 /// Raw estimates of `kind` at each averaging factor in `ms`; `threads` = 0 for all cores.
 pub fn deviations(
     theta: &Theta,
@@ -404,13 +402,7 @@ pub fn deviations(
     let scale2 = theta.scale() * theta.scale();
     let mut out = Vec::with_capacity(ms.len());
     for &m in ms {
-        if m == 0 || m > limit {
-            return Err(AnalysisError::TauOutOfRange {
-                tau: m as f64 * theta.dt(),
-                m,
-                max_m: limit,
-            });
-        }
+        check_m(theta, m, limit)?;
         let (s, n, denom) = match theta.phase() {
             Phase::F64(x) => sum_for(x, kind, m, threads),
             Phase::I64(x) => sum_for(x, kind, m, threads),

@@ -30,13 +30,7 @@ impl GmSection {
     /// Section with stationary standard deviation `sigma` and correlation time `tc`, sampled
     /// every `dt`; the state starts at 0 (see [`GmSection::start_stationary`]).
     pub fn new(sigma: f64, tc: f64, dt: f64) -> Result<Self, KernelError> {
-        if !(sigma.is_finite() && sigma >= 0.0) {
-            return Err(KernelError::NotNonNegative("GM sigma"));
-        }
-        if !(tc > 0.0) || tc.is_nan() {
-            return Err(KernelError::NotPositive("GM correlation time"));
-        }
-        check_dt(dt)?;
+        check_section(sigma, "GM sigma", tc, dt)?;
         let x = dt / tc;
         let (phi, one_minus_phi2) = if x > PHI_CLAMP_X {
             (0.0, 1.0)
@@ -54,13 +48,7 @@ impl GmSection {
     /// `tc = ∞` (a random walk, `drive = q√h`) is a valid limit:
     /// `drive = q·√(Tc/2 · (−expm1(−2h/Tc)))`.
     pub fn from_intensity(q: f64, tc: f64, dt: f64) -> Result<Self, KernelError> {
-        if !(q.is_finite() && q >= 0.0) {
-            return Err(KernelError::NotNonNegative("GM intensity"));
-        }
-        if !(tc > 0.0) || tc.is_nan() {
-            return Err(KernelError::NotPositive("GM correlation time"));
-        }
-        check_dt(dt)?;
+        check_section(q, "GM intensity", tc, dt)?;
         if tc == f64::INFINITY {
             return Ok(Self {
                 phi: 1.0,
@@ -94,6 +82,17 @@ impl GmSection {
         self.x = self.phi * self.x + self.drive * w;
         self.x
     }
+}
+
+/// The checks both constructors share: the named gain `x` ≥ 0, `tc` > 0 (may be +∞), `dt`.
+fn check_section(x: f64, what: &'static str, tc: f64, dt: f64) -> Result<(), KernelError> {
+    if !(x.is_finite() && x >= 0.0) {
+        return Err(KernelError::NotNonNegative(what));
+    }
+    if !(tc > 0.0) || tc.is_nan() {
+        return Err(KernelError::NotPositive("GM correlation time"));
+    }
+    check_dt(dt)
 }
 
 pub(crate) fn check_dt(dt: f64) -> Result<(), KernelError> {

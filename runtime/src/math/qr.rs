@@ -136,36 +136,39 @@ pub fn inverse_upper(r: &[Vec<f64>]) -> Option<Vec<Vec<f64>>> {
     Some(inv)
 }
 
+/// The `rows × cols` matrix (row-major) with entries `f(i, j)`.
+fn matrix(rows: usize, cols: usize, f: impl Fn(usize, usize) -> f64) -> Vec<Vec<f64>> {
+    (0..rows).map(|i| (0..cols).map(|j| f(i, j)).collect()).collect()
+}
+
 /// `(AᵀA)⁻¹ = R⁻¹R⁻ᵀ` from the triangular factor.
 pub fn gram_inverse(r: &[Vec<f64>]) -> Option<Vec<Vec<f64>>> {
     let ri = inverse_upper(r)?;
     let p = r.len();
-    let mut g = vec![vec![0.0; p]; p];
-    for i in 0..p {
-        for j in 0..p {
-            g[i][j] = (0..p).map(|k| ri[i][k] * ri[j][k]).sum();
-        }
-    }
-    Some(g)
+    Some(matrix(p, p, |i, j| (0..p).map(|k| ri[i][k] * ri[j][k]).sum()))
 }
 
 /// `A·B·Aᵀ` for square matrices (covariance transforms and sandwiches).
 pub fn abat(a: &[Vec<f64>], b: &[Vec<f64>]) -> Vec<Vec<f64>> {
     let n = a.len();
     let k = b.len();
-    let mut ab = vec![vec![0.0; k]; n];
-    for i in 0..n {
-        for j in 0..k {
-            ab[i][j] = (0..k).map(|l| a[i][l] * b[l][j]).sum();
-        }
-    }
-    let mut out = vec![vec![0.0; n]; n];
-    for i in 0..n {
-        for j in 0..n {
-            out[i][j] = (0..k).map(|l| ab[i][l] * a[j][l]).sum();
-        }
-    }
-    out
+    let ab = matrix(n, k, |i, j| (0..k).map(|l| a[i][l] * b[l][j]).sum());
+    matrix(n, n, |i, j| (0..k).map(|l| ab[i][l] * a[j][l]).sum())
+}
+
+/// Cosine and sine of the Jacobi rotation for `ζ = (a_qq − a_pp)/(2 a_pq)`: the smaller root
+/// `t = sign(ζ)/(|ζ| + √(1 + ζ²))` (1 at ζ = 0), `c = 1/√(1 + t²)`, `s = c·t`.
+fn jacobi_rotation(zeta: f64) -> (f64, f64) {
+    let t = zeta.signum() / (zeta.abs() + (1.0 + zeta * zeta).sqrt());
+    let t = if zeta == 0.0 { 1.0 } else { t };
+    let c = 1.0 / (1.0 + t * t).sqrt();
+    (c, c * t)
+}
+
+/// `(c·x − s·y, s·x + c·y)`.
+#[inline]
+fn rotate(c: f64, s: f64, x: f64, y: f64) -> (f64, f64) {
+    (c * x - s * y, s * x + c * y)
 }
 
 /// Singular values of a small square matrix by one-sided Jacobi (Hestenes), descending.
@@ -185,16 +188,9 @@ pub fn singular_values(m: &[Vec<f64>]) -> Vec<f64> {
                     continue;
                 }
                 rotated = true;
-                let zeta = (beta - alpha) / (2.0 * gamma);
-                let t = zeta.signum() / (zeta.abs() + (1.0 + zeta * zeta).sqrt());
-                let t = if zeta == 0.0 { 1.0 } else { t };
-                let cs = 1.0 / (1.0 + t * t).sqrt();
-                let sn = cs * t;
+                let (cs, sn) = jacobi_rotation((beta - alpha) / (2.0 * gamma));
                 for i in 0..n {
-                    let x = c[p][i];
-                    let y = c[q][i];
-                    c[p][i] = cs * x - sn * y;
-                    c[q][i] = sn * x + cs * y;
+                    (c[p][i], c[q][i]) = rotate(cs, sn, c[p][i], c[q][i]);
                 }
             }
         }
@@ -212,12 +208,7 @@ pub fn singular_values(m: &[Vec<f64>]) -> Vec<f64> {
 /// It names the combination of columns that the data cannot determine.
 pub fn weakest_direction(m: &[Vec<f64>]) -> Vec<f64> {
     let n = m.len();
-    let mut a = vec![vec![0.0; n]; n];
-    for i in 0..n {
-        for j in 0..n {
-            a[i][j] = (0..n).map(|k| m[k][i] * m[k][j]).sum();
-        }
-    }
+    let mut a = matrix(n, n, |i, j| (0..n).map(|k| m[k][i] * m[k][j]).sum());
     let mut v = vec![vec![0.0; n]; n];
     for (i, row) in v.iter_mut().enumerate() {
         row[i] = 1.0;
@@ -235,28 +226,15 @@ pub fn weakest_direction(m: &[Vec<f64>]) -> Vec<f64> {
                 if a[p][q] == 0.0 {
                     continue;
                 }
-                let theta = (a[q][q] - a[p][p]) / (2.0 * a[p][q]);
-                let t = theta.signum() / (theta.abs() + (theta * theta + 1.0).sqrt());
-                let t = if theta == 0.0 { 1.0 } else { t };
-                let c = 1.0 / (t * t + 1.0).sqrt();
-                let s = t * c;
+                let (c, s) = jacobi_rotation((a[q][q] - a[p][p]) / (2.0 * a[p][q]));
                 for k in 0..n {
-                    let akp = a[k][p];
-                    let akq = a[k][q];
-                    a[k][p] = c * akp - s * akq;
-                    a[k][q] = s * akp + c * akq;
+                    (a[k][p], a[k][q]) = rotate(c, s, a[k][p], a[k][q]);
                 }
                 for k in 0..n {
-                    let apk = a[p][k];
-                    let aqk = a[q][k];
-                    a[p][k] = c * apk - s * aqk;
-                    a[q][k] = s * apk + c * aqk;
+                    (a[p][k], a[q][k]) = rotate(c, s, a[p][k], a[q][k]);
                 }
                 for row in v.iter_mut() {
-                    let vp = row[p];
-                    let vq = row[q];
-                    row[p] = c * vp - s * vq;
-                    row[q] = s * vp + c * vq;
+                    (row[p], row[q]) = rotate(c, s, row[p], row[q]);
                 }
             }
         }

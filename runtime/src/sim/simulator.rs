@@ -113,36 +113,33 @@ struct Gens {
     gm: Option<GmSum>,
 }
 
+/// One sample's random terms, in the order they are added; `None`: the term is absent.
+#[derive(Clone, Copy)]
+struct Draws {
+    q: Option<f64>,
+    arw: Option<f64>,
+    rrw: Option<f64>,
+    bi: Option<f64>,
+    gm: Option<f64>,
+}
+
 /// Where a sample's random terms come from: live generators, or buffers filled ahead
-/// (possibly on other threads). `None`: the term is absent.
+/// (possibly on other threads). Each term has its own stream, so drawing all five at once
+/// gives the same values as drawing them one by one.
 trait NoiseSrc {
-    fn q(&mut self) -> Option<f64>;
-    fn arw(&mut self) -> Option<f64>;
-    fn rrw(&mut self) -> Option<f64>;
-    fn bi(&mut self) -> Option<f64>;
-    fn gm(&mut self) -> Option<f64>;
+    fn draw(&mut self) -> Draws;
 }
 
 impl NoiseSrc for Gens {
     #[inline(always)]
-    fn q(&mut self) -> Option<f64> {
-        self.q.as_mut().map(Quantization::step)
-    }
-    #[inline(always)]
-    fn arw(&mut self) -> Option<f64> {
-        self.n.as_mut().map(Arw::step)
-    }
-    #[inline(always)]
-    fn rrw(&mut self) -> Option<f64> {
-        self.rrw.as_mut().map(Rrw::step)
-    }
-    #[inline(always)]
-    fn bi(&mut self) -> Option<f64> {
-        self.bi.as_mut().and_then(GmSum::step)
-    }
-    #[inline(always)]
-    fn gm(&mut self) -> Option<f64> {
-        self.gm.as_mut().and_then(GmSum::step)
+    fn draw(&mut self) -> Draws {
+        Draws {
+            q: self.q.as_mut().map(Quantization::step),
+            arw: self.n.as_mut().map(Arw::step),
+            rrw: self.rrw.as_mut().map(Rrw::step),
+            bi: self.bi.as_mut().and_then(GmSum::step),
+            gm: self.gm.as_mut().and_then(GmSum::step),
+        }
     }
 }
 
@@ -175,24 +172,15 @@ fn fold_at(units: &[Vec<f64>], i: usize) -> Option<f64> {
 
 impl NoiseSrc for BufSrc<'_> {
     #[inline(always)]
-    fn q(&mut self) -> Option<f64> {
-        self.b.q.as_ref().map(|v| v[self.i])
-    }
-    #[inline(always)]
-    fn arw(&mut self) -> Option<f64> {
-        self.b.arw.as_ref().map(|v| v[self.i])
-    }
-    #[inline(always)]
-    fn rrw(&mut self) -> Option<f64> {
-        self.b.rrw.as_ref().map(|v| v[self.i])
-    }
-    #[inline(always)]
-    fn bi(&mut self) -> Option<f64> {
-        fold_at(&self.b.bi, self.i)
-    }
-    #[inline(always)]
-    fn gm(&mut self) -> Option<f64> {
-        fold_at(&self.b.gm, self.i)
+    fn draw(&mut self) -> Draws {
+        let (b, i) = (self.b, self.i);
+        Draws {
+            q: b.q.as_ref().map(|v| v[i]),
+            arw: b.arw.as_ref().map(|v| v[i]),
+            rrw: b.rrw.as_ref().map(|v| v[i]),
+            bi: fold_at(&b.bi, i),
+            gm: fold_at(&b.gm, i),
+        }
     }
 }
 
@@ -200,26 +188,16 @@ impl NoiseSrc for BufSrc<'_> {
 trait Unit: Send {
     fn next(&mut self) -> f64;
 }
-impl Unit for Quantization {
-    fn next(&mut self) -> f64 {
-        self.step()
-    }
+macro_rules! unit_by_step {
+    ($($t:ty),*) => {$(
+        impl Unit for $t {
+            fn next(&mut self) -> f64 {
+                self.step()
+            }
+        }
+    )*};
 }
-impl Unit for Arw {
-    fn next(&mut self) -> f64 {
-        self.step()
-    }
-}
-impl Unit for Rrw {
-    fn next(&mut self) -> f64 {
-        self.step()
-    }
-}
-impl Unit for GmTerm {
-    fn next(&mut self) -> f64 {
-        self.step()
-    }
-}
+unit_by_step!(Quantization, Arw, Rrw, GmTerm);
 
 /// Samples per chunk of the parallel path (bounds its buffer memory: units × 16384 × 8 B).
 const PAR_CHUNK: usize = 1 << 14;
@@ -505,12 +483,13 @@ impl Core {
 
         // 2. noise, fixed order
         let mut n: Option<f64> = None;
-        noise_term::<TERMS>(&mut n, src.q(), &mut terms.quantization);
-        noise_term::<TERMS>(&mut n, src.arw(), &mut terms.arw);
-        noise_term::<TERMS>(&mut n, src.rrw(), &mut terms.rrw);
+        let d = src.draw();
+        noise_term::<TERMS>(&mut n, d.q, &mut terms.quantization);
+        noise_term::<TERMS>(&mut n, d.arw, &mut terms.arw);
+        noise_term::<TERMS>(&mut n, d.rrw, &mut terms.rrw);
         noise_term::<TERMS>(&mut n, self.ramp.map(|r| r * t), &mut terms.ramp);
-        noise_term::<TERMS>(&mut n, src.bi(), &mut terms.bias_instability);
-        noise_term::<TERMS>(&mut n, src.gm(), &mut terms.gauss_markov);
+        noise_term::<TERMS>(&mut n, d.bi, &mut terms.bias_instability);
+        noise_term::<TERMS>(&mut n, d.gm, &mut terms.gauss_markov);
 
         // 3–4. bias and scale factor
         let mut s = self.s0;
