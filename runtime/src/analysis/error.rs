@@ -3,20 +3,46 @@
 use std::fmt;
 use std::string::String;
 
+/// An analysis that cannot run on its input or options (Display: the message for the user).
 #[derive(Debug, Clone, PartialEq)]
 pub enum AnalysisError {
     /// A NaN or infinite sample; the index is 0-based in the rate record.
-    NonFinite { index: usize, value: f64 },
+    NonFinite {
+        /// 0-based sample index.
+        index: usize,
+        /// The offending value.
+        value: f64,
+    },
     /// Fewer samples than the analysis needs.
-    TooShort { n: usize, needed: usize },
+    TooShort {
+        /// Samples given.
+        n: usize,
+        /// Samples needed.
+        needed: usize,
+    },
     /// Sample period not finite and positive.
     BadDt(f64),
     /// A τ that cannot be evaluated for this record and estimator.
-    TauOutOfRange { tau: f64, m: usize, max_m: usize },
+    TauOutOfRange {
+        /// The τ asked for, s.
+        tau: f64,
+        /// Its averaging factor.
+        m: usize,
+        /// The largest averaging factor this record allows.
+        max_m: usize,
+    },
     /// `--taus all` (or a huge list) would take too long; the estimate is in seconds.
-    TooSlow { estimated_s: f64, limit_s: f64 },
+    TooSlow {
+        /// Estimated run time, s.
+        estimated_s: f64,
+        /// The limit, s.
+        limit_s: f64,
+    },
     /// The integer path would overflow i64; use the f64 path (or rescale).
-    IntegerOverflow { index: usize },
+    IntegerOverflow {
+        /// 0-based sample index where the angle leaves the safe range.
+        index: usize,
+    },
     /// An option out of its domain.
     BadOption(String),
     /// Identification cannot run on this input.

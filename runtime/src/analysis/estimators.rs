@@ -24,6 +24,7 @@ pub enum Kind {
 }
 
 impl Kind {
+    /// Lower-case name as the CLI spells it (`oadev`, …).
     pub fn name(self) -> &'static str {
         match self {
             Kind::Oadev => "oadev",
@@ -38,7 +39,9 @@ impl Kind {
 /// One estimate before confidence intervals.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RawPoint {
+    /// Averaging time τ = m·dt, s.
     pub tau: f64,
+    /// Averaging factor m (cluster size in samples).
     pub m: usize,
     /// Number of squared terms summed.
     pub n: usize,

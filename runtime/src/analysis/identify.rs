@@ -4,14 +4,17 @@
 
 use std::vec::Vec;
 
-use crate::math::nnls::nnls;
 use super::{AllanPoint, Alpha, AnalysisError, Kind};
+use crate::math::nnls::nnls;
 
 /// One point of the fit: τ, the variance estimate and its EDF.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FitPoint {
+    /// Averaging time, s.
     pub tau: f64,
+    /// Allan-type variance at τ.
     pub var: f64,
+    /// Equivalent degrees of freedom of that variance (sets the fit weight).
     pub edf: f64,
 }
 
@@ -29,25 +32,34 @@ pub struct Term {
     pub identified: bool,
     /// The polynomial coefficient A_k and its standard error.
     pub a: f64,
+    /// 1σ standard error of the fitted Allan-polynomial coefficient, when it could be estimated.
     pub a_std_err: Option<f64>,
 }
 
 /// Result of [`identify`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct NoiseFit {
+    /// The estimator whose points were fitted.
     pub kind: Kind,
+    /// Quantization Q (angle units).
     pub q: Term,
+    /// Angle random walk N.
     pub n: Term,
+    /// Bias instability B.
     pub b: Term,
+    /// Rate random walk K.
     pub k: Term,
+    /// Rate ramp R.
     pub r: Term,
     /// Smallest deviation over the fitted points and its τ.
     pub min_dev: f64,
+    /// τ of the smallest deviation, s.
     pub min_tau: f64,
     /// "Bias drift" as some makers define it: σ_min / 0.6643 (IEEE 952 flat-floor reading).
     pub b_from_min: f64,
     /// Points used, τ range.
     pub points: usize,
+    /// τ range of the points used (first, last), s.
     pub tau_range: (f64, f64),
     /// Reduced χ² of the final weighted fit (≈ 1 when the model and the EDFs are right).
     pub chi2_red: f64,

@@ -17,11 +17,11 @@ mod taus;
 mod theta;
 
 pub use crate::math::chi2::{chi2_cdf, chi2_quantile};
+pub use crate::math::nnls::nnls;
 pub use edf::{edf, edf_greenhall, edf_simple, edf_strided, edf_table5_oadev, edf_totdev};
 pub use error::AnalysisError;
 pub use estimators::{Kind, RawPoint, deviations, deviations_strided};
 pub use identify::{FitPoint, NoiseFit, Term, fit_points, identify};
-pub use crate::math::nnls::nnls;
 pub use noise_id::lag1_alpha;
 pub use taus::{ALL_TAUS_LIMIT_S, TauSet, estimated_seconds, max_m, resolve_taus};
 pub use theta::{Phase, RateMean, Theta, ThetaBuilder, rounded_mean};
@@ -49,10 +49,13 @@ pub enum NoiseSpec {
 /// Options of [`allan`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct AllanOptions {
+    /// The estimator.
     pub kind: Kind,
+    /// The τ values to evaluate.
     pub taus: TauSet,
     /// Two-sided confidence level of the interval (default 1σ = 0.6827).
     pub ci_level: f64,
+    /// How the noise type per τ (for the EDF) is chosen.
     pub noise: NoiseSpec,
     /// TOTDEV only: divide TOTVAR by `1 − a τ/T` (SP 1065; a from the noise type). Off by default
     /// so that the values match what Stable32 prints.
@@ -89,6 +92,7 @@ pub struct AllanPoint {
     pub dev: f64,
     /// Confidence interval of the deviation at the requested level.
     pub dev_lo: f64,
+    /// Upper end of that interval.
     pub dev_hi: f64,
     /// Equivalent degrees of freedom used for the interval.
     pub edf: f64,

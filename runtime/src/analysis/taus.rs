@@ -11,6 +11,7 @@ pub const ALL_TAUS_LIMIT_S: f64 = 60.0;
 /// 1.55–1.67 ns measured), used only for the refusal estimate.
 const NS_PER_TERM: f64 = 1.6;
 
+/// Which averaging factors m an analysis evaluates.
 #[derive(Debug, Clone, PartialEq)]
 pub enum TauSet {
     /// m = 1, 2, 4, … up to the estimator's limit.

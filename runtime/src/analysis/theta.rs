@@ -18,7 +18,9 @@ const I64_THETA_LIMIT: i64 = 1 << 57;
 /// The stored angle: f64 or exact i64, N+1 points starting at 0.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Phase {
+    /// Floating-point angle (rate units × s).
     F64(Vec<f64>),
+    /// Exact integer angle in sample (code) units; the deviations scale it back.
     I64(Vec<i64>),
 }
 
@@ -58,9 +60,11 @@ pub struct RateMean {
 }
 
 impl RateMean {
+    /// An empty mean.
     pub fn new() -> Self {
         Self::default()
     }
+    /// Add one rate sample; a non-finite one is an error naming its index.
     pub fn push(&mut self, y: f64) -> Result<(), AnalysisError> {
         if !y.is_finite() {
             return Err(AnalysisError::NonFinite {
@@ -78,6 +82,7 @@ impl RateMean {
         self.n += 1;
         Ok(())
     }
+    /// Samples pushed so far.
     pub fn count(&self) -> usize {
         self.n
     }
@@ -198,6 +203,7 @@ impl ThetaBuilder {
         }
     }
 
+    /// The integrated angle of everything pushed.
     pub fn finish(self) -> Result<Theta, AnalysisError> {
         let n = self.count();
         if n < 2 {
@@ -292,6 +298,7 @@ impl Theta {
             Phase::I64(v) => v.len() - 1,
         }
     }
+    /// Sample period, s.
     pub fn dt(&self) -> f64 {
         self.dt
     }
@@ -299,6 +306,7 @@ impl Theta {
     pub fn scale(&self) -> f64 {
         self.scale
     }
+    /// The stored angle points.
     pub fn phase(&self) -> &Phase {
         &self.phase
     }

@@ -27,6 +27,7 @@
 // Index loops mirror the matrix formulas (rows i, columns j); iterators would hide them.
 #![allow(clippy::needless_range_loop)]
 
+mod design;
 pub mod noise_cov;
 pub mod savgol;
 
@@ -36,6 +37,8 @@ use std::vec;
 use std::vec::Vec;
 
 use crate::model::{Noise, Thermal};
+pub use design::tdot_independence;
+use design::{equilibrate, jacobian, range, shift_matrix};
 
 pub use savgol::WindowChoice;
 
@@ -52,6 +55,7 @@ pub const MAX_CONDITION: f64 = 1e3;
 /// The columns of a recording, all the same length, SI units.
 #[derive(Debug, Clone, Copy)]
 pub struct Recording<'a> {
+    /// Sample times, s.
     pub t_s: &'a [f64],
     /// Table (true) rate, rad/s.
     pub rate_rad_s: &'a [f64],
@@ -61,6 +65,7 @@ pub struct Recording<'a> {
     pub temp_k: &'a [f64],
 }
 
+/// Settings of [`calibrate`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct Options {
     /// Nominal scale factor S0, V per rad/s.
@@ -83,7 +88,9 @@ pub struct Options {
 /// A fitted coefficient and its 1σ standard error (SI).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Coef {
+    /// The estimate.
     pub value: f64,
+    /// Its 1σ standard error.
     pub std_err: f64,
 }
 
@@ -96,6 +103,7 @@ pub enum StdErrMethod {
     WhiteResidual,
 }
 
+/// The result of [`calibrate`]: the thermal coefficients with their standard errors and the diagnostics of the fit.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Calibration {
     /// b_T coefficients, rad/s per K^i.
@@ -108,6 +116,7 @@ pub struct Calibration {
     pub sf_tdot: [Coef; 2],
     /// Scale factor at T_ref and Ṫ = 0, V per rad/s: `S0·(1 + ΔS_T(0))`.
     pub scale_factor: Coef,
+    /// Reference temperature of the polynomials, K.
     pub t_ref_k: f64,
     /// Temperature range of the fitted samples (min, max), K.
     pub calibrated_k: (f64, f64),
@@ -117,11 +126,17 @@ pub struct Calibration {
     pub residual_rms_rad_s: f64,
     /// What the noise model predicts for that RMS (stationary terms), rad/s.
     pub predicted_rms_rad_s: Option<f64>,
+    /// Samples in the recording.
     pub samples: usize,
+    /// Samples used in the fit.
     pub used: usize,
+    /// Samples excluded because the output was at or beyond the range.
     pub excluded_saturated: usize,
+    /// Samples excluded as settling after a change of the table rate.
     pub excluded_settling: usize,
+    /// Sample period, s.
     pub dt: f64,
+    /// The Savitzky–Golay window used for Ṫ.
     pub window: WindowChoice,
     /// True if the window was given rather than chosen by the rule.
     pub window_given: bool,
@@ -129,18 +144,26 @@ pub struct Calibration {
     pub condition: f64,
     /// Share of Ṫ's variance independent of T ([`tdot_independence`]).
     pub tdot_independence: f64,
+    /// How the standard errors were obtained.
     pub std_err: StdErrMethod,
+    /// Gauss–Newton iterations taken.
     pub gauss_newton_steps: usize,
     /// Ṫ used in the fit, K/s (one per sample).
     pub tdot_k_s: Vec<f64>,
 }
 
+/// Why a calibration could not be made (Display: the message for the user).
 #[derive(Debug, Clone, PartialEq)]
 pub enum CalibError {
     /// The recording itself is unusable (index is 0-based in the samples).
     Input(String),
     /// The data cannot determine the model; the message says what to record.
-    Inseparable { condition: f64, message: String },
+    Inseparable {
+        /// Equilibrated condition number of the design.
+        condition: f64,
+        /// What is inseparable and what to record instead.
+        message: String,
+    },
 }
 
 impl core::fmt::Display for CalibError {
@@ -163,39 +186,6 @@ const DT_TOLERANCE: f64 = 0.01;
 /// ±1 and ±2 K/min 1.000; 0.25 sits well between them.
 pub const MIN_TDOT_INDEPENDENCE: f64 = 0.25;
 
-/// Number of temperature bins for [`tdot_independence`].
-const TDOT_BINS: usize = 20;
-
-/// Share of the variance of Ṫ that temperature does not explain: within-bin variance over
-/// total variance, with 20 equal bins over the fitted temperature range (fitted samples only).
-/// 0 when Ṫ is a function of T, 1 when T says nothing about Ṫ.
-pub fn tdot_independence(z: &[f64], tdot: &[f64], keep: &[bool]) -> f64 {
-    let bin = |zi: f64| (((zi + 1.0) * 0.5 * TDOT_BINS as f64) as usize).min(TDOT_BINS - 1);
-    let mut sum = [0.0f64; TDOT_BINS];
-    let mut cnt = [0usize; TDOT_BINS];
-    for ((&zi, &v), &k) in z.iter().zip(tdot).zip(keep) {
-        if k {
-            sum[bin(zi)] += v;
-            cnt[bin(zi)] += 1;
-        }
-    }
-    let total_n: usize = cnt.iter().sum();
-    if total_n == 0 {
-        return 0.0;
-    }
-    let mean = sum.iter().sum::<f64>() / total_n as f64;
-    let (mut within, mut total) = (0.0, 0.0);
-    for ((&zi, &v), &k) in z.iter().zip(tdot).zip(keep) {
-        if k {
-            let b = bin(zi);
-            let m = sum[b] / cnt[b] as f64;
-            within += (v - m) * (v - m);
-            total += (v - mean) * (v - mean);
-        }
-    }
-    if total > 0.0 { within / total } else { 0.0 }
-}
-
 /// Parameter names in the internal order (z/r basis), for messages.
 const NAMES: [&str; 10] = [
     "ΔS_T·1",
@@ -210,8 +200,57 @@ const NAMES: [&str; 10] = [
     "b_Ṫ·r",
 ];
 
-/// Fit the thermal model to `rec`.
+/// Fit the thermal model to `rec`: check the input, estimate Ṫ, select the samples, build
+/// the regressors, Gauss–Newton, covariance, then map the coefficients to the spec's basis.
 pub fn calibrate(rec: &Recording, opts: &Options) -> Result<Calibration, CalibError> {
+    let (n, p, dt) = check_input(rec, opts)?;
+    let (window, window_given, tdot) = estimate_tdot(rec, opts, dt)?;
+    let sel = select_samples(rec, opts, dt, p)?;
+    let reg = regressors(rec, opts, &tdot, &sel.keep)?;
+    let names: Vec<&str> = if opts.tdot_terms {
+        NAMES.to_vec()
+    } else {
+        NAMES.iter().copied().filter(|n| !n.contains('Ṫ')).collect()
+    };
+    let y: Vec<f64> = rec.u_v.iter().map(|u| u / opts.s0).collect();
+    let gn = gauss_newton(&reg, rec.rate_rad_s, &y, &sel.keep, opts.tdot_terms, &names)?;
+    // A noise model without any term would give zero standard errors: use the residual.
+    let noise = opts.noise.as_ref().filter(|nz| !noise_is_empty(nz));
+    let cov = covariance(&gn, &reg, rec.rate_rad_s, &y, &sel, opts, noise, dt, &names)?;
+    let (sf_t, bias_t, sf_tdot, bias_tdot) = spec_coefficients(&gn.theta, &cov.cov, &reg, opts);
+    let scale_factor = Coef {
+        value: opts.s0 * (1.0 + sf_t[0].value),
+        std_err: opts.s0.abs() * sf_t[0].std_err,
+    };
+    Ok(Calibration {
+        bias_t,
+        bias_tdot,
+        sf_t,
+        sf_tdot,
+        scale_factor,
+        t_ref_k: opts.t_ref_k,
+        calibrated_k: (reg.t_min, reg.t_max),
+        tdot_max_k_s: reg.tdot_max,
+        residual_rms_rad_s: cov.residual_rms,
+        predicted_rms_rad_s: predicted_rms(noise, dt),
+        samples: n,
+        used: sel.used,
+        excluded_saturated: sel.excluded_saturated,
+        excluded_settling: sel.excluded_settling,
+        dt,
+        window,
+        window_given,
+        condition: cov.condition,
+        tdot_independence: reg.tdot_independent,
+        std_err: cov.method,
+        gauss_newton_steps: gn.steps,
+        tdot_k_s: tdot,
+    })
+}
+
+/// Step 0: column lengths, options, enough finite samples, uniform spacing.
+/// Returns (samples, parameters of the full fit, dt).
+fn check_input(rec: &Recording, opts: &Options) -> Result<(usize, usize, f64), CalibError> {
     let n = rec.t_s.len();
     if rec.rate_rad_s.len() != n || rec.u_v.len() != n || rec.temp_k.len() != n {
         return Err(CalibError::Input(format!(
@@ -256,7 +295,16 @@ pub fn calibrate(rec: &Recording, opts: &Options) -> Result<Calibration, CalibEr
     }
     let dt = uniform_dt(rec.t_s)?;
 
-    // 1. Ṫ.
+    Ok((n, p_full, dt))
+}
+
+/// Step 1: the Savitzky–Golay Ṫ (window given or chosen by the rule).
+fn estimate_tdot(
+    rec: &Recording,
+    opts: &Options,
+    dt: f64,
+) -> Result<(WindowChoice, bool, Vec<f64>), CalibError> {
+    let n = rec.t_s.len();
     let (window, window_given) = match opts.half_width {
         Some(h) => (
             WindowChoice {
@@ -279,7 +327,25 @@ pub fn calibrate(rec: &Recording, opts: &Options) -> Result<Calibration, CalibEr
         ))
     })?;
 
-    // 2. Which samples enter the fit.
+    Ok((window, window_given, tdot))
+}
+
+/// The samples that enter the fit.
+struct Selection {
+    keep: Vec<bool>,
+    used: usize,
+    excluded_saturated: usize,
+    excluded_settling: usize,
+}
+
+/// Step 2: drop samples at the output range and settling after rate changes.
+fn select_samples(
+    rec: &Recording,
+    opts: &Options,
+    dt: f64,
+    p_full: usize,
+) -> Result<Selection, CalibError> {
+    let n = rec.t_s.len();
     let mut keep = vec![true; n];
     let mut excluded_saturated = 0;
     if let Some(umax) = opts.u_max {
@@ -315,7 +381,35 @@ pub fn calibrate(rec: &Recording, opts: &Options) -> Result<Calibration, CalibEr
              {excluded_settling} settling after rate changes)"
         )));
     }
-    let (t_min, t_max) = range(rec.temp_k, &keep);
+    Ok(Selection {
+        keep,
+        used,
+        excluded_saturated,
+        excluded_settling,
+    })
+}
+
+/// The normalised regressors z (temperature) and r (Ṫ) and the ranges they come from.
+struct Regressors {
+    t_min: f64,
+    t_max: f64,
+    /// Centre and half-width of the temperature range, K.
+    tc: f64,
+    th: f64,
+    tdot_max: f64,
+    tdot_independent: f64,
+    z: Vec<f64>,
+    r: Vec<f64>,
+}
+
+/// Step 3: z and r, refusing a recording that cannot separate T from Ṫ.
+fn regressors(
+    rec: &Recording,
+    opts: &Options,
+    tdot: &[f64],
+    keep: &[bool],
+) -> Result<Regressors, CalibError> {
+    let (t_min, t_max) = range(rec.temp_k, keep);
     let tc = 0.5 * (t_max + t_min);
     let th = 0.5 * (t_max - t_min);
     if !(th >= 0.5) {
@@ -331,7 +425,7 @@ pub fn calibrate(rec: &Recording, opts: &Options) -> Result<Calibration, CalibEr
     }
     let tdot_max = tdot
         .iter()
-        .zip(&keep)
+        .zip(keep)
         .filter(|(_, k)| **k)
         .fold(0.0f64, |m, (v, _)| m.max(v.abs()));
     // 0.01 K/min: below this no chamber ramp was recorded.
@@ -347,7 +441,7 @@ pub fn calibrate(rec: &Recording, opts: &Options) -> Result<Calibration, CalibEr
         });
     }
     let z: Vec<f64> = rec.temp_k.iter().map(|t| (t - tc) / th).collect();
-    let tdot_independent = tdot_independence(&z, &tdot, &keep);
+    let tdot_independent = tdot_independence(&z, tdot, keep);
     if opts.tdot_terms && !(tdot_independent >= MIN_TDOT_INDEPENDENCE) {
         return Err(CalibError::Inseparable {
             condition: f64::NAN,
@@ -367,21 +461,44 @@ pub fn calibrate(rec: &Recording, opts: &Options) -> Result<Calibration, CalibEr
         .iter()
         .map(|v| if opts.tdot_terms { v / tdot_max } else { 0.0 })
         .collect();
-    let y: Vec<f64> = rec.u_v.iter().map(|u| u / opts.s0).collect();
-    let w = rec.rate_rad_s;
+    Ok(Regressors {
+        t_min,
+        t_max,
+        tc,
+        th,
+        tdot_max,
+        tdot_independent,
+        z,
+        r,
+    })
+}
 
-    // 3. Gauss–Newton on θ = [p0..p3, ρ, c0..c3, β] (ρ, β only with Ṫ terms).
-    let p = p_full;
-    let names: Vec<&str> = if opts.tdot_terms {
-        NAMES.to_vec()
-    } else {
-        NAMES.iter().copied().filter(|n| !n.contains('Ṫ')).collect()
-    };
+/// The converged Gauss–Newton fit.
+struct GaussNewton {
+    theta: Vec<f64>,
+    steps: usize,
+    /// Equilibrated design of the last step, its column norms and QR factor.
+    eq: Vec<Vec<f64>>,
+    norms: Vec<f64>,
+    qr: qr::Qr,
+}
+
+/// Step 4: Gauss–Newton on θ = [p0..p3, ρ, c0..c3, β] (ρ, β only with Ṫ terms).
+fn gauss_newton(
+    reg: &Regressors,
+    w: &[f64],
+    y: &[f64],
+    keep: &[bool],
+    tdot_terms: bool,
+    names: &[&str],
+) -> Result<GaussNewton, CalibError> {
+    let (z, r) = (&reg.z, &reg.r);
+    let p = names.len();
     let mut theta = vec![0.0; p];
     let mut steps = 0;
     let mut last = None;
     for it in 0..12 {
-        let (cols, resid) = jacobian(&theta, &z, &r, w, &y, &keep, opts.tdot_terms);
+        let (cols, resid) = jacobian(&theta, z, r, w, y, keep, tdot_terms);
         let (eq, norms) = equilibrate(cols);
         if norms.contains(&0.0) {
             let k = norms.iter().position(|&s| s == 0.0).unwrap_or(0);
@@ -390,7 +507,7 @@ pub fn calibrate(rec: &Recording, opts: &Options) -> Result<Calibration, CalibEr
         let qr = qr::householder(eq.clone(), resid.clone())
             .ok_or_else(|| CalibError::Input("design matrix has bad shape".into()))?;
         let delta_eq =
-            qr::solve_upper(&qr.r, &qr.qtb).ok_or_else(|| inseparable(f64::INFINITY, &names))?;
+            qr::solve_upper(&qr.r, &qr.qtb).ok_or_else(|| inseparable(f64::INFINITY, names))?;
         if it == 0 {
             let sv = qr::singular_values(&qr.r);
             let cond = sv[0] / sv[p - 1];
@@ -398,7 +515,7 @@ pub fn calibrate(rec: &Recording, opts: &Options) -> Result<Calibration, CalibEr
                 let v = qr::weakest_direction(&qr.r);
                 let involved: Vec<&str> = v
                     .iter()
-                    .zip(&names)
+                    .zip(names)
                     .filter(|(c, _)| c.abs() >= 0.25)
                     .map(|(_, n)| *n)
                     .collect();
@@ -416,23 +533,53 @@ pub fn calibrate(rec: &Recording, opts: &Options) -> Result<Calibration, CalibEr
             break;
         }
     }
-    let Some((eq, norms, qr_last)) = last else {
+    let Some((eq, norms, qr)) = last else {
         return Err(CalibError::Input("no Gauss–Newton step was taken".into()));
     };
+    Ok(GaussNewton {
+        theta,
+        steps,
+        eq,
+        norms,
+        qr,
+    })
+}
+
+/// The parameter covariance and the fit's diagnostics.
+struct Covariance {
+    cov: Vec<Vec<f64>>,
+    method: StdErrMethod,
+    condition: f64,
+    residual_rms: f64,
+}
+
+/// Step 5: covariance in the equilibrated basis (noise-model sandwich or white residual),
+/// then unscaled.
+#[allow(clippy::too_many_arguments)] // the step's inputs are the outputs of four steps
+fn covariance(
+    gn: &GaussNewton,
+    reg: &Regressors,
+    w: &[f64],
+    y: &[f64],
+    sel: &Selection,
+    opts: &Options,
+    noise: Option<&Noise>,
+    dt: f64,
+    names: &[&str],
+) -> Result<Covariance, CalibError> {
+    let p = names.len();
+    let (eq, norms, used) = (&gn.eq, &gn.norms, sel.used);
     // Final residual and design at the converged θ (the last step changed nothing visible).
-    let (_, resid) = jacobian(&theta, &z, &r, w, &y, &keep, opts.tdot_terms);
+    let (_, resid) = jacobian(&gn.theta, &reg.z, &reg.r, w, y, &sel.keep, opts.tdot_terms);
     let rss: f64 = resid.iter().map(|e| e * e).sum();
     let residual_rms = (rss / used as f64).sqrt();
-    let sv = qr::singular_values(&qr_last.r);
+    let sv = qr::singular_values(&gn.qr.r);
     let condition = sv[0] / sv[p - 1];
 
-    // 4. Covariance in the equilibrated basis, then unscaled.
-    let ginv = qr::gram_inverse(&qr_last.r).ok_or_else(|| inseparable(condition, &names))?;
-    // A noise model without any term would give zero standard errors: use the residual.
-    let noise = opts.noise.as_ref().filter(|nz| !noise_is_empty(nz));
+    let ginv = qr::gram_inverse(&gn.qr.r).ok_or_else(|| inseparable(condition, names))?;
     let (cov_eq, method) = match noise {
         Some(noise) => {
-            let m = noise_cov::jt_sigma_j(noise, &eq, dt).ok_or_else(|| {
+            let m = noise_cov::jt_sigma_j(noise, eq, dt).ok_or_else(|| {
                 CalibError::Input("the noise model's bias-instability settings are unusable".into())
             })?;
             (qr::abat(&ginv, &m), StdErrMethod::NoiseModel)
@@ -453,8 +600,25 @@ pub fn calibrate(rec: &Recording, opts: &Options) -> Result<Calibration, CalibEr
         }
     }
 
-    // 5. z/r basis → dT/Ṫ powers. Internal θ → spec vector
-    //    [sf_t0..3, sf_tdot1, bias_t0..3, bias_tdot1] (same order, Ṫ slots present or not).
+    Ok(Covariance {
+        cov,
+        method,
+        condition,
+        residual_rms,
+    })
+}
+
+/// Step 6: z/r basis → dT/Ṫ powers; returns (ΔS_T, b_T, ΔS_Ṫ, b_Ṫ) with standard errors.
+fn spec_coefficients(
+    theta: &[f64],
+    cov: &[Vec<f64>],
+    reg: &Regressors,
+    opts: &Options,
+) -> ([Coef; 4], [Coef; 4], [Coef; 2], [Coef; 2]) {
+    let p = theta.len();
+    let (tc, th, tdot_max) = (reg.tc, reg.th, reg.tdot_max);
+    // Internal θ → spec vector [sf_t0..3, sf_tdot1, bias_t0..3, bias_tdot1] (same order, Ṫ
+    // slots present or not): z/r basis → dT/Ṫ powers.
     let a = 1.0 / th;
     let c = (opts.t_ref_k - tc) / th;
     let shift = shift_matrix(a, c);
@@ -474,9 +638,9 @@ pub fn calibrate(rec: &Recording, opts: &Options) -> Result<Calibration, CalibEr
     }
     let est: Vec<f64> = map
         .iter()
-        .map(|row| row.iter().zip(&theta).map(|(m, t)| m * t).sum())
+        .map(|row| row.iter().zip(theta).map(|(m, t)| m * t).sum())
         .collect();
-    let cov_spec = qr::abat(&map, &cov);
+    let cov_spec = qr::abat(&map, cov);
     let coef = |i: usize| Coef {
         value: est[i],
         std_err: cov_spec[i][i].max(0.0).sqrt(),
@@ -494,34 +658,7 @@ pub fn calibrate(rec: &Recording, opts: &Options) -> Result<Calibration, CalibEr
     } else {
         ([zero; 2], [zero; 2])
     };
-    let scale_factor = Coef {
-        value: opts.s0 * (1.0 + sf_t[0].value),
-        std_err: opts.s0.abs() * sf_t[0].std_err,
-    };
-    Ok(Calibration {
-        bias_t,
-        bias_tdot,
-        sf_t,
-        sf_tdot,
-        scale_factor,
-        t_ref_k: opts.t_ref_k,
-        calibrated_k: (t_min, t_max),
-        tdot_max_k_s: tdot_max,
-        residual_rms_rad_s: residual_rms,
-        predicted_rms_rad_s: predicted_rms(noise, dt),
-        samples: n,
-        used,
-        excluded_saturated,
-        excluded_settling,
-        dt,
-        window,
-        window_given,
-        condition,
-        tdot_independence: tdot_independent,
-        std_err: method,
-        gauss_newton_steps: steps,
-        tdot_k_s: tdot,
-    })
+    (sf_t, bias_t, sf_tdot, bias_tdot)
 }
 
 impl Calibration {
@@ -557,98 +694,6 @@ fn noise_is_empty(n: &Noise) -> bool {
 
 fn predicted_rms(noise: Option<&Noise>, dt: f64) -> Option<f64> {
     noise.map(|nz| noise_cov::stationary_sigma(nz, dt))
-}
-
-
-/// Coefficients of `P(a·x + c)` in powers of x from those of `P(z)`:
-/// `M[k][j] = C(j,k)·a^k·c^(j−k)` for j ≥ k.
-fn shift_matrix(a: f64, c: f64) -> [[f64; 4]; 4] {
-    const BINOM: [[f64; 4]; 4] = [
-        [1.0, 1.0, 1.0, 1.0],
-        [0.0, 1.0, 2.0, 3.0],
-        [0.0, 0.0, 1.0, 3.0],
-        [0.0, 0.0, 0.0, 1.0],
-    ];
-    let mut m = [[0.0; 4]; 4];
-    for k in 0..4 {
-        for j in k..4 {
-            m[k][j] = BINOM[k][j] * a.powi(k as i32) * c.powi((j - k) as i32);
-        }
-    }
-    m
-}
-
-/// Columns of ∂f/∂θ and the residual `y − f(θ)`, zero on excluded samples.
-fn jacobian(
-    theta: &[f64],
-    z: &[f64],
-    r: &[f64],
-    w: &[f64],
-    y: &[f64],
-    keep: &[bool],
-    tdot_terms: bool,
-) -> (Vec<Vec<f64>>, Vec<f64>) {
-    let n = z.len();
-    let p = theta.len();
-    let mut cols = vec![vec![0.0; n]; p];
-    let mut resid = vec![0.0; n];
-    let (rho, beta) = if tdot_terms {
-        (theta[4], theta[9])
-    } else {
-        (0.0, 0.0)
-    };
-    let sf = &theta[0..4];
-    let bias = if tdot_terms {
-        &theta[5..9]
-    } else {
-        &theta[4..8]
-    };
-    for i in 0..n {
-        if !keep[i] {
-            continue;
-        }
-        let zi = z[i];
-        let pw = [1.0, zi, zi * zi, zi * zi * zi];
-        let pz: f64 = sf.iter().zip(&pw).map(|(c, q)| c * q).sum();
-        let bz: f64 = bias.iter().zip(&pw).map(|(c, q)| c * q).sum();
-        let gain_r = 1.0 + rho * r[i];
-        let f = w[i] * (1.0 + pz) * gain_r + bz + beta * r[i];
-        resid[i] = y[i] - f;
-        for j in 0..4 {
-            cols[j][i] = w[i] * pw[j] * gain_r;
-        }
-        if tdot_terms {
-            cols[4][i] = w[i] * r[i] * (1.0 + pz);
-            for j in 0..4 {
-                cols[5 + j][i] = pw[j];
-            }
-            cols[9][i] = r[i];
-        } else {
-            for j in 0..4 {
-                cols[4 + j][i] = pw[j];
-            }
-        }
-    }
-    (cols, resid)
-}
-
-fn equilibrate(mut cols: Vec<Vec<f64>>) -> (Vec<Vec<f64>>, Vec<f64>) {
-    let norms: Vec<f64> = cols.iter().map(|c| qr::norm2(c)).collect();
-    for (c, &s) in cols.iter_mut().zip(&norms) {
-        if s > 0.0 {
-            c.iter_mut().for_each(|v| *v /= s);
-        }
-    }
-    (cols, norms)
-}
-
-fn range(x: &[f64], keep: &[bool]) -> (f64, f64) {
-    x.iter()
-        .zip(keep)
-        .filter(|(_, k)| **k)
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), (v, _)| {
-            (lo.min(*v), hi.max(*v))
-        })
 }
 
 /// Sample period from the time column; strictly increasing and uniform within 1 %.

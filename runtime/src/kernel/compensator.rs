@@ -21,6 +21,7 @@ use crate::kernel::thermal::ThermalCoeffs;
 pub struct Flags(pub u8);
 
 impl Flags {
+    /// No flag set.
     pub const NONE: Flags = Flags(0);
     /// The measured temperature was outside the calibrated range (or not finite) and clamped.
     pub const OUT_OF_RANGE: Flags = Flags(1);
@@ -31,12 +32,15 @@ impl Flags {
     /// The Ṫ estimator's window is not full yet; Ṫ = 0 was used.
     pub const TDOT_WARMUP: Flags = Flags(8);
 
+    /// Every flag of `other` is set (false for an empty `other`).
     pub fn contains(self, other: Flags) -> bool {
         self.0 & other.0 == other.0 && other.0 != 0
     }
+    /// No flag set.
     pub fn is_empty(self) -> bool {
         self.0 == 0
     }
+    /// Set the flags of `other`.
     pub fn insert(&mut self, other: Flags) {
         self.0 |= other.0;
     }
@@ -53,16 +57,20 @@ pub struct CompensatorParams {
     pub thermal: Option<(ThermalCoeffs, (f64, f64))>,
     /// Relative S′ guard ε (0.05 = 5 %).
     pub sf_guard: f64,
+    /// Settings of the causal Ṫ estimator.
     pub tdot: TdotConfig,
 }
 
 /// One compensated sample.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Estimate {
+    /// Compensated rate ω′, rad/s.
     pub rate_rad_s: f64,
+    /// What happened on this sample.
     pub flags: Flags,
 }
 
+/// The causal compensator: measured voltage and temperature in, rate estimate out, sample by sample.
 #[derive(Debug, Clone)]
 pub struct Compensator {
     p: CompensatorParams,
@@ -71,6 +79,7 @@ pub struct Compensator {
 }
 
 impl Compensator {
+    /// The compensator of `p` at sample period `dt`; errors name the unusable parameter.
     pub fn new(p: CompensatorParams, dt: f64) -> Result<Self, KernelError> {
         if !(p.s0.is_finite() && p.s0 != 0.0) {
             return Err(KernelError::NotPositive("scale factor S0"));
@@ -100,6 +109,7 @@ impl Compensator {
         })
     }
 
+    /// The parameters it was built with.
     pub fn params(&self) -> &CompensatorParams {
         &self.p
     }

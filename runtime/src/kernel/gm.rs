@@ -21,8 +21,11 @@ pub fn decay(x: f64) -> f64 {
 /// hold the same values as folded constants and call the same [`GmSection::step`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GmSection {
+    /// Pole φ = exp(−dt/Tc).
     pub phi: f64,
+    /// Drive gain multiplying the unit normal.
     pub drive: f64,
+    /// State x_k.
     pub x: f64,
 }
 

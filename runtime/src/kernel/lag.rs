@@ -20,8 +20,11 @@ use crate::kernel::gm::{PHI_CLAMP_X, check_dt};
 /// The lag recursion's constants and state.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Lag {
+    /// Pole φ = exp(−dt/τ).
     pub phi: f64,
+    /// Interval-average gain γ = (1 − φ)/(dt/τ).
     pub gamma: f64,
+    /// Time constant τ, s.
     pub tau: f64,
     /// Lag error `T_e − T`, K.
     pub e: f64,

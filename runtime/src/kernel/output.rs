@@ -13,12 +13,16 @@ use crate::kernel::gm::{PHI_CLAMP_X, check_dt};
 /// The filter starts settled on the first input (`y_0 = u_0`), so there is no start transient.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Bandwidth {
+    /// Pole φ = exp(−h/τ_f).
     pub phi: f64,
+    /// `1 − φ`, computed as `−expm1(−h/τ_f)`.
     pub one_minus_phi: f64,
+    /// Filter state; `None` before the first sample.
     pub y: Option<f64>,
 }
 
 impl Bandwidth {
+    /// Filter with corner `corner_hz` sampled every `dt`; both must be positive and finite.
     pub fn new(corner_hz: f64, dt: f64) -> Result<Self, KernelError> {
         if !(corner_hz > 0.0 && corner_hz.is_finite()) {
             return Err(KernelError::NotPositive("bandwidth filter corner"));

@@ -36,6 +36,7 @@ impl Default for TdotConfig {
     }
 }
 
+/// Causal Ṫ estimator: block means of the temperature and the least-squares slope over the last blocks.
 #[derive(Debug, Clone)]
 pub struct TdotEstimator {
     block: u32,
@@ -51,6 +52,7 @@ pub struct TdotEstimator {
 }
 
 impl TdotEstimator {
+    /// The estimator of `cfg` at sample period `dt`; errors name the unusable setting.
     pub fn new(cfg: TdotConfig, dt: f64) -> Result<Self, KernelError> {
         crate::kernel::gm::check_dt(dt)?;
         if !(cfg.block_s > 0.0 && cfg.block_s.is_finite()) {

@@ -14,11 +14,14 @@ use crate::kernel::poly::{horner, trimmed};
 /// A polynomial of degree < N, stored with its effective length (trailing zeros trimmed).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Poly<const N: usize> {
+    /// Coefficients, lowest power first.
     pub c: [f64; N],
+    /// Number of coefficients in use (trailing zeros trimmed).
     pub len: usize,
 }
 
 impl<const N: usize> Poly<N> {
+    /// The polynomial with coefficients `c` (trailing zeros trimmed).
     pub fn new(c: [f64; N]) -> Self {
         let len = trimmed(&c).len();
         Self { c, len }
@@ -38,14 +41,20 @@ impl<const N: usize> Poly<N> {
 /// The thermal coefficients of eq. 7–8, in SI (rad/s, relative; per K, per K/s).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ThermalCoeffs {
+    /// Reference temperature T_ref, K.
     pub t_ref_k: f64,
+    /// Bias b_T(dT), rad/s per K^i.
     pub bias_t: Poly<4>,
+    /// Bias b_Ṫ(Ṫ), rad/s per (K/s)^i.
     pub bias_tdot: Poly<2>,
+    /// Relative scale-factor change ΔS_T(dT) per K^i.
     pub sf_t: Poly<4>,
+    /// Relative scale-factor change ΔS_Ṫ(Ṫ) per (K/s)^i.
     pub sf_tdot: Poly<2>,
 }
 
 impl ThermalCoeffs {
+    /// Coefficients from the model's arrays (lowest power first).
     pub fn new(
         t_ref_k: f64,
         bias_t: [f64; 4],

@@ -69,6 +69,7 @@ pub fn norm2(x: &[f64]) -> f64 {
     big * s.sqrt()
 }
 
+/// Dot product (four accumulators: faster and slightly more accurate over long columns).
 pub fn dot(a: &[f64], b: &[f64]) -> f64 {
     // Four accumulators: faster and slightly more accurate over long columns.
     let mut acc = [0.0f64; 4];
@@ -138,14 +139,18 @@ pub fn inverse_upper(r: &[Vec<f64>]) -> Option<Vec<Vec<f64>>> {
 
 /// The `rows × cols` matrix (row-major) with entries `f(i, j)`.
 fn matrix(rows: usize, cols: usize, f: impl Fn(usize, usize) -> f64) -> Vec<Vec<f64>> {
-    (0..rows).map(|i| (0..cols).map(|j| f(i, j)).collect()).collect()
+    (0..rows)
+        .map(|i| (0..cols).map(|j| f(i, j)).collect())
+        .collect()
 }
 
 /// `(AᵀA)⁻¹ = R⁻¹R⁻ᵀ` from the triangular factor.
 pub fn gram_inverse(r: &[Vec<f64>]) -> Option<Vec<Vec<f64>>> {
     let ri = inverse_upper(r)?;
     let p = r.len();
-    Some(matrix(p, p, |i, j| (0..p).map(|k| ri[i][k] * ri[j][k]).sum()))
+    Some(matrix(p, p, |i, j| {
+        (0..p).map(|k| ri[i][k] * ri[j][k]).sum()
+    }))
 }
 
 /// `A·B·Aᵀ` for square matrices (covariance transforms and sandwiches).
@@ -171,6 +176,14 @@ fn rotate(c: f64, s: f64, x: f64, y: f64) -> (f64, f64) {
     (c * x - s * y, s * x + c * y)
 }
 
+/// Rotate vectors `m[p]` and `m[q]` (p < q) element by element.
+fn rotate_pair(c: f64, s: f64, m: &mut [Vec<f64>], p: usize, q: usize) {
+    let (lo, hi) = m.split_at_mut(q);
+    for (x, y) in lo[p].iter_mut().zip(hi[0].iter_mut()) {
+        (*x, *y) = rotate(c, s, *x, *y);
+    }
+}
+
 /// Singular values of a small square matrix by one-sided Jacobi (Hestenes), descending.
 /// Accurate for the small ones too, which is what a condition number needs.
 pub fn singular_values(m: &[Vec<f64>]) -> Vec<f64> {
@@ -189,9 +202,7 @@ pub fn singular_values(m: &[Vec<f64>]) -> Vec<f64> {
                 }
                 rotated = true;
                 let (cs, sn) = jacobi_rotation((beta - alpha) / (2.0 * gamma));
-                for i in 0..n {
-                    (c[p][i], c[q][i]) = rotate(cs, sn, c[p][i], c[q][i]);
-                }
+                rotate_pair(cs, sn, &mut c, p, q);
             }
         }
         if !rotated {
@@ -227,12 +238,10 @@ pub fn weakest_direction(m: &[Vec<f64>]) -> Vec<f64> {
                     continue;
                 }
                 let (c, s) = jacobi_rotation((a[q][q] - a[p][p]) / (2.0 * a[p][q]));
-                for k in 0..n {
-                    (a[k][p], a[k][q]) = rotate(c, s, a[k][p], a[k][q]);
+                for row in a.iter_mut() {
+                    (row[p], row[q]) = rotate(c, s, row[p], row[q]);
                 }
-                for k in 0..n {
-                    (a[p][k], a[q][k]) = rotate(c, s, a[p][k], a[q][k]);
-                }
+                rotate_pair(c, s, &mut a, p, q);
                 for row in v.iter_mut() {
                     (row[p], row[q]) = rotate(c, s, row[p], row[q]);
                 }

@@ -2,9 +2,9 @@
 
 use crate::kernel::KernelError;
 use crate::kernel::compensator::{Compensator, CompensatorParams};
-use crate::model::GyroModel;
 use crate::kernel::tdot::TdotConfig;
 use crate::kernel::thermal::ThermalCoeffs;
+use crate::model::GyroModel;
 
 /// Default S′ guard: a FOG's scale factor moves < 1 %, so 5 % means corrupted coefficients
 /// or a wild extrapolation.

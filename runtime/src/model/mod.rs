@@ -26,10 +26,13 @@ pub struct GyroModel {
     pub range_rad_s: f64,
     /// Nominal scale factor S0, V per rad/s.
     pub scale_factor_v_per_rad_s: f64,
+    /// The noise terms.
     pub noise: Noise,
+    /// The turn-on (run-to-run) repeatability draws.
     pub turn_on: TurnOn,
     /// `None`: no thermal model (S = S0·(1+turn-on), b = turn-on bias).
     pub thermal: Option<Thermal>,
+    /// The analog output chain.
     pub output: OutputChain,
 }
 
@@ -116,11 +119,17 @@ pub struct OutputChain {
 /// A simulation scene: what the gyro sees, for how long, how it is sampled.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Scene {
+    /// Scene name as written in the spec.
     pub name: String,
+    /// Sample rate, Hz.
     pub sample_rate_hz: f64,
+    /// Duration, s.
     pub duration_s: f64,
+    /// The true rate the gyro sees.
     pub rate: RateProfile,
+    /// The ambient temperature.
     pub ambient: AmbientProfile,
+    /// Seed of the run (the random streams derive from it).
     pub seed: u64,
 }
 
@@ -129,29 +138,40 @@ pub struct Scene {
 pub enum RateProfile {
     /// At rest: ω = 0.
     Static,
+    /// A constant rate, rad/s.
     Constant(f64),
     /// Piecewise constant: `rates_rad_s[i]` from `start_s[i]` until the next start
     /// (the first start is 0; the last value holds to the end).
     Steps {
+        /// Start time of each step, s.
         start_s: Vec<f64>,
+        /// Rate of each step, rad/s.
         rates_rad_s: Vec<f64>,
     },
     /// `offset + Σ amplitude_i · sin(2π f_i t + phase_i)`.
     Sinusoid {
+        /// Constant offset, rad/s.
         offset_rad_s: f64,
+        /// The sine components.
         components: Vec<SineComponent>,
     },
     /// Linear interpolation in a table (held at the ends); from a CSV file.
     Table {
+        /// Table times, s.
         t_s: Vec<f64>,
+        /// Table rates, rad/s.
         rate_rad_s: Vec<f64>,
     },
 }
 
+/// One sine component of [`RateProfile::Sinusoid`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SineComponent {
+    /// Amplitude, rad/s.
     pub amplitude_rad_s: f64,
+    /// Frequency, Hz.
     pub frequency_hz: f64,
+    /// Phase at t = 0, rad.
     pub phase_rad: f64,
 }
 

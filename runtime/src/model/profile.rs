@@ -70,9 +70,11 @@ pub struct Ambient<'a> {
 }
 
 impl<'a> Ambient<'a> {
+    /// Evaluator of `p`.
     pub fn new(p: &'a AmbientProfile) -> Self {
         Self { p, cursor: 0 }
     }
+    /// T_e at time `t`, K (times should increase from call to call for speed; any order is correct).
     pub fn at(&mut self, t: f64) -> f64 {
         interp(&self.p.t_s, &self.p.temp_k, t, &mut self.cursor)
     }
@@ -86,10 +88,12 @@ pub struct Rate<'a> {
 }
 
 impl<'a> Rate<'a> {
+    /// Evaluator of `p`.
     pub fn new(p: &'a RateProfile) -> Self {
         Self { p, cursor: 0 }
     }
 
+    /// ω at time `t`, rad/s (times should increase from call to call for speed; any order is correct).
     pub fn at(&mut self, t: f64) -> f64 {
         match self.p {
             RateProfile::Static => 0.0,

@@ -16,13 +16,16 @@ pub use crate::model::{bi_correlation_times, bi_section_sigma};
 /// noise `e = Q·w`; AVAR = 3Q²/τ² exactly. The first `w` is drawn at construction.
 #[derive(Debug, Clone)]
 pub struct Quantization {
+    /// The term's random stream.
     pub stream: Stream,
     /// `Q / dt`.
     pub gain: f64,
+    /// The previous white-angle draw w_k.
     pub prev: f64,
 }
 
 impl Quantization {
+    /// Generator of intensity `q` (rad) at period `dt`.
     pub fn new(seed: u64, q: f64, dt: f64) -> Result<Self, KernelError> {
         check_dt(dt)?;
         let mut stream = Stream::new(seed, TermId::Quantization);
@@ -47,12 +50,14 @@ impl Quantization {
 /// Angle random walk: white rate samples `y_k = (N/√dt)·w_k`; AVAR = N²/τ.
 #[derive(Debug, Clone)]
 pub struct Arw {
+    /// The term's random stream.
     pub stream: Stream,
     /// `N / √dt`.
     pub gain: f64,
 }
 
 impl Arw {
+    /// Generator of intensity `n` (rad/√s) at period `dt`.
     pub fn new(seed: u64, n: f64, dt: f64) -> Result<Self, KernelError> {
         check_dt(dt)?;
         Ok(Self {
@@ -61,6 +66,7 @@ impl Arw {
         })
     }
 
+    /// One draw; `gain·w`.
     #[inline(always)]
     pub fn step(&mut self) -> f64 {
         self.gain * self.stream.normal()
@@ -72,15 +78,18 @@ impl Arw {
 /// `b_0 = 0` (the walk starts at zero at turn-on).
 #[derive(Debug, Clone)]
 pub struct Rrw {
+    /// The term's random stream.
     pub stream: Stream,
     /// `K·√dt`.
     pub step_gain: f64,
     /// `K·√(dt/12)`.
     pub bridge_gain: f64,
+    /// Brownian end point b_k, rad/s.
     pub b: f64,
 }
 
 impl Rrw {
+    /// Generator of intensity `k` (rad/s/√s) at period `dt`.
     pub fn new(seed: u64, k: f64, dt: f64) -> Result<Self, KernelError> {
         check_dt(dt)?;
         Ok(Self {
@@ -106,11 +115,14 @@ impl Rrw {
 /// A GM section with its own stream, started stationary (`x_0 = σ·w_0`, first draw).
 #[derive(Debug, Clone)]
 pub struct GmTerm {
+    /// The term's random stream.
     pub stream: Stream,
+    /// The GM recursion.
     pub section: GmSection,
 }
 
 impl GmTerm {
+    /// Section `id` with stationary σ `sigma` and correlation time `tc`, sampled every `dt`.
     pub fn new(seed: u64, id: TermId, sigma: f64, tc: f64, dt: f64) -> Result<Self, KernelError> {
         let mut section = GmSection::new(sigma, tc, dt)?;
         let mut stream = Stream::new(seed, id);
@@ -129,6 +141,7 @@ impl GmTerm {
 /// A sum of GM terms, added in order: `((x_0 + x_1) + x_2) + …` (no leading 0.0).
 #[derive(Debug, Clone)]
 pub struct GmSum {
+    /// The terms, in summation order.
     pub terms: Vec<GmTerm>,
 }
 

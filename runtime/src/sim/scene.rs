@@ -6,18 +6,24 @@
 
 use std::vec::Vec;
 
-use crate::model::{GyroModel, Scene, SceneTiming, validate_scene};
 use crate::model::profile::{Ambient, Rate};
+use crate::model::{GyroModel, Scene, SceneTiming, validate_scene};
 use crate::sim::simulator::{SimError, Simulator, Terms};
 
 /// One sample of a scene.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Sample {
+    /// Sample time, s.
     pub t_s: f64,
+    /// True rate ω, rad/s.
     pub rate_true_rad_s: f64,
+    /// Ambient temperature T_e, K.
     pub temp_ambient_k: f64,
+    /// Gyro temperature T, K.
     pub temp_gyro_k: f64,
+    /// Output voltage, V.
     pub u_v: f64,
+    /// The saturation clamp acted on this sample.
     pub saturated: bool,
 }
 
@@ -56,18 +62,22 @@ impl<'a> SceneSim<'a> {
         self.len
     }
 
+    /// True for a run of zero samples.
     pub fn is_empty(&self) -> bool {
         self.len == 0
     }
 
+    /// Samples not yet generated.
     pub fn remaining(&self) -> u64 {
         self.len - self.k
     }
 
+    /// Sample period, s.
     pub fn dt(&self) -> f64 {
         self.dt
     }
 
+    /// The underlying simulator.
     pub fn simulator(&self) -> &Simulator {
         &self.sim
     }

@@ -39,11 +39,11 @@
 use std::vec::Vec;
 
 use crate::kernel::lag::Lag;
+use crate::kernel::output::{Bandwidth, adc, saturate};
+use crate::kernel::thermal::{ThermalCoeffs, add};
 use crate::model::{GyroModel, validate_simulator};
 use crate::sim::noise::{Arw, GmSum, GmTerm, Quantization, Rrw, bias_instability};
-use crate::kernel::output::{Bandwidth, adc, saturate};
 use crate::sim::stream::{Stream, TermId};
-use crate::kernel::thermal::{ThermalCoeffs, add};
 
 // The error type lives with the validation (no rand); kept at this path.
 pub use crate::model::SimError;
@@ -65,14 +65,23 @@ pub struct Output {
 /// Rate terms in rad/s (multiply by S0 for volts).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Terms {
+    /// Quantization, rad/s.
     pub quantization: f64,
+    /// Angle random walk, rad/s.
     pub arw: f64,
+    /// Rate random walk, rad/s.
     pub rrw: f64,
+    /// Rate ramp, rad/s.
     pub ramp: f64,
+    /// Bias instability (sum of its sections), rad/s.
     pub bias_instability: f64,
+    /// Gauss–Markov terms (sum), rad/s.
     pub gauss_markov: f64,
+    /// Turn-on bias draw, rad/s.
     pub bias_turn_on: f64,
+    /// Thermal bias b_T(dT), rad/s.
     pub bias_t: f64,
+    /// Thermal bias b_Ṫ(Ṫ), rad/s.
     pub bias_tdot: f64,
     /// Effective scale factor S(T, Ṫ) including the turn-on draw, V per rad/s.
     pub scale_v_per_rad_s: f64,
@@ -280,6 +289,7 @@ impl Simulator {
         })
     }
 
+    /// Sample period, s.
     pub fn dt(&self) -> f64 {
         self.core.dt
     }

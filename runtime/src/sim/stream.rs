@@ -15,10 +15,15 @@ use rand_xoshiro::Xoshiro256PlusPlus;
 /// reproducibility contract (same seed ⇒ same samples across versions and generated code).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum TermId {
+    /// Turn-on bias draw.
     TurnOnBias,
+    /// Turn-on scale-factor draw.
     TurnOnScaleFactor,
+    /// Quantization noise.
     Quantization,
+    /// Angle random walk.
     Arw,
+    /// Rate random walk.
     Rrw,
     /// Bias-instability GM section j (in placement order, shortest Tc first).
     BiSection(u32),
@@ -51,6 +56,7 @@ pub struct Stream {
 }
 
 impl Stream {
+    /// The stream of term `id` for `seed`.
     pub fn new(seed: u64, id: TermId) -> Self {
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
         let (group, index) = id.group_index();
