@@ -165,51 +165,43 @@ where
     parts.iter().sum()
 }
 
-/// Four-accumulator sum of squares of the overlapping second differences with lag m,
-/// k in lo..hi.
-#[inline(never)]
-fn ssq_d2<T: Ph>(x: &[T], m: usize, lo: usize, hi: usize) -> f64 {
-    let a = &x[lo..hi];
-    let b = &x[lo + m..hi + m];
-    let c = &x[lo + 2 * m..hi + 2 * m];
+/// Four-accumulator sum of `f(k)²` for k in 0..len (term k into accumulator k mod 4).
+#[inline(always)]
+fn ssq4(len: usize, f: impl Fn(usize) -> f64) -> f64 {
     let mut acc = [0.0f64; 4];
-    let n4 = a.len() / 4 * 4;
+    let n4 = len / 4 * 4;
     let mut k = 0;
     while k < n4 {
         for (j, s) in acc.iter_mut().enumerate() {
-            let d = T::d2(a[k + j], b[k + j], c[k + j]);
+            let d = f(k + j);
             *s += d * d;
         }
         k += 4;
     }
-    for k in n4..a.len() {
-        let d = T::d2(a[k], b[k], c[k]);
+    for k in n4..len {
+        let d = f(k);
         acc[k % 4] += d * d;
     }
     (acc[0] + acc[1]) + (acc[2] + acc[3])
 }
 
+/// Sum of squares of the overlapping second differences with lag m, k in lo..hi.
+#[inline(never)]
+fn ssq_d2<T: Ph>(x: &[T], m: usize, lo: usize, hi: usize) -> f64 {
+    let a = &x[lo..hi];
+    let b = &x[lo + m..hi + m];
+    let c = &x[lo + 2 * m..hi + 2 * m];
+    ssq4(a.len(), |k| T::d2(a[k], b[k], c[k]))
+}
+
+/// Sum of squares of the overlapping third differences with lag m, k in lo..hi.
 #[inline(never)]
 fn ssq_d3<T: Ph>(x: &[T], m: usize, lo: usize, hi: usize) -> f64 {
     let a = &x[lo..hi];
     let b = &x[lo + m..hi + m];
     let c = &x[lo + 2 * m..hi + 2 * m];
     let d = &x[lo + 3 * m..hi + 3 * m];
-    let mut acc = [0.0f64; 4];
-    let n4 = a.len() / 4 * 4;
-    let mut k = 0;
-    while k < n4 {
-        for (j, s) in acc.iter_mut().enumerate() {
-            let v = T::d3(a[k + j], b[k + j], c[k + j], d[k + j]);
-            *s += v * v;
-        }
-        k += 4;
-    }
-    for k in n4..a.len() {
-        let v = T::d3(a[k], b[k], c[k], d[k]);
-        acc[k % 4] += v * v;
-    }
-    (acc[0] + acc[1]) + (acc[2] + acc[3])
+    ssq4(a.len(), |k| T::d3(a[k], b[k], c[k], d[k]))
 }
 
 /// (Σ squares, terms) of one estimator at one m, in stored units (before scale²/m² factors).

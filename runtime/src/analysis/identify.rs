@@ -131,109 +131,14 @@ pub fn identify(points: &[FitPoint], kind: Kind) -> Result<NoiseFit, AnalysisErr
         points.iter().map(|p| p.tau).fold(f64::INFINITY, f64::min),
         points.iter().map(|p| p.tau).fold(0.0, f64::max),
     );
-    let mut a = [0.0f64; 5];
-    let mut active = [false; 5];
-    let mut cov = [[0.0f64; 5]; 5];
-    let mut chi2_red = 0.0;
-    if vmax > 0.0 {
-        // Variances must never be 0 in a weight (constant stretches of quantised data).
-        let floor = vmax * 1e-12;
-        let mut sigma2: Vec<f64> = points.iter().map(|p| p.var.max(floor)).collect();
-        for pass in 0..=IRLS_PASSES {
-            // Row weight 1/sd(σ̂²) = sqrt(ν/2)/σ², var(σ̂²) ≈ 2σ⁴/ν.
-            let w: Vec<f64> = points
-                .iter()
-                .zip(&sigma2)
-                .map(|(p, s2)| (p.edf / 2.0).sqrt() / s2)
-                .collect();
-            let raw_cols: Vec<Vec<f64>> = cols
-                .iter()
-                .map(|&j| {
-                    points
-                        .iter()
-                        .zip(&w)
-                        .map(|(p, wi)| wi * p.tau.powi(POW[j]))
-                        .collect()
-                })
-                .collect();
-            // Column scaling to unit norm: τ^-2 … τ^2 spans ~1e12 or more.
-            let norms: Vec<f64> = raw_cols
-                .iter()
-                .map(|col| {
-                    col.iter()
-                        .map(|v| v * v)
-                        .sum::<f64>()
-                        .sqrt()
-                        .max(f64::MIN_POSITIVE)
-                })
-                .collect();
-            let scaled: Vec<Vec<f64>> = raw_cols
-                .iter()
-                .zip(&norms)
-                .map(|(col, nrm)| col.iter().map(|v| v / nrm).collect())
-                .collect();
-            let rhs: Vec<f64> = points.iter().zip(&w).map(|(p, wi)| wi * p.var).collect();
-            let (x, passive) = nnls(&scaled, &rhs);
-            a = [0.0; 5];
-            active = [false; 5];
-            for (k, &j) in cols.iter().enumerate() {
-                a[j] = x[k] / norms[k];
-                active[j] = passive[k] && x[k] > 0.0;
-            }
-            let model: Vec<f64> = points.iter().map(|p| poly(&a, p.tau)).collect();
-            if pass == IRLS_PASSES {
-                let resid: f64 = points
-                    .iter()
-                    .zip(&w)
-                    .zip(&model)
-                    .map(|((p, wi), mo)| (wi * (p.var - mo)).powi(2))
-                    .sum();
-                let dof = points.len() as f64 - active.iter().filter(|&&b| b).count() as f64;
-                chi2_red = if dof > 0.0 { resid / dof } else { f64::NAN };
-                cov = covariance(&scaled, &norms, &cols, &active);
-                break;
-            }
-            // Next weights from the model; fall back to the estimate where the model is 0.
-            sigma2 = model
-                .iter()
-                .zip(points)
-                .map(|(mo, p)| if *mo > floor { *mo } else { p.var.max(floor) })
-                .collect();
-        }
-    }
-    let model_at: Vec<f64> = points.iter().map(|p| poly(&a, p.tau)).collect();
-    let term = |j: usize| -> Term {
-        let cj = c[j];
-        let value = if cj > 0.0 { (a[j] / cj).sqrt() } else { 0.0 };
-        let se_a = if active[j] {
-            Some(cov[j][j].max(0.0).sqrt())
-        } else {
-            None
-        };
-        // d sqrt(A/c)/dA = 1/(2 c v).
-        let std_err = se_a.filter(|_| value > 0.0).map(|s| s / (2.0 * cj * value));
-        let z = 1.959_963_984_540_054;
-        let ci95 = match se_a {
-            Some(s) if cj > 0.0 => (
-                ((a[j] - z * s).max(0.0) / cj).sqrt(),
-                ((a[j] + z * s) / cj).sqrt(),
-            ),
-            _ => (value, value),
-        };
-        let identified = a[j] > 0.0
-            && points
-                .iter()
-                .zip(&model_at)
-                .any(|(p, &mo)| mo > 0.0 && a[j] * p.tau.powi(POW[j]) > IDENTIFIED_FRACTION * mo);
-        Term {
-            value,
-            std_err,
-            ci95,
-            identified,
-            a: a[j],
-            a_std_err: se_a,
-        }
+    let fit = if vmax > 0.0 {
+        irls(points, &cols, vmax)
+    } else {
+        Irls::default()
     };
+    let a = fit.a;
+    let model_at: Vec<f64> = points.iter().map(|p| poly(&a, p.tau)).collect();
+    let term = |j: usize| term(j, &c, &fit, points, &model_at);
     Ok(NoiseFit {
         kind,
         q: term(0),
@@ -246,8 +151,132 @@ pub fn identify(points: &[FitPoint], kind: Kind) -> Result<NoiseFit, AnalysisErr
         b_from_min: min_dev / FLOOR_FACTOR,
         points: points.len(),
         tau_range,
-        chi2_red,
+        chi2_red: fit.chi2_red,
     })
+}
+
+/// The iteratively reweighted NNLS fit of the Allan polynomial.
+#[derive(Default)]
+struct Irls {
+    a: [f64; 5],
+    active: [bool; 5],
+    cov: [[f64; 5]; 5],
+    chi2_red: f64,
+}
+
+/// Weighted NNLS of the variances on the columns `cols` of the Allan polynomial, reweighted
+/// from the model `IRLS_PASSES` times.
+fn irls(points: &[FitPoint], cols: &[usize], vmax: f64) -> Irls {
+    let mut a = [0.0f64; 5];
+    let mut active = [false; 5];
+    let mut cov = [[0.0f64; 5]; 5];
+    let mut chi2_red = 0.0;
+    // Variances must never be 0 in a weight (constant stretches of quantised data).
+    let floor = vmax * 1e-12;
+    let mut sigma2: Vec<f64> = points.iter().map(|p| p.var.max(floor)).collect();
+    for pass in 0..=IRLS_PASSES {
+        // Row weight 1/sd(σ̂²) = sqrt(ν/2)/σ², var(σ̂²) ≈ 2σ⁴/ν.
+        let w: Vec<f64> = points
+            .iter()
+            .zip(&sigma2)
+            .map(|(p, s2)| (p.edf / 2.0).sqrt() / s2)
+            .collect();
+        let raw_cols: Vec<Vec<f64>> = cols
+            .iter()
+            .map(|&j| {
+                points
+                    .iter()
+                    .zip(&w)
+                    .map(|(p, wi)| wi * p.tau.powi(POW[j]))
+                    .collect()
+            })
+            .collect();
+        // Column scaling to unit norm: τ^-2 … τ^2 spans ~1e12 or more.
+        let norms: Vec<f64> = raw_cols
+            .iter()
+            .map(|col| {
+                col.iter()
+                    .map(|v| v * v)
+                    .sum::<f64>()
+                    .sqrt()
+                    .max(f64::MIN_POSITIVE)
+            })
+            .collect();
+        let scaled: Vec<Vec<f64>> = raw_cols
+            .iter()
+            .zip(&norms)
+            .map(|(col, nrm)| col.iter().map(|v| v / nrm).collect())
+            .collect();
+        let rhs: Vec<f64> = points.iter().zip(&w).map(|(p, wi)| wi * p.var).collect();
+        let (x, passive) = nnls(&scaled, &rhs);
+        a = [0.0; 5];
+        active = [false; 5];
+        for (k, &j) in cols.iter().enumerate() {
+            a[j] = x[k] / norms[k];
+            active[j] = passive[k] && x[k] > 0.0;
+        }
+        let model: Vec<f64> = points.iter().map(|p| poly(&a, p.tau)).collect();
+        if pass == IRLS_PASSES {
+            let resid: f64 = points
+                .iter()
+                .zip(&w)
+                .zip(&model)
+                .map(|((p, wi), mo)| (wi * (p.var - mo)).powi(2))
+                .sum();
+            let dof = points.len() as f64 - active.iter().filter(|&&b| b).count() as f64;
+            chi2_red = if dof > 0.0 { resid / dof } else { f64::NAN };
+            cov = covariance(&scaled, &norms, cols, &active);
+            break;
+        }
+        // Next weights from the model; fall back to the estimate where the model is 0.
+        sigma2 = model
+            .iter()
+            .zip(points)
+            .map(|(mo, p)| if *mo > floor { *mo } else { p.var.max(floor) })
+            .collect();
+    }
+    Irls {
+        a,
+        active,
+        cov,
+        chi2_red,
+    }
+}
+
+/// Term `j` of the fit: value `√(A/c)`, its standard error and 95 % interval, and whether it
+/// matters anywhere in the fitted range.
+fn term(j: usize, c: &[f64; 5], fit: &Irls, points: &[FitPoint], model_at: &[f64]) -> Term {
+    let (a, active, cov) = (&fit.a, &fit.active, &fit.cov);
+    let cj = c[j];
+    let value = if cj > 0.0 { (a[j] / cj).sqrt() } else { 0.0 };
+    let se_a = if active[j] {
+        Some(cov[j][j].max(0.0).sqrt())
+    } else {
+        None
+    };
+    // d sqrt(A/c)/dA = 1/(2 c v).
+    let std_err = se_a.filter(|_| value > 0.0).map(|s| s / (2.0 * cj * value));
+    let z = 1.959_963_984_540_054;
+    let ci95 = match se_a {
+        Some(s) if cj > 0.0 => (
+            ((a[j] - z * s).max(0.0) / cj).sqrt(),
+            ((a[j] + z * s) / cj).sqrt(),
+        ),
+        _ => (value, value),
+    };
+    let identified = a[j] > 0.0
+        && points
+            .iter()
+            .zip(model_at)
+            .any(|(p, &mo)| mo > 0.0 && a[j] * p.tau.powi(POW[j]) > IDENTIFIED_FRACTION * mo);
+    Term {
+        value,
+        std_err,
+        ci95,
+        identified,
+        a: a[j],
+        a_std_err: se_a,
+    }
 }
 
 fn poly(a: &[f64; 5], tau: f64) -> f64 {

@@ -7,6 +7,7 @@
 pub mod compensator;
 pub mod gm;
 pub mod lag;
+pub mod noise_gains;
 pub mod output;
 pub mod poly;
 pub mod tdot;

@@ -6,7 +6,8 @@
 use std::vec::Vec;
 
 use crate::kernel::KernelError;
-use crate::kernel::gm::{GmSection, check_dt};
+use crate::kernel::gm::GmSection;
+use crate::kernel::noise_gains::{arw_gain, quantization_gain, rrw_gains};
 use crate::sim::stream::{Stream, TermId};
 
 // The placement rule is pure math (the compiler uses it without rand); kept at this path.
@@ -27,14 +28,10 @@ pub struct Quantization {
 impl Quantization {
     /// Generator of intensity `q` (rad) at period `dt`.
     pub fn new(seed: u64, q: f64, dt: f64) -> Result<Self, KernelError> {
-        check_dt(dt)?;
+        let gain = quantization_gain(q, dt)?;
         let mut stream = Stream::new(seed, TermId::Quantization);
         let prev = stream.normal();
-        Ok(Self {
-            stream,
-            gain: q / dt,
-            prev,
-        })
+        Ok(Self { stream, gain, prev })
     }
 
     /// One draw; `gain·(w − prev)`.
@@ -59,10 +56,9 @@ pub struct Arw {
 impl Arw {
     /// Generator of intensity `n` (rad/√s) at period `dt`.
     pub fn new(seed: u64, n: f64, dt: f64) -> Result<Self, KernelError> {
-        check_dt(dt)?;
         Ok(Self {
+            gain: arw_gain(n, dt)?,
             stream: Stream::new(seed, TermId::Arw),
-            gain: n / libm::sqrt(dt),
         })
     }
 
@@ -91,11 +87,11 @@ pub struct Rrw {
 impl Rrw {
     /// Generator of intensity `k` (rad/s/√s) at period `dt`.
     pub fn new(seed: u64, k: f64, dt: f64) -> Result<Self, KernelError> {
-        check_dt(dt)?;
+        let (step_gain, bridge_gain) = rrw_gains(k, dt)?;
         Ok(Self {
             stream: Stream::new(seed, TermId::Rrw),
-            step_gain: k * libm::sqrt(dt),
-            bridge_gain: k * libm::sqrt(dt / 12.0),
+            step_gain,
+            bridge_gain,
             b: 0.0,
         })
     }
