@@ -12,7 +12,7 @@
 //!    [`Flags::SF_GUARD`] set — never a division by ~0, ±inf or a sign flip.
 //! 4. `|u| ≥ u_max` sets [`Flags::SATURATED`]: the estimate of such a sample is not trusted.
 
-use crate::kernel::KernelError;
+use crate::kernel::error::KernelError;
 use crate::kernel::tdot::{TdotConfig, TdotEstimator};
 use crate::kernel::thermal::ThermalCoeffs;
 

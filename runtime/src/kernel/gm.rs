@@ -6,7 +6,7 @@
 //! this also keeps φ from ever being subnormal (708 < h/Tc < 745), which would slow every
 //! multiply by ~19x.
 
-use crate::kernel::KernelError;
+use crate::kernel::error::KernelError;
 
 /// Above this `h/Tc` the pole is clamped to φ = 0 (white noise with variance s²).
 pub const PHI_CLAMP_X: f64 = 40.0;

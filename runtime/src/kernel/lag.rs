@@ -14,7 +14,7 @@
 //! rounding). For `x < 1e-8`, γ = 1 − x/2. Why `e` starts at 0: the gyro is taken to have
 //! soaked at the initial ambient temperature before the run (T_0 = T_e[0], Ṫ_0 = 0).
 
-use crate::kernel::KernelError;
+use crate::kernel::error::KernelError;
 use crate::kernel::gm::{PHI_CLAMP_X, check_dt};
 
 /// The lag recursion's constants and state.

@@ -5,6 +5,7 @@
 //! their arithmetic (order of operations, no FMA, `libm`) is part of the bit-identity contract.
 
 pub mod compensator;
+mod error;
 pub mod gm;
 pub mod lag;
 pub mod noise_gains;
@@ -14,27 +15,4 @@ pub mod tdot;
 pub mod theory;
 pub mod thermal;
 
-/// A kernel parameter that cannot be used (the message names it).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum KernelError {
-    /// The named parameter must be positive and finite.
-    NotPositive(&'static str),
-    /// The named parameter must be non-negative and finite.
-    NotNonNegative(&'static str),
-    /// The message says which range the parameter violates.
-    OutOfRange(&'static str),
-}
-
-impl core::fmt::Display for KernelError {
-    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-        match self {
-            KernelError::NotPositive(what) => write!(f, "{what} must be positive and finite"),
-            KernelError::NotNonNegative(what) => {
-                write!(f, "{what} must be non-negative and finite")
-            }
-            KernelError::OutOfRange(what) => write!(f, "{what}"),
-        }
-    }
-}
-
-impl core::error::Error for KernelError {}
+pub use error::KernelError;

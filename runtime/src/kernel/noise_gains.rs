@@ -1,7 +1,7 @@
 //! The gains of the white-noise generators (math-reference §1.1): pure arithmetic, so that the
 //! compiler can fold them into generated code without the random streams of `sim`.
 
-use crate::kernel::KernelError;
+use crate::kernel::error::KernelError;
 use crate::kernel::gm::check_dt;
 
 /// Quantization Q (rad) at period `dt`: the gain `Q/dt` of the differenced white angle.

@@ -1,7 +1,7 @@
 //! The analog output chain after `u = S·ω + S0·(b + n)`: optional bandwidth filter, then the
 //! saturation clamp, then optional ADC rounding (math-reference §1.5).
 
-use crate::kernel::KernelError;
+use crate::kernel::error::KernelError;
 use crate::kernel::gm::{PHI_CLAMP_X, check_dt};
 
 /// Exact first-order low-pass (corner `f_c`, τ_f = 1/(2π f_c)), step-invariant (ZOH) form:

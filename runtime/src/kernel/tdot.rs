@@ -13,7 +13,7 @@
 //! `σ_Ṫ = (σ_T/√block)·√(12/(L(L²−1)))/Δ`, e.g. σ_T = 0.01 K at 100 Hz, L = 120, Δ = 1 s:
 //! 2.6e-6 K/s = 1.6e-4 K/min. Until the window is full the estimate is 0 and `ready()` is false.
 
-use crate::kernel::KernelError;
+use crate::kernel::error::KernelError;
 
 /// Largest regression window (block means) the fixed buffer holds.
 pub const MAX_WINDOW: usize = 256;

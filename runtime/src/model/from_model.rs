@@ -1,10 +1,10 @@
 //! Compensator parameters from the shared model contract.
 
+use super::types::GyroModel;
 use crate::kernel::KernelError;
 use crate::kernel::compensator::{Compensator, CompensatorParams};
 use crate::kernel::tdot::TdotConfig;
 use crate::kernel::thermal::ThermalCoeffs;
-use crate::model::GyroModel;
 
 /// Default S′ guard: a FOG's scale factor moves < 1 %, so 5 % means corrupted coefficients
 /// or a wild extrapolation.

@@ -5,7 +5,7 @@
 //! `offset + Σ_i a_i·sin((2π·f_i)·t + φ_i)`, summed in component order, with `libm::sin`.
 //! The cursor only speeds up monotone queries; any query order gives the same values.
 
-use crate::model::{AmbientProfile, RateProfile};
+use super::types::{AmbientProfile, RateProfile};
 
 /// Piecewise-linear interpolation held at both ends; `cursor` caches the last segment (any
 /// value is valid; it only speeds up monotone queries). Public so that generated simulators

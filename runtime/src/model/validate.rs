@@ -5,7 +5,8 @@
 use std::format;
 use std::string::String;
 
-use super::{GyroModel, Scene, bi_correlation_times, bi_section_sigma};
+use super::bias_instability::{bi_correlation_times, bi_section_sigma};
+use super::types::{GyroModel, Scene};
 use crate::kernel::KernelError;
 use crate::kernel::gm::GmSection;
 use crate::kernel::lag::Lag;
