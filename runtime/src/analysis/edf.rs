@@ -7,7 +7,8 @@
 //!
 //! N in the formulas below is the number of phase points, Nx = N_rate + 1.
 
-use super::{Alpha, Kind};
+use super::estimators::Kind;
+use super::point::Alpha;
 
 /// EDF of `kind` at averaging factor m for N rate samples and noise exponent α (clamped to the
 /// domain the formula supports).

@@ -5,8 +5,8 @@
 
 use std::vec::Vec;
 
-use super::theta::Phase;
-use super::{AnalysisError, Theta, max_m};
+use super::error::AnalysisError;
+use super::theta::{Phase, Theta};
 
 /// Which deviation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -33,6 +33,19 @@ impl Kind {
             Kind::Ohdev => "ohdev",
             Kind::Totdev => "totdev",
         }
+    }
+}
+
+/// Largest m the estimator accepts for N rate samples: OADEV/TOTDEV floor((N−1)/2) (≥ 2
+/// terms), ADEV floor(N/2) (one difference), MDEV floor(N/3) and OHDEV floor((N−1)/3) (≥ 2
+/// terms).
+pub fn max_m(kind: Kind, n_rate: usize) -> usize {
+    let n = n_rate;
+    match kind {
+        Kind::Oadev | Kind::Totdev => n.saturating_sub(1) / 2,
+        Kind::Adev => n / 2,
+        Kind::Mdev => n / 3,
+        Kind::Ohdev => n.saturating_sub(1) / 3,
     }
 }
 

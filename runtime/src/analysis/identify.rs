@@ -4,7 +4,9 @@
 
 use std::vec::Vec;
 
-use super::{AllanPoint, Alpha, AnalysisError, Kind};
+use super::error::AnalysisError;
+use super::estimators::Kind;
+use super::point::{AllanPoint, Alpha};
 use crate::math::nnls::nnls;
 
 /// One point of the fit: τ, the variance estimate and its EDF.

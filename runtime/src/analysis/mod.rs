@@ -8,204 +8,27 @@
 //! Units: whatever the rate samples are in (rad/s, deg/s, V …); τ in seconds. The deviations
 //! are in rate units, the identified Q, N, B, K, R in the matching angle/rate units.
 
+mod allan;
 mod edf;
 mod error;
 mod estimators;
 mod identify;
 mod noise_id;
+mod point;
 mod taus;
 mod theta;
 
 pub use crate::math::chi2::{chi2_cdf, chi2_quantile};
 pub use crate::math::nnls::nnls;
+pub use allan::{
+    AllanOptions, NoiseSpec, ONE_SIGMA, allan, ci_factors, finish_points, noise_alphas,
+    totdev_bias_factor,
+};
 pub use edf::{edf, edf_greenhall, edf_simple, edf_strided, edf_table5_oadev, edf_totdev};
 pub use error::AnalysisError;
-pub use estimators::{Kind, RawPoint, deviations, deviations_strided};
+pub use estimators::{Kind, RawPoint, deviations, deviations_strided, max_m};
 pub use identify::{FitPoint, NoiseFit, Term, fit_points, identify};
 pub use noise_id::lag1_alpha;
-pub use taus::{ALL_TAUS_LIMIT_S, TauSet, estimated_seconds, max_m, resolve_taus};
+pub use point::{AllanPoint, Alpha};
+pub use taus::{ALL_TAUS_LIMIT_S, TauSet, estimated_seconds, resolve_taus};
 pub use theta::{Phase, RateMean, Theta, ThetaBuilder, rounded_mean};
-
-/// Confidence level of a 1σ interval: P(|Z| < 1) for a standard normal Z.
-pub const ONE_SIGMA: f64 = 0.682_689_492_137_085_9;
-
-/// Power-law noise exponent α of the rate ("frequency") PSD, S_y(f) ∝ f^α:
-/// 2 white angle (Q), 1 flicker angle, 0 white rate (ARW), −1 flicker rate (B), −2 random-walk
-/// rate (K). Used to pick the EDF formula and the TOTDEV bias correction.
-pub type Alpha = i32;
-
-/// How the noise type (α) per τ is chosen for the EDF.
-#[derive(Debug, Clone, PartialEq)]
-pub enum NoiseSpec {
-    /// Lag-1 autocorrelation noise identification (Riley) at each τ; τ with too few
-    /// points take the α of the longest τ that could be identified.
-    Auto,
-    /// The same α at every τ.
-    Fixed(Alpha),
-    /// The dominant term of a fitted noise model at each τ.
-    Model(Box<NoiseFit>),
-}
-
-/// Options of [`allan`].
-#[derive(Debug, Clone, PartialEq)]
-pub struct AllanOptions {
-    /// The estimator.
-    pub kind: Kind,
-    /// The τ values to evaluate.
-    pub taus: TauSet,
-    /// Two-sided confidence level of the interval (default 1σ = 0.6827).
-    pub ci_level: f64,
-    /// How the noise type per τ (for the EDF) is chosen.
-    pub noise: NoiseSpec,
-    /// TOTDEV only: divide TOTVAR by `1 − a τ/T` (SP 1065; a from the noise type). Off by default
-    /// so that the values match what Stable32 prints.
-    pub totdev_bias_correction: bool,
-    /// Worker threads for the long sums; 0 = available parallelism. Results do not depend on it.
-    pub threads: usize,
-}
-
-impl Default for AllanOptions {
-    fn default() -> Self {
-        AllanOptions {
-            kind: Kind::Oadev,
-            taus: TauSet::Octave,
-            ci_level: ONE_SIGMA,
-            noise: NoiseSpec::Auto,
-            totdev_bias_correction: false,
-            threads: 0,
-        }
-    }
-}
-
-/// One τ of an Allan-type analysis.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct AllanPoint {
-    /// Averaging time, s (`m · dt`).
-    pub tau: f64,
-    /// Averaging factor (samples per τ).
-    pub m: usize,
-    /// Number of terms summed (as Stable32 counts them).
-    pub n: usize,
-    /// The estimator's variance as defined (TOTDEV: without bias correction).
-    pub var: f64,
-    /// The reported deviation (TOTDEV with the bias correction if it was asked for).
-    pub dev: f64,
-    /// Confidence interval of the deviation at the requested level.
-    pub dev_lo: f64,
-    /// Upper end of that interval.
-    pub dev_hi: f64,
-    /// Equivalent degrees of freedom used for the interval.
-    pub edf: f64,
-    /// Noise exponent used for the EDF (and the TOTDEV bias correction).
-    pub alpha: Alpha,
-}
-
-/// Compute the deviations of `opts.kind` at `opts.taus`, with confidence intervals.
-pub fn allan(theta: &Theta, opts: &AllanOptions) -> Result<Vec<AllanPoint>, AnalysisError> {
-    let ms = resolve_taus(&opts.taus, theta.len_rate(), theta.dt(), opts.kind)?;
-    let raw = deviations(theta, opts.kind, &ms, opts.threads)?;
-    let alphas = noise_alphas(theta, &raw, &opts.noise);
-    finish_points(
-        &raw,
-        &alphas,
-        opts.kind,
-        theta.len_rate(),
-        opts.ci_level,
-        opts.totdev_bias_correction,
-    )
-}
-
-/// α per τ for `raw` according to `spec`.
-pub fn noise_alphas(theta: &Theta, raw: &[RawPoint], spec: &NoiseSpec) -> Vec<Alpha> {
-    match spec {
-        NoiseSpec::Fixed(a) => vec![*a; raw.len()],
-        NoiseSpec::Model(fit) => raw.iter().map(|p| fit.dominant_alpha(p.tau)).collect(),
-        NoiseSpec::Auto => {
-            let ids: Vec<Option<Alpha>> = raw.iter().map(|p| lag1_alpha(theta, p.m)).collect();
-            carry_alphas(&ids)
-        }
-    }
-}
-
-/// Fill τ without an identification: from the nearest shorter identified τ, else the nearest
-/// longer one, else white rate noise (α = 0).
-fn carry_alphas(ids: &[Option<Alpha>]) -> Vec<Alpha> {
-    let first = ids.iter().flatten().next().copied().unwrap_or(0);
-    let mut last = first;
-    ids.iter()
-        .map(|a| {
-            if let Some(a) = a {
-                last = *a;
-            }
-            last
-        })
-        .collect()
-}
-
-/// Attach EDF, confidence interval and (TOTDEV) bias correction to raw estimates.
-pub fn finish_points(
-    raw: &[RawPoint],
-    alphas: &[Alpha],
-    kind: Kind,
-    n_rate: usize,
-    ci_level: f64,
-    totdev_bias_correction: bool,
-) -> Result<Vec<AllanPoint>, AnalysisError> {
-    if !(ci_level > 0.0 && ci_level < 1.0) {
-        return Err(AnalysisError::BadOption(format!(
-            "confidence level must be in (0, 1), got {ci_level}"
-        )));
-    }
-    if alphas.len() != raw.len() {
-        return Err(AnalysisError::BadOption(format!(
-            "{} noise types for {} taus",
-            alphas.len(),
-            raw.len()
-        )));
-    }
-    let p = 1.0 - ci_level;
-    Ok(raw
-        .iter()
-        .zip(alphas)
-        .map(|(r, &alpha)| {
-            let mut var = r.var;
-            if kind == Kind::Totdev && totdev_bias_correction {
-                var /= totdev_bias_factor(alpha, r.m, n_rate);
-            }
-            let dev = var.max(0.0).sqrt();
-            let nu = edf(kind, alpha, r.m, n_rate);
-            let (lo, hi) = ci_factors(nu, p);
-            AllanPoint {
-                tau: r.tau,
-                m: r.m,
-                n: r.n,
-                var: r.var,
-                dev,
-                dev_lo: dev * lo,
-                dev_hi: dev * hi,
-                edf: nu,
-                alpha,
-            }
-        })
-        .collect())
-}
-
-/// Multipliers (lo, hi) of the deviation for a two-sided interval with tail mass `p`:
-/// σ² ∈ [ν s²/χ²_ν(1−p/2), ν s²/χ²_ν(p/2)] (SP 1065 eq. 45).
-pub fn ci_factors(nu: f64, p: f64) -> (f64, f64) {
-    let lo = (nu / chi2_quantile(nu, 1.0 - p / 2.0)).sqrt();
-    let hi = (nu / chi2_quantile(nu, p / 2.0)).sqrt();
-    (lo, hi)
-}
-
-/// E[TOTVAR]/AVAR = 1 − a τ/T (Howe & Peppler 2001, SP 1065): a = 0 white rate (and the
-/// angle-noise types, for which SP 1065 gives no correction), 1/(3 ln 2) flicker rate,
-/// 0.75 random-walk rate. T = N·dt, so τ/T = m/N.
-pub fn totdev_bias_factor(alpha: Alpha, m: usize, n_rate: usize) -> f64 {
-    let a = match alpha {
-        a if a >= 0 => 0.0,
-        -1 => 1.0 / (3.0 * core::f64::consts::LN_2),
-        _ => 0.75,
-    };
-    1.0 - a * m as f64 / n_rate as f64
-}

@@ -7,8 +7,8 @@
 
 use std::vec::Vec;
 
-use super::theta::Phase;
-use super::{Alpha, Theta};
+use super::point::Alpha;
+use super::theta::{Phase, Theta};
 
 /// Fewest decimated points for which the estimate is trusted (Riley: ≥ 30).
 const MIN_POINTS: usize = 32;

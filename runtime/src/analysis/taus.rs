@@ -2,7 +2,8 @@
 
 use std::vec::Vec;
 
-use super::{AnalysisError, Kind};
+use super::error::AnalysisError;
+use super::estimators::{Kind, max_m};
 
 /// Refuse a τ set whose estimated run time exceeds this (seconds).
 pub const ALL_TAUS_LIMIT_S: f64 = 60.0;
@@ -24,19 +25,6 @@ pub enum TauSet {
     Seconds(Vec<f64>),
     /// Averaging factors directly.
     Factors(Vec<usize>),
-}
-
-/// Largest m the estimator accepts for N rate samples: OADEV/TOTDEV floor((N−1)/2) (≥ 2
-/// terms), ADEV floor(N/2) (one difference), MDEV floor(N/3) and OHDEV floor((N−1)/3) (≥ 2
-/// terms).
-pub fn max_m(kind: Kind, n_rate: usize) -> usize {
-    let n = n_rate;
-    match kind {
-        Kind::Oadev | Kind::Totdev => n.saturating_sub(1) / 2,
-        Kind::Adev => n / 2,
-        Kind::Mdev => n / 3,
-        Kind::Ohdev => n.saturating_sub(1) / 3,
-    }
 }
 
 /// Estimated seconds to evaluate `ms` on N samples (Σ terms × 1.6 ns).

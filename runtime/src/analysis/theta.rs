@@ -9,7 +9,7 @@
 
 use std::vec::Vec;
 
-use super::AnalysisError;
+use super::error::AnalysisError;
 
 /// Largest |θ| (sample units) allowed on the i64 path: Hadamard third differences and TOTDEV
 /// reflections combine at most 8 (resp. 12) values, so every difference stays below 2^61.
