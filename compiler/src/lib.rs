@@ -8,18 +8,24 @@
 //! let model = checked.ir.model();
 //! ```
 
-pub mod expr;
-pub mod units;
+#![warn(missing_docs)]
 
-pub mod check;
+// The pipeline, in order: front (text → values) → check (→ IR) → ir (→ runtime model) →
+// plan → codegen; writeback edits spec text. Only what the front-ends use is public.
+mod check;
+mod front;
+
 pub mod codegen;
 pub mod diag;
-pub mod emit;
 pub mod ir;
-pub mod lower;
 pub mod plan;
 pub mod standalone;
-pub mod syntax;
+pub mod writeback;
+
+// Stable paths for the CLI, the tests and the benches (`sagnac_compiler::expr::parse_unit`, ...).
+pub use front::{convert, expr, syntax, units};
+/// Spec write-back under its older name; the CLI's `calibrate`, `identify` and `demo` use it.
+pub use writeback as emit;
 
 use std::path::Path;
 

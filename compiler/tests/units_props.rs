@@ -2,7 +2,8 @@
 
 use proptest::prelude::*;
 use sagnac_compiler::expr::{Polynomial, Value, Var, parse_unit, parse_value};
-use sagnac_compiler::units::{Atom, Dimension, Rational, Unit, convert_to};
+use sagnac_compiler::convert::convert_to;
+use sagnac_compiler::units::{Atom, Dimension, Rational, Unit};
 
 /// Non-affine atoms of the table, with every allowed prefix.
 fn atoms() -> Vec<Atom> {

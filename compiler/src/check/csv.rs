@@ -9,7 +9,7 @@ use super::reader::{Ctx, Fields};
 use super::value::{Expect, dim_of, scalar_text};
 use crate::diag::Diagnostic;
 use crate::ir::Table;
-use crate::syntax::{Kind, Node};
+use crate::front::syntax::{Kind, Node};
 
 pub(crate) const CSV_KEYS: &[&str] = &["file", "time", "value", "time_unit", "unit"];
 
@@ -133,7 +133,7 @@ fn text(ctx: &mut Ctx, n: &Node, path: &str) -> Option<String> {
 /// (`degC`) are allowed here: CSV temperatures are absolute.
 fn unit_affine(ctx: &mut Ctx, n: &Node, path: &str, ex: &Expect) -> Option<(f64, f64)> {
     let (text, _) = scalar_text(ctx, n, path, "a unit like `deg/s`")?;
-    match crate::expr::parse_unit(&text) {
+    match crate::front::expr::parse_unit(&text) {
         Ok(u) => {
             let want = dim_of(ex.unit);
             if u.dim() != want {

@@ -17,7 +17,7 @@ use crate::ir::{
     BiasInstability, Datasheet, GaussMarkov, Interval, Ir, Model, Noise, Output, Poly, Quantity,
     Thermal, TurnOn,
 };
-use crate::syntax::{self, Kind, Node};
+use crate::front::syntax::{self, Kind, Node};
 use reader::{Ctx, Fields};
 use value::{Expect, PolyExpect, Sign, interval, poly, quantity};
 

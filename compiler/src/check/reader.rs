@@ -5,7 +5,7 @@
 use std::ops::Range;
 
 use crate::diag::{Diagnostic, Diagnostics};
-use crate::syntax::{Kind, Node};
+use crate::front::syntax::{Kind, Node};
 
 /// Shared state of one check run: the spec's name and text, and the diagnostics so far.
 pub(crate) struct Ctx<'s> {

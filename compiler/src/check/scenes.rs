@@ -7,7 +7,7 @@ use super::csv::read_table;
 use super::reader::{Ctx, Fields};
 use super::value::{Expect, Sign, quantity};
 use crate::ir::{AmbientProfile, Budget, Model, Quantity, RateProfile, Scene, SineComponent};
-use crate::syntax::{Kind, Node};
+use crate::front::syntax::{Kind, Node};
 
 const SCENE_KEYS: &[&str] = &[
     "sample_rate",

@@ -6,10 +6,10 @@ use std::ops::Range;
 
 use super::reader::Ctx;
 use crate::ir::{Interval, Poly, Quantity};
-use crate::syntax::{Kind, Node};
+use crate::front::syntax::{Kind, Node};
 
-use crate::expr::{self, ExprError as PErr, Quantity as Qv, Value as Parsed, Var};
-use crate::units::Dimension as Dim;
+use crate::front::expr::{self, ExprError as PErr, Quantity as Qv, Value as Parsed, Var};
+use crate::front::units::Dimension as Dim;
 
 fn parse_text(text: &str) -> Result<Parsed, PErr> {
     expr::parse_value(text)

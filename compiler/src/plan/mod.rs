@@ -924,5 +924,5 @@ pub fn plan_scene(ir: &crate::Ir, name: &str) -> Option<Result<Plan, String>> {
         b.and_then(|b| b.adev.as_ref()).map(|q| q.si),
         b.and_then(|b| b.bias.as_ref()).map(|q| q.si),
     );
-    Some(plan(&ir.model(), &crate::lower::lower_scene(s), budget))
+    Some(plan(&ir.model(), &crate::ir::lower_scene(s), budget))
 }

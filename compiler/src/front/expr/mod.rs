@@ -20,11 +20,11 @@ use pest::Parser as _;
 use pest::iterators::Pair;
 use pest::pratt_parser::{Assoc, Op, PrattParser};
 
-use crate::units::{Atom, CELSIUS_OFFSET, Dimension, MAX_EXPONENT, Rational, Unit, UnitOpError};
+use crate::front::units::{Atom, CELSIUS_OFFSET, Dimension, MAX_EXPONENT, Rational, Unit, UnitOpError};
 
 mod grammar {
     #[derive(pest_derive::Parser)]
-    #[grammar = "expr.pest"]
+    #[grammar = "front/expr/expr.pest"]
     pub struct ExprParser;
 }
 use grammar::{ExprParser, Rule};
@@ -1136,7 +1136,7 @@ fn power(base: Ev, op: Pair<'_, Rule>, src: &str) -> Result<Ev, ExprError> {
                 Ok(n) => x.powi(n),
                 Err(_) => x.powf(n as f64),
             },
-            Exp::Ratio(r) => crate::units::pow_rational(x, r),
+            Exp::Ratio(r) => crate::front::units::pow_rational(x, r),
             Exp::Real(r) => x.powf(r),
         };
         (v, Dimension::DIMENSIONLESS)
@@ -1146,7 +1146,7 @@ fn power(base: Ev, op: Pair<'_, Rule>, src: &str) -> Result<Ev, ExprError> {
             .dim()
             .checked_pow(r)
             .ok_or_else(|| overflow(span.clone()))?;
-        (crate::units::pow_rational(x, r), dim)
+        (crate::front::units::pow_rational(x, r), dim)
     };
     if !value.is_finite() {
         return Err(not_finite(span));

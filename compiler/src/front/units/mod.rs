@@ -3,7 +3,7 @@
 //! Base dimensions are angle, time, temperature and voltage; angle is a base dimension so
 //! that `deg/h` (angle/time) can never be confused with `Hz` (1/time). SI base units are
 //! rad, s, K and V. Unit *expressions* (`deg/sqrt(h)`, `mV/(deg/s)`) are parsed by
-//! [`crate::expr::parse_unit`]; this module holds the algebra, the unit table and printing.
+//! [`crate::front::expr::parse_unit`]; this module holds the algebra, the unit table and printing.
 //!
 //! Printing convention (used everywhere, and parseable back): factors with positive
 //! exponents joined by `·`, then each factor with a negative exponent after a `/`; an
@@ -316,7 +316,7 @@ impl Dimension {
     }
 
     /// The SI unit of this dimension, e.g. `rad/s^(1/2)`; `1` when dimensionless.
-    /// Parses back with [`crate::expr::parse_unit`] to factor 1 and this dimension.
+    /// Parses back with [`crate::front::expr::parse_unit`] to factor 1 and this dimension.
     pub fn si_unit(&self) -> String {
         self.render(|b| b.si_symbol(), "1")
     }
@@ -771,33 +771,6 @@ impl fmt::Display for Unit {
     }
 }
 
-/// Converts an SI value of dimension `dim` into the unit written in `unit`, e.g.
-/// `convert_to(1.1636e-5, dim, "deg/sqrt(h)") ≈ 0.04`. `degC` is handled affinely.
-pub fn convert_to(
-    value_si: f64,
-    dim: Dimension,
-    unit: &str,
-) -> Result<f64, crate::expr::ExprError> {
-    let u = crate::expr::parse_unit(unit)?;
-    if u.dim() != dim {
-        return Err(crate::expr::ExprError {
-            span: 0..unit.len(),
-            message: format!(
-                "cannot express a value of dimension {dim} in `{unit}`, which is {}",
-                u.dim()
-            ),
-            hint: Some(format!("the SI unit of {dim} is {}", dim.si_unit())),
-        });
-    }
-    Ok(u.from_si(value_si))
-}
-
-/// Converts a value written in `unit` to SI, returning it with its dimension.
-pub fn convert_from(value: f64, unit: &str) -> Result<(f64, Dimension), crate::expr::ExprError> {
-    let u = crate::expr::parse_unit(unit)?;
-    Ok((u.to_si(value), u.dim()))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -895,19 +868,5 @@ mod tests {
         let gone = deg.checked_div(&deg).unwrap();
         assert_eq!(gone, Unit::one());
         assert_eq!(gone.to_string(), "1");
-    }
-
-    #[test]
-    fn convert_to_named_units() {
-        let arw = Dimension::ANGLE / Dimension::TIME.pow(Rational::HALF);
-        let v = convert_to(1.1635528346628863e-5, arw, "deg/sqrt(h)").unwrap();
-        assert!((v - 0.04).abs() < 1e-15, "{v}");
-        let t = convert_to(233.15, Dimension::TEMPERATURE, "degC").unwrap();
-        assert!((t + 40.0).abs() < 1e-12, "{t}");
-        let e = convert_to(1.0, arw, "deg/h").unwrap_err();
-        assert!(e.message.contains("angle/time^(1/2)"), "{}", e.message);
-        assert!(e.message.ends_with("which is angle/time"), "{}", e.message);
-        let (si, dim) = convert_from(450.0, "Hz").unwrap();
-        assert_eq!((si, dim), (450.0, Dimension::FREQUENCY));
     }
 }

@@ -15,7 +15,7 @@
 use std::ops::Range;
 use std::path::Path;
 
-use crate::syntax::{self, Kind, Node};
+use crate::front::syntax::{self, Kind, Node};
 
 /// A value to write: one line of spec text, or a mapping of them.
 #[derive(Debug, Clone, PartialEq)]

@@ -1,0 +1,274 @@
+//! The checked IR: every number finite and in SI (rad, s, K, V, Hz, relative), each with the
+//! span and text it came from. Order is deterministic (file order for scenes and GM terms).
+//!
+//! [`Ir`]'s `Display` is a stable, line-oriented form for snapshots: one value per line, the SI
+//! value with full (shortest round-trip) precision, then `# <source text>`.
+
+mod display;
+mod lower;
+
+pub use lower::lower_scene;
+
+use std::ops::Range;
+use std::path::PathBuf;
+
+/// A checked number in SI, with where it came from.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Quantity {
+    pub si: f64,
+    pub span: Range<usize>,
+    /// The source text, as written (e.g. `0.04 deg/sqrt(h)`); empty for defaults.
+    pub text: String,
+}
+
+impl Quantity {
+    /// A value the user did not write (a documented default).
+    pub fn default_value(si: f64) -> Self {
+        Quantity {
+            si,
+            span: 0..0,
+            text: String::new(),
+        }
+    }
+}
+
+/// A checked closed interval `lo .. hi` (lo < hi), SI.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Interval {
+    pub lo: f64,
+    pub hi: f64,
+    pub span: Range<usize>,
+    pub text: String,
+}
+
+/// A polynomial in one variable (`dT` in K or `Tdot` in K/s), coefficients in SI, ascending
+/// powers; always as long as the model's maximum degree + 1 (missing powers are 0).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Poly {
+    pub coeffs: Vec<f64>,
+    pub span: Range<usize>,
+    pub text: String,
+}
+
+impl Poly {
+    pub fn zero(len: usize) -> Self {
+        Poly {
+            coeffs: vec![0.0; len],
+            span: 0..0,
+            text: String::new(),
+        }
+    }
+
+    /// Horner evaluation.
+    pub fn eval(&self, x: f64) -> f64 {
+        self.coeffs.iter().rev().fold(0.0, |acc, c| acc * x + c)
+    }
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Ir {
+    /// The spec file as named by the caller.
+    pub file: String,
+    /// Every file read (the spec first, then CSVs in the order they were read), as paths the
+    /// caller can open (the spec path as given, CSVs joined to the spec's directory).
+    pub files_read: Vec<PathBuf>,
+    /// Value of the `sagnac:` format-version key.
+    pub format_version: u32,
+    pub gyro: String,
+    pub description: Option<String>,
+    pub datasheet: Datasheet,
+    pub model: Model,
+    pub scenes: Vec<Scene>,
+}
+
+/// The maker's figures. `range` and `scale_factor` are required (they set the output
+/// chain); the rest are optional and only used for consistency checks and summaries.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Datasheet {
+    /// Measured-rate range, ±, rad/s.
+    pub range: Quantity,
+    /// Nominal scale factor S0, V/(rad/s).
+    pub scale_factor: Quantity,
+    /// Operating bandwidth, Hz.
+    pub bandwidth: Option<Quantity>,
+    /// Angle random walk, rad/√s.
+    pub arw: Option<Quantity>,
+    /// Bias drift 1σ, rad/s.
+    pub bias_drift: Option<Quantity>,
+    /// Scale-factor stability 1σ, relative.
+    pub sf_stability: Option<Quantity>,
+    /// Operating temperature range, K.
+    pub operating_temperature: Option<Interval>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Model {
+    pub noise: Noise,
+    pub turn_on: TurnOn,
+    pub thermal: Option<Thermal>,
+    pub output: Output,
+}
+
+/// Noise terms (IEEE 952); an absent term is `None` and lowers to 0.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Noise {
+    /// Q, rad.
+    pub quantization: Option<Quantity>,
+    /// N, rad/√s.
+    pub arw: Option<Quantity>,
+    pub bias_instability: Option<BiasInstability>,
+    /// K, rad/s/√s.
+    pub rrw: Option<Quantity>,
+    /// R, rad/s².
+    pub rate_ramp: Option<Quantity>,
+    pub gauss_markov: Vec<GaussMarkov>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct BiasInstability {
+    /// B, rad/s.
+    pub value: Quantity,
+    /// τ window (s) over which the generated floor is flat; default 0.1 s .. 1e4 s.
+    pub window: Interval,
+    /// GM sections per decade; default 2.
+    pub sections_per_decade: Quantity,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct GaussMarkov {
+    /// Stationary σ, rad/s.
+    pub sigma: Quantity,
+    /// Correlation time, s.
+    pub correlation_time: Quantity,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct TurnOn {
+    /// Turn-on bias 1σ, rad/s (0 if absent).
+    pub bias: Option<Quantity>,
+    /// Turn-on scale-factor error 1σ, relative (0 if absent).
+    pub scale_factor: Option<Quantity>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Thermal {
+    /// Warm-up time constant, s.
+    pub warmup_time_constant: Quantity,
+    /// Reference temperature, K.
+    pub reference: Quantity,
+    /// Calibrated temperature range, K.
+    pub calibrated_range: Interval,
+    /// b_T(dT): rad/s per K^i, 4 coefficients.
+    pub bias_t: Poly,
+    /// b_Ṫ(Tdot): rad/s per (K/s)^i, 2 coefficients.
+    pub bias_tdot: Poly,
+    /// ΔS_T(dT): relative per K^i, 4 coefficients.
+    pub sf_t: Poly,
+    /// ΔS_Ṫ(Tdot): relative per (K/s)^i, 2 coefficients.
+    pub sf_tdot: Poly,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Output {
+    pub saturation: bool,
+    /// ADC LSB, V.
+    pub adc_resolution: Option<Quantity>,
+    /// Bandwidth-filter corner, Hz (`datasheet` resolved to the datasheet bandwidth).
+    pub filter: Option<Quantity>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scene {
+    pub name: String,
+    pub span: Range<usize>,
+    /// Hz.
+    pub sample_rate: Quantity,
+    /// s.
+    pub duration: Quantity,
+    pub rate: RateProfile,
+    pub ambient: AmbientProfile,
+    pub seed: u64,
+    /// Accuracy budget for planning the scene (`sagnac plan`); `None`: the planner's defaults.
+    pub budget: Option<Budget>,
+}
+
+/// An allowed error for a scene's plan; an absent value takes the planner's default
+/// (`sagnac_compiler::plan::DEFAULT_ADEV`, `DEFAULT_BIAS_RAD_S`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Budget {
+    /// Allowed relative change of the Allan deviation over [dt, duration] (0.01 = 1 %).
+    pub adev: Option<Quantity>,
+    /// Allowed in-run bias error (3σ), rad/s.
+    pub bias: Option<Quantity>,
+}
+
+impl Scene {
+    /// Number of samples the scene produces: floor(duration · rate).
+    pub fn samples(&self) -> u64 {
+        // Both are checked finite and positive; the product is checked ≥ 2 and < 2^63.
+        (self.duration.si * self.sample_rate.si).floor() as u64
+    }
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum RateProfile {
+    Static,
+    /// rad/s.
+    Constant(Quantity),
+    /// Each rate held for `dwell` in turn, the list repeating over the duration.
+    Steps {
+        dwell: Quantity,
+        rates: Vec<Quantity>,
+    },
+    Sinusoid {
+        offset: Quantity,
+        components: Vec<SineComponent>,
+    },
+    /// From a CSV file: t (s), rate (rad/s); linear interpolation, held at the ends.
+    Table(Table),
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct SineComponent {
+    /// rad/s.
+    pub amplitude: Quantity,
+    /// Hz.
+    pub frequency: Quantity,
+    /// rad.
+    pub phase: Quantity,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Table {
+    /// The CSV path as written in the spec.
+    pub file: String,
+    pub span: Range<usize>,
+    pub t_s: Vec<f64>,
+    /// SI values (rad/s or K).
+    pub values: Vec<f64>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum AmbientProfile {
+    /// K.
+    Constant(Quantity),
+    /// Hold `from` until `start`, go linearly to `to` in `over`, then hold.
+    Ramp {
+        from: Quantity,
+        to: Quantity,
+        start: Quantity,
+        /// Ramp time, s (given, or |to − from| / rate).
+        over: Quantity,
+    },
+    /// Soak at one extreme, ramp to the other with the next rate of `ramps`, soak, ... The
+    /// first soak is at `low` if the first ramp is positive, else at `high`.
+    SoakCycle {
+        low: Quantity,
+        high: Quantity,
+        soak: Quantity,
+        /// Signed ramp rates, K/s, alternating in sign.
+        ramps: Vec<Quantity>,
+    },
+    /// From a CSV file: t (s), temperature (K).
+    Table(Table),
+}
