@@ -188,7 +188,7 @@ pub(crate) fn suggest<'a>(name: &str, known: &[&'a str]) -> Option<&'a str> {
     let lower = name.to_lowercase();
     let best = known
         .iter()
-        .map(|k| (levenshtein(&lower, &k.to_lowercase()), *k))
+        .map(|k| (strsim::levenshtein(&lower, &k.to_lowercase()), *k))
         .min_by_key(|(d, _)| *d)?;
     let limit = (lower.chars().count().max(best.1.len()) / 3).max(1);
     if best.0 <= limit {
@@ -198,20 +198,6 @@ pub(crate) fn suggest<'a>(name: &str, known: &[&'a str]) -> Option<&'a str> {
         .iter()
         .find(|k| lower.len() >= 3 && (k.contains(lower.as_str()) || lower.contains(*k)))
         .copied()
-}
-
-fn levenshtein(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut prev: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut cur = vec![i + 1; b.len() + 1];
-        for (j, cb) in b.iter().enumerate() {
-            let sub = prev[j] + usize::from(ca != *cb);
-            cur[j + 1] = sub.min(prev[j + 1] + 1).min(cur[j] + 1);
-        }
-        prev = cur;
-    }
-    prev[b.len()]
 }
 
 #[cfg(test)]
@@ -231,6 +217,6 @@ mod tests {
         assert_eq!(suggest("arv", &known), Some("arw"));
         assert_eq!(suggest("bias", &known), Some("bias_instability"));
         assert_eq!(suggest("temperature", &known), None);
-        assert_eq!(levenshtein("kitten", "sitting"), 3);
+        assert_eq!(strsim::levenshtein("kitten", "sitting"), 3);
     }
 }

@@ -6,12 +6,8 @@ use quote::quote;
 use sagnac_runtime::model::Scene;
 
 use super::docs::{self, Docs};
-use super::sim::Parts;
-use super::{lit, profile};
-
-fn l(x: f64) -> TokenStream {
-    lit::f64(x)
-}
+use super::parts::{Parts, l};
+use super::profile;
 
 fn turn_on_accessor(p: &Parts) -> TokenStream {
     let has = |n: &str| p.field_names.iter().any(|f| f == n);

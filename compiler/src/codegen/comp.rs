@@ -14,7 +14,7 @@ use sagnac_runtime::model::GyroModel;
 use sagnac_runtime::tdot::TdotConfig;
 
 use super::docs::{Docs, attrs, value};
-use super::sim::horner;
+use super::parts::horner;
 use super::{Float, Options, lit};
 
 pub fn compensator(model: &GyroModel, docs: &Docs, opts: &Options) -> Result<TokenStream, String> {

@@ -17,6 +17,7 @@ mod comp;
 mod docs;
 mod lit;
 mod names;
+mod parts;
 mod profile;
 mod sim;
 mod stub;

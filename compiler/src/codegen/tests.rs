@@ -99,9 +99,9 @@ fn gm_sections_are_unrolled_and_terms_keep_their_stream_ids() {
 #[test]
 fn polynomials_are_horner_over_trimmed_coefficients() {
     let x = quote::quote!(x);
-    let h = sim::horner(&[1.0, 0.0, -2.0], &x, false).to_string();
+    let h = parts::horner(&[1.0, 0.0, -2.0], &x, false).to_string();
     assert_eq!(h, "(- 2e0_f64 * x + 0.0_f64) * x + 1e0_f64");
-    let h = sim::horner(&[-0.5, 3.0], &x, true).to_string();
+    let h = parts::horner(&[-0.5, 3.0], &x, true).to_string();
     assert_eq!(h, "3e0_f32 * x - 5e-1_f32");
 }
 

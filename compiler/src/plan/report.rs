@@ -2,7 +2,8 @@
 
 use std::fmt::{self, Write as _};
 
-use super::{Fate, Plan, RAD_S_PER_DEG_H, Slot, Stat, Term};
+use super::theory::Stat;
+use super::types::{Fate, Plan, RAD_S_PER_DEG_H, Slot, Term};
 
 /// Three significant digits, fixed notation for ordinary magnitudes.
 pub fn g3(x: f64) -> String {

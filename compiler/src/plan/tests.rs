@@ -1,5 +1,7 @@
 use super::*;
-use sagnac_runtime::model::{AmbientProfile, BiGenerator, Noise, OutputChain, TurnOn};
+use sagnac_runtime::model::{
+    AmbientProfile, BiGenerator, GaussMarkov, Noise, OutputChain, RateProfile, TurnOn,
+};
 
 fn scene(fs: f64, duration: f64) -> Scene {
     Scene {

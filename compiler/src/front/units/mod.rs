@@ -542,20 +542,6 @@ pub struct UnknownUnit {
     pub suggestion: Option<String>,
 }
 
-fn edit_distance(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut prev: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut cur = vec![i + 1; b.len() + 1];
-        for (j, cb) in b.iter().enumerate() {
-            let cost = usize::from(ca != *cb);
-            cur[j + 1] = (prev[j] + cost).min(prev[j + 1] + 1).min(cur[j] + 1);
-        }
-        prev = cur;
-    }
-    prev[b.len()]
-}
-
 /// The closest known name, if it is close enough to be a plausible typo.
 fn suggest(name: &str) -> Option<String> {
     // Names users write for things the table spells differently.
@@ -577,7 +563,7 @@ fn suggest(name: &str) -> Option<String> {
     let limit = if len <= 3 { 1 } else { 2 };
     candidates
         .into_iter()
-        .map(|c| (edit_distance(name, &c), c))
+        .map(|c| (strsim::levenshtein(name, &c), c))
         .filter(|(d, c)| *d <= limit && *d < len.max(c.chars().count()))
         .min_by(|a, b| a.0.cmp(&b.0).then_with(|| a.1.len().cmp(&b.1.len())))
         .map(|(_, c)| c)

@@ -1,0 +1,371 @@
+//! Step 2 of a sample: each present noise term with its own stream, in the runtime's fold order.
+
+use proc_macro2::{Ident, Literal, TokenStream};
+use quote::{format_ident, quote};
+use sagnac_runtime::gm::GmSection;
+use sagnac_runtime::noise::{Arw, Quantization, Rrw, bi_correlation_times, bi_section_sigma};
+
+use crate::codegen::docs::{Docs, value};
+use crate::codegen::parts::{Dt, Parts, idx, kerr, l};
+
+/// Step 2: each present noise term with its own stream; returns whether `t` is needed (ramp).
+pub(super) fn noise(
+    p: &mut Parts,
+    rt: &TokenStream,
+    dt: Dt,
+    nz: &sagnac_runtime::model::Noise,
+    docs: &Docs,
+) -> Result<bool, String> {
+    if nz.quantization_rad > 0.0 {
+        quantization(p, rt, dt, nz, docs)?;
+    }
+    if nz.arw_rad_per_sqrt_s > 0.0 {
+        arw(p, rt, dt, nz, docs)?;
+    }
+    if nz.rrw_rad_per_s_sqrt_s > 0.0 {
+        rrw(p, rt, dt, nz, docs)?;
+    }
+    let needs_t = nz.rate_ramp_rad_s2 != 0.0;
+    if needs_t {
+        let r = l(nz.rate_ramp_rad_s2);
+        p.step.push(quote!(let n_ramp = #r * t;));
+        p.noise.push(format_ident!("n_ramp"));
+        p.term_docs.push(value(
+            "rate ramp R",
+            &docs.rate_ramp,
+            nz.rate_ramp_rad_s2,
+            "rad/s²",
+        ));
+    }
+    if nz.bias_instability_rad_s > 0.0 {
+        bias_instability(p, rt, dt, nz, docs)?;
+    }
+    gauss_markov(p, rt, dt, nz, docs)?;
+
+    Ok(needs_t)
+}
+
+/// Quantization: the difference of two unit angle draws, times `Q/dt`.
+fn quantization(
+    p: &mut Parts,
+    rt: &TokenStream,
+    dt: Dt,
+    nz: &sagnac_runtime::model::Noise,
+    docs: &Docs,
+) -> Result<(), String> {
+    let q = l(nz.quantization_rad);
+    let gain = match known_dt(dt) {
+        Some(dt) => l(Quantization::new(0, nz.quantization_rad, dt)
+            .map_err(kerr)?
+            .gain),
+        None => {
+            p.init.push(quote! {
+                let q_kernel = #rt::noise::Quantization::new(seed, #q, dt_s)?;
+                let q_stream = q_kernel.stream;
+                let q_prev = q_kernel.prev;
+            });
+            let c = p.coeff("q_gain", quote!(f64), quote!(q_kernel.gain), "`Q/dt`.");
+            quote!(self.c.#c)
+        }
+    };
+    if known_dt(dt).is_some() {
+        p.init.push(quote! {
+            let mut q_stream = #rt::stream::Stream::new(seed, #rt::stream::TermId::Quantization);
+            let q_prev = q_stream.normal();
+        });
+    }
+    p.field(
+        "q_stream",
+        quote!(#rt::stream::Stream),
+        "Quantization stream.",
+    );
+    p.field("q_prev", quote!(f64), "Previous unit angle draw.");
+    p.step.push(quote! {
+        let q_w = self.q_stream.normal();
+        let n_q = #gain * (q_w - self.q_prev);
+        self.q_prev = q_w;
+    });
+    p.noise.push(format_ident!("n_q"));
+    p.term_docs.push(value(
+        "quantization Q",
+        &docs.quantization,
+        nz.quantization_rad,
+        "rad",
+    ));
+    Ok(())
+}
+
+/// Angle random walk: one draw times `N/√dt`.
+fn arw(
+    p: &mut Parts,
+    rt: &TokenStream,
+    dt: Dt,
+    nz: &sagnac_runtime::model::Noise,
+    docs: &Docs,
+) -> Result<(), String> {
+    let n = l(nz.arw_rad_per_sqrt_s);
+    let gain = match known_dt(dt) {
+        Some(dt) => {
+            p.init.push(quote! {
+                let arw_stream = #rt::stream::Stream::new(seed, #rt::stream::TermId::Arw);
+            });
+            l(Arw::new(0, nz.arw_rad_per_sqrt_s, dt).map_err(kerr)?.gain)
+        }
+        None => {
+            p.init.push(quote! {
+                let arw_kernel = #rt::noise::Arw::new(seed, #n, dt_s)?;
+                let arw_stream = arw_kernel.stream;
+            });
+            let c = p.coeff("arw_gain", quote!(f64), quote!(arw_kernel.gain), "`N/√dt`.");
+            quote!(self.c.#c)
+        }
+    };
+    p.field("arw_stream", quote!(#rt::stream::Stream), "ARW stream.");
+    p.step
+        .push(quote!(let n_arw = #gain * self.arw_stream.normal();));
+    p.noise.push(format_ident!("n_arw"));
+    p.term_docs.push(value(
+        "angle random walk N",
+        &docs.arw,
+        nz.arw_rad_per_sqrt_s,
+        "rad/√s",
+    ));
+    Ok(())
+}
+
+/// Rate random walk: a Brownian path, averaged over the sample (a bridge).
+fn rrw(
+    p: &mut Parts,
+    rt: &TokenStream,
+    dt: Dt,
+    nz: &sagnac_runtime::model::Noise,
+    docs: &Docs,
+) -> Result<(), String> {
+    let k = l(nz.rrw_rad_per_s_sqrt_s);
+    let (step_gain, bridge_gain) = match known_dt(dt) {
+        Some(dt) => {
+            p.init.push(quote! {
+                let rrw_stream = #rt::stream::Stream::new(seed, #rt::stream::TermId::Rrw);
+                let rrw_b = 0.0;
+            });
+            let r = Rrw::new(0, nz.rrw_rad_per_s_sqrt_s, dt).map_err(kerr)?;
+            (l(r.step_gain), l(r.bridge_gain))
+        }
+        None => {
+            p.init.push(quote! {
+                let rrw_kernel = #rt::noise::Rrw::new(seed, #k, dt_s)?;
+                let rrw_stream = rrw_kernel.stream;
+                let rrw_b = rrw_kernel.b;
+            });
+            let a = p.coeff(
+                "rrw_step",
+                quote!(f64),
+                quote!(rrw_kernel.step_gain),
+                "`K·√dt`.",
+            );
+            let b = p.coeff(
+                "rrw_bridge",
+                quote!(f64),
+                quote!(rrw_kernel.bridge_gain),
+                "`K·√(dt/12)`.",
+            );
+            (quote!(self.c.#a), quote!(self.c.#b))
+        }
+    };
+    p.field("rrw_stream", quote!(#rt::stream::Stream), "RRW stream.");
+    p.field("rrw_b", quote!(f64), "Brownian end point, rad/s.");
+    p.step.push(quote! {
+        let rrw_w1 = self.rrw_stream.normal();
+        let rrw_w2 = self.rrw_stream.normal();
+        let rrw_next = self.rrw_b + #step_gain * rrw_w1;
+        let n_rrw = 0.5 * (self.rrw_b + rrw_next) + #bridge_gain * rrw_w2;
+        self.rrw_b = rrw_next;
+    });
+    p.noise.push(format_ident!("n_rrw"));
+    p.term_docs.push(value(
+        "rate random walk K",
+        &docs.rrw,
+        nz.rrw_rad_per_s_sqrt_s,
+        "rad/s/√s",
+    ));
+    Ok(())
+}
+
+/// Bias instability: a sum of Gauss–Markov sections spread over the decades of its window.
+fn bias_instability(
+    p: &mut Parts,
+    rt: &TokenStream,
+    dt: Dt,
+    nz: &sagnac_runtime::model::Noise,
+    docs: &Docs,
+) -> Result<(), String> {
+    let g = &nz.bias_instability_generator;
+    let tcs =
+        bi_correlation_times(g.tau_lo_s, g.tau_hi_s, g.sections_per_decade).map_err(kerr)?;
+    let sigma = bi_section_sigma(nz.bias_instability_rad_s, g.sections_per_decade);
+    let sections: Vec<(u32, f64, f64)> = tcs
+        .iter()
+        .enumerate()
+        .map(|(j, &tc)| (j as u32, sigma, tc))
+        .collect();
+    gm_sum(
+        p,
+        rt,
+        dt,
+        "bi",
+        quote!(BiSection),
+        &sections,
+        "bias-instability section",
+    )?;
+    p.noise.push(format_ident!("n_bi"));
+    p.term_docs.push(format!(
+        "{}, as {} Gauss–Markov sections (Tc {:.3e} s … {:.3e} s, {} per decade, \
+         flat floor over τ {})",
+        value(
+            "bias instability B",
+            &docs.bias_instability,
+            nz.bias_instability_rad_s,
+            "rad/s"
+        ),
+        tcs.len(),
+        tcs[0],
+        tcs[tcs.len() - 1],
+        g.sections_per_decade,
+        if docs.bias_instability_window.is_empty() {
+            format!("{:.3e} s .. {:.3e} s", g.tau_lo_s, g.tau_hi_s)
+        } else {
+            docs.bias_instability_window.clone()
+        }
+    ));
+    Ok(())
+}
+
+/// The model's Gauss–Markov terms with a non-zero σ, summed.
+fn gauss_markov(
+    p: &mut Parts,
+    rt: &TokenStream,
+    dt: Dt,
+    nz: &sagnac_runtime::model::Noise,
+    docs: &Docs,
+) -> Result<(), String> {
+let gms: Vec<(u32, f64, f64)> = nz
+    .gauss_markov
+    .iter()
+    .enumerate()
+    .filter(|(_, g)| g.sigma_rad_s > 0.0)
+    .map(|(i, g)| (i as u32, g.sigma_rad_s, g.tau_s))
+    .collect();
+if !gms.is_empty() {
+    gm_sum(
+        p,
+        rt,
+        dt,
+        "gm",
+        quote!(GaussMarkov),
+        &gms,
+        "Gauss–Markov term",
+    )?;
+    p.noise.push(format_ident!("n_gm"));
+    for &(i, sigma, tc) in &gms {
+        let (ts, tt) = docs
+            .gauss_markov
+            .get(i as usize)
+            .cloned()
+            .unwrap_or_default();
+        p.term_docs.push(format!(
+            "Gauss–Markov term {i}: {}, {}",
+            value("σ", &ts, sigma, "rad/s"),
+            value("Tc", &tt, tc, "s")
+        ));
+    }
+}
+    Ok(())
+}
+
+/// The sample period when a scene fixed it.
+fn known_dt(dt: Dt) -> Option<f64> {
+    match dt {
+        Dt::Known(d) => Some(d),
+        Dt::Runtime => None,
+    }
+}
+
+/// A sum of GM sections with their own streams, unrolled: each `x ← φ·x + drive·w`, then
+/// `n = x_0 + x_1 + …` (left to right, as `GmSum::step`).
+fn gm_sum(
+    p: &mut Parts,
+    rt: &TokenStream,
+    dt: Dt,
+    prefix: &str,
+    id: TokenStream,
+    sections: &[(u32, f64, f64)],
+    what: &str,
+) -> Result<(), String> {
+    let count = idx(sections.len());
+    let xs = format_ident!("{prefix}_x");
+    let streams = format_ident!("{prefix}_stream");
+    let ids: Vec<Literal> = sections
+        .iter()
+        .map(|&(i, ..)| Literal::u32_unsuffixed(i))
+        .collect();
+    let js: Vec<Literal> = (0..sections.len()).map(idx).collect();
+    let mut phis = Vec::new();
+    let mut drives = Vec::new();
+    match dt {
+        Dt::Known(dt) => {
+            for &(_, sigma, tc) in sections {
+                let g = GmSection::new(sigma, tc, dt).map_err(kerr)?;
+                phis.push(l(g.phi));
+                drives.push(l(g.drive));
+            }
+            let sigmas = sections.iter().map(|&(_, s, _)| l(s));
+            p.init.push(quote! {
+                let mut #streams = [#(#rt::stream::Stream::new(seed, #rt::stream::TermId::#id(#ids))),*];
+                let #xs = [#(#sigmas * #streams[#js].normal()),*];
+            });
+        }
+        Dt::Runtime => {
+            let locals: Vec<Ident> = (0..sections.len())
+                .map(|j| format_ident!("{prefix}_{j}"))
+                .collect();
+            for ((&(_, sigma, tc), local), i) in sections.iter().zip(&locals).zip(&ids) {
+                let (sl, tl) = (l(sigma), l(tc));
+                p.init.push(quote! {
+                    let #local = #rt::noise::GmTerm::new(seed, #rt::stream::TermId::#id(#i), #sl, #tl, dt_s)?;
+                });
+            }
+            p.init.push(quote! {
+                let #xs = [#(#locals.section.x),*];
+                let #streams = [#(#locals.stream),*];
+            });
+            let c = p.coeff(
+                &format!("{prefix}_sections"),
+                quote!([#rt::gm::GmSection; #count]),
+                quote!([#(#locals.section),*]),
+                &format!("Pole and drive of each {what} for this dt (states unused here)."),
+            );
+            for j in &js {
+                phis.push(quote!(self.c.#c[#j].phi));
+                drives.push(quote!(self.c.#c[#j].drive));
+            }
+        }
+    }
+    p.field(
+        &format!("{prefix}_stream"),
+        quote!([#rt::stream::Stream; #count]),
+        &format!("One stream per {what}."),
+    );
+    p.field(
+        &format!("{prefix}_x"),
+        quote!([f64; #count]),
+        &format!("State of each {what}, rad/s."),
+    );
+    for ((j, phi), drive) in js.iter().zip(&phis).zip(&drives) {
+        p.step.push(quote! {
+            self.#xs[#j] = #phi * self.#xs[#j] + #drive * self.#streams[#j].normal();
+        });
+    }
+    let n = format_ident!("n_{prefix}");
+    p.step.push(quote!(let #n = #(self.#xs[#js])+*;));
+    Ok(())
+}
