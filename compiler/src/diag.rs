@@ -9,9 +9,12 @@ use std::ops::Range;
 
 use annotate_snippets::{AnnotationKind, Group, Level, Renderer, Snippet};
 
+/// How bad a diagnostic is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum Severity {
+    /// The spec cannot be used.
     Error,
+    /// The spec works, but probably not as meant.
     Warning,
 }
 
@@ -27,11 +30,13 @@ impl fmt::Display for Severity {
 /// One problem found in a spec (or a file it reads).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Diagnostic {
+    /// Error or warning.
     pub severity: Severity,
     /// The file as the user named it (the spec path, or a CSV path as written in the spec).
     pub file: String,
     /// Byte range of the offending text in `file`; may be empty (a point).
     pub span: Range<usize>,
+    /// One line saying what is wrong.
     pub message: String,
     /// Extra annotated ranges in the same file. A label whose range equals `span` labels the
     /// primary caret itself.
@@ -43,6 +48,7 @@ pub struct Diagnostic {
 }
 
 impl Diagnostic {
+    /// A diagnostic without labels, notes or help.
     pub fn new(
         severity: Severity,
         file: impl Into<String>,
@@ -60,10 +66,12 @@ impl Diagnostic {
         }
     }
 
+    /// An error at `span` of `file`.
     pub fn error(file: impl Into<String>, span: Range<usize>, message: impl Into<String>) -> Self {
         Self::new(Severity::Error, file, span, message)
     }
 
+    /// A warning at `span` of `file`.
     pub fn warning(
         file: impl Into<String>,
         span: Range<usize>,
@@ -72,6 +80,7 @@ impl Diagnostic {
         Self::new(Severity::Warning, file, span, message)
     }
 
+    /// Adds a labelled range in the same file.
     #[must_use]
     pub fn with_label(mut self, span: Range<usize>, text: impl Into<String>) -> Self {
         self.labels.push((span, text.into()));
@@ -85,18 +94,21 @@ impl Diagnostic {
         self.with_label(span, text)
     }
 
+    /// Adds a note (`= note: ...`).
     #[must_use]
     pub fn with_note(mut self, text: impl Into<String>) -> Self {
         self.notes.push(text.into());
         self
     }
 
+    /// Adds a suggestion (`= help: ...`).
     #[must_use]
     pub fn with_help(mut self, text: impl Into<String>) -> Self {
         self.help.push(text.into());
         self
     }
 
+    /// True for [`Severity::Error`].
     pub fn is_error(&self) -> bool {
         self.severity == Severity::Error
     }
@@ -111,6 +123,7 @@ pub struct Diagnostics {
 }
 
 impl Diagnostics {
+    /// No diagnostics, no sources.
     pub fn new() -> Self {
         Self::default()
     }
@@ -124,6 +137,7 @@ impl Diagnostics {
         }
     }
 
+    /// The registered text of `file`, if any.
     pub fn source(&self, file: &str) -> Option<&str> {
         self.sources
             .iter()
@@ -131,6 +145,7 @@ impl Diagnostics {
             .map(|(_, t)| t.as_str())
     }
 
+    /// Adds one diagnostic.
     pub fn push(&mut self, d: Diagnostic) {
         self.items.push(d);
     }
@@ -148,26 +163,32 @@ impl Diagnostics {
         self.items.extend(other.items);
     }
 
+    /// No diagnostics at all.
     pub fn is_empty(&self) -> bool {
         self.items.is_empty()
     }
 
+    /// Number of diagnostics.
     pub fn len(&self) -> usize {
         self.items.len()
     }
 
+    /// At least one error.
     pub fn has_errors(&self) -> bool {
         self.items.iter().any(Diagnostic::is_error)
     }
 
+    /// Number of errors.
     pub fn error_count(&self) -> usize {
         self.items.iter().filter(|d| d.is_error()).count()
     }
 
+    /// Number of warnings.
     pub fn warning_count(&self) -> usize {
         self.items.len() - self.error_count()
     }
 
+    /// The diagnostics in the order pushed (or as last sorted).
     pub fn iter(&self) -> impl Iterator<Item = &Diagnostic> {
         self.items.iter()
     }

@@ -35,7 +35,9 @@ pub use ir::Ir;
 /// A spec that passed every check: its IR and the warnings it drew (possibly none).
 #[derive(Debug, Clone)]
 pub struct Checked {
+    /// The checked IR.
     pub ir: Ir,
+    /// Warnings (the spec is usable regardless).
     pub warnings: Diagnostics,
 }
 

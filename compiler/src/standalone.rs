@@ -18,7 +18,9 @@ pub enum RuntimeDep {
 
 /// One file of the crate: a path relative to the crate root and its contents.
 pub struct CrateFile {
+    /// Path relative to the crate root.
     pub path: PathBuf,
+    /// The file's text.
     pub contents: String,
 }
 

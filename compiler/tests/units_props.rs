@@ -1,8 +1,8 @@
 //! Property tests of the unit algebra and the expression parser (proptest, default 256 cases).
 
 use proptest::prelude::*;
-use sagnac_compiler::expr::{Polynomial, Value, Var, parse_unit, parse_value};
 use sagnac_compiler::convert::convert_to;
+use sagnac_compiler::expr::{Polynomial, Value, Var, parse_unit, parse_value};
 use sagnac_compiler::units::{Atom, Dimension, Rational, Unit};
 
 /// Non-affine atoms of the table, with every allowed prefix.

@@ -216,8 +216,10 @@ fn first_line(e: &Error) -> String {
 }
 
 /// Writes `text` to `path` unless the file already holds exactly that (keeps mtimes stable),
-/// via a temporary file and a rename so a reader never sees half a file.
+/// via a temporary file in the same directory and a rename (`NamedTempFile::persist`) so a
+/// reader never sees half a file.
 pub fn write_if_changed(path: &Path, text: &str) -> Result<bool, Error> {
+    use std::io::Write as _;
     if std::fs::read_to_string(path).is_ok_and(|old| old == text) {
         return Ok(false);
     }
@@ -225,11 +227,13 @@ pub fn write_if_changed(path: &Path, text: &str) -> Result<bool, Error> {
         path: path.to_path_buf(),
         source,
     };
-    if let Some(dir) = path.parent() {
-        std::fs::create_dir_all(dir).map_err(io)?;
-    }
-    let tmp = path.with_extension("rs.tmp");
-    std::fs::write(&tmp, text).map_err(io)?;
-    std::fs::rename(&tmp, path).map_err(io)?;
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    std::fs::create_dir_all(dir).map_err(io)?;
+    let mut tmp = tempfile::NamedTempFile::new_in(dir).map_err(io)?;
+    tmp.write_all(text.as_bytes()).map_err(io)?;
+    tmp.persist(path).map_err(|e| io(e.error))?;
     Ok(true)
 }

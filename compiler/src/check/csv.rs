@@ -8,8 +8,8 @@ use std::path::{Path, PathBuf};
 use super::reader::{Ctx, Fields};
 use super::value::{Expect, dim_of, scalar_text};
 use crate::diag::Diagnostic;
-use crate::ir::Table;
 use crate::front::syntax::{Kind, Node};
+use crate::ir::Table;
 
 pub(crate) const CSV_KEYS: &[&str] = &["file", "time", "value", "time_unit", "unit"];
 
@@ -169,15 +169,16 @@ fn parse_table(
     value_col: Option<&str>,
     errs: &mut Vec<(Range<usize>, String)>,
 ) -> Option<(Vec<f64>, Vec<f64>)> {
-    let mut lines = lines_with_offsets(text).filter(|(_, l)| {
-        let t = l.trim();
-        !t.is_empty() && !t.starts_with('#')
-    });
-    let Some((hdr_at, header)) = lines.next() else {
+    let mut lines = rows(text, errs).into_iter();
+    let Some(Row {
+        at: hdr_at,
+        line: header,
+        fields: names,
+    }) = lines.next()
+    else {
         errs.push((0..0, "the CSV file has no header line and no data".into()));
         return None;
     };
-    let names: Vec<(Range<usize>, &str)> = fields(hdr_at, header).collect();
     let find =
         |want: Option<&str>, default: usize, what: &str, errs: &mut Vec<_>| -> Option<usize> {
             match want {
@@ -196,7 +197,7 @@ fn parse_table(
                 Some(w) => match names.iter().position(|(_, n)| *n == w) {
                     Some(i) => Some(i),
                     None => {
-                        let list: Vec<&str> = names.iter().map(|(_, n)| *n).collect();
+                        let list: Vec<&str> = names.iter().map(|(_, n)| n.as_str()).collect();
                         errs.push((
                             hdr_at..hdr_at + header.len(),
                             format!(
@@ -214,8 +215,12 @@ fn parse_table(
     let (ti, vi) = (ti?, vi?);
     let mut t = Vec::new();
     let mut v = Vec::new();
-    for (at, line) in lines {
-        let row: Vec<(Range<usize>, &str)> = fields(at, line).collect();
+    for Row {
+        at,
+        line,
+        fields: row,
+    } in lines
+    {
         let line_no = text[..at].matches('\n').count() + 1;
         let mut get = |i: usize, what: &str| -> Option<f64> {
             let Some((span, s)) = row.get(i) else {
@@ -268,26 +273,57 @@ fn parse_table(
     errs.is_empty().then_some((t, v))
 }
 
-/// Lines with the byte offset of their start (without the line break).
-fn lines_with_offsets(text: &str) -> impl Iterator<Item = (usize, &str)> {
-    let mut at = 0;
-    text.split_inclusive('\n').map(move |l| {
-        let start = at;
-        at += l.len();
-        (start, l.trim_end_matches(['\n', '\r']))
-    })
+/// One CSV record: where its line starts, the line (without the line break) and its fields,
+/// trimmed, with their byte spans in the file.
+struct Row<'a> {
+    at: usize,
+    line: &'a str,
+    fields: Vec<(Range<usize>, String)>,
 }
 
-/// Comma-separated fields, trimmed, with their byte spans.
-fn fields(line_at: usize, line: &str) -> impl Iterator<Item = (Range<usize>, &str)> {
-    let mut at = line_at;
-    line.split(',').map(move |f| {
-        let start = at;
-        at += f.len() + 1;
-        let lead = f.len() - f.trim_start().len();
-        let t = f.trim();
-        (start + lead..start + lead + t.len(), t)
-    })
+/// The records of `text` (the `csv` crate), skipping blank and `#` lines. Spans assume
+/// unquoted fields, the format profile tables are written in.
+fn rows<'a>(text: &'a str, errs: &mut Vec<(Range<usize>, String)>) -> Vec<Row<'a>> {
+    let mut reader = csv::ReaderBuilder::new()
+        .has_headers(false)
+        .flexible(true)
+        .comment(Some(b'#'))
+        .from_reader(text.as_bytes());
+    let mut out = Vec::new();
+    for record in reader.records() {
+        let record = match record {
+            Ok(r) => r,
+            Err(e) => {
+                let at = e.position().map_or(text.len(), |p| p.byte() as usize);
+                errs.push((at..at, format!("unreadable CSV: {e}")));
+                break;
+            }
+        };
+        let at = record.position().map_or(0, |p| p.byte() as usize);
+        let first = record.get(0).unwrap_or("").trim();
+        if (record.len() <= 1 && first.is_empty()) || first.starts_with('#') {
+            continue;
+        }
+        let line = text[at..].split('\n').next().unwrap_or("");
+        let line = line.strip_suffix('\r').unwrap_or(line);
+        let mut start = at;
+        let fields = record
+            .iter()
+            .map(|f| {
+                let lead = f.len() - f.trim_start().len();
+                let t = f.trim();
+                let mut span = start + lead..start + lead + t.len();
+                start += f.len() + 1;
+                // A quoted field's text differs from its bytes: point at the whole line.
+                if text.get(span.clone()) != Some(t) {
+                    span = at..at + line.len();
+                }
+                (span, t.to_owned())
+            })
+            .collect();
+        out.push(Row { at, line, fields });
+    }
+    out
 }
 
 #[cfg(test)]

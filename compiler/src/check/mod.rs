@@ -13,11 +13,11 @@ mod value;
 use std::path::Path;
 
 use crate::diag::Diagnostics;
+use crate::front::syntax::{self, Kind, Node};
 use crate::ir::{
     BiasInstability, Datasheet, GaussMarkov, Interval, Ir, Model, Noise, Output, Poly, Quantity,
     Thermal, TurnOn,
 };
-use crate::front::syntax::{self, Kind, Node};
 use reader::{Ctx, Fields};
 use value::{Expect, PolyExpect, Sign, interval, poly, quantity};
 

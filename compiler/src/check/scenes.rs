@@ -6,8 +6,8 @@ use std::path::{Path, PathBuf};
 use super::csv::read_table;
 use super::reader::{Ctx, Fields};
 use super::value::{Expect, Sign, quantity};
-use crate::ir::{AmbientProfile, Budget, Model, Quantity, RateProfile, Scene, SineComponent};
 use crate::front::syntax::{Kind, Node};
+use crate::ir::{AmbientProfile, Budget, Model, Quantity, RateProfile, Scene, SineComponent};
 
 const SCENE_KEYS: &[&str] = &[
     "sample_rate",
@@ -83,40 +83,19 @@ fn check_scene(
 ) -> Option<Scene> {
     let path = format!("scenes.{name}");
     let f = Fields::read(ctx, node, &path, key_span.clone(), SCENE_KEYS)?;
-    let fs = f
-        .req(ctx, "sample_rate", SAMPLE_RATE.example)
-        .and_then(|n| quantity(ctx, n, &f.child("sample_rate"), &SAMPLE_RATE));
-    let duration = f
-        .req(ctx, "duration", DURATION.example)
-        .and_then(|n| quantity(ctx, n, &f.child("duration"), &DURATION));
+    let fs = req_quantity(ctx, &f, "sample_rate", SAMPLE_RATE.example, &SAMPLE_RATE);
+    let duration = req_quantity(ctx, &f, "duration", DURATION.example, &DURATION);
     let samples_ok = match (&fs, &duration) {
         (Some(fs), Some(d)) => check_samples(ctx, fs, d, &path),
         _ => false,
     };
-    let rate = match f.get("rate") {
-        Some((k, n)) if n.kind != Kind::Null => rate_profile(
-            ctx,
-            n,
-            &f.child("rate"),
-            k.span.clone(),
-            base_dir,
-            duration.as_ref(),
-            read,
-        ),
-        _ => Some(RateProfile::Static),
-    };
-    let ambient = match f.get("ambient") {
-        Some((k, n)) if n.kind != Kind::Null => ambient_profile(
-            ctx,
-            n,
-            &f.child("ambient"),
-            k.span.clone(),
-            base_dir,
-            duration.as_ref(),
-            read,
-        ),
-        _ => Some(default_ambient(model)),
-    };
+    let files = (base_dir, duration.as_ref());
+    let rate = profile(ctx, &f, "rate", files, read, rate_profile, || {
+        RateProfile::Static
+    });
+    let ambient = profile(ctx, &f, "ambient", files, read, ambient_profile, || {
+        default_ambient(model)
+    });
     let seed = match f.opt("seed") {
         None => Some(0),
         Some(n) => match n.kind {
@@ -260,9 +239,7 @@ fn rate_profile(
         "constant" => quantity(ctx, v, &sub, &RATE).map(RateProfile::Constant),
         "steps" => {
             let f = Fields::read(ctx, v, &sub, k.span.clone(), &["dwell", "rates"])?;
-            let dwell = f
-                .req(ctx, "dwell", DWELL.example)
-                .and_then(|n| quantity(ctx, n, &f.child("dwell"), &DWELL));
+            let dwell = req_quantity(ctx, &f, "dwell", DWELL.example, &DWELL);
             let rates = f
                 .req(ctx, "rates", "[0 deg/s, 10 deg/s, -10 deg/s]")
                 .and_then(|n| quantity_list(ctx, n, &f.child("rates"), &RATE));
@@ -350,12 +327,8 @@ fn sine_components(ctx: &mut Ctx, node: &Node, path: &str) -> Option<Vec<SineCom
             ok = false;
             continue;
         };
-        let a = f
-            .req(ctx, "amplitude", AMPLITUDE.example)
-            .and_then(|n| quantity(ctx, n, &f.child("amplitude"), &AMPLITUDE));
-        let fr = f
-            .req(ctx, "frequency", FREQUENCY.example)
-            .and_then(|n| quantity(ctx, n, &f.child("frequency"), &FREQUENCY));
+        let a = req_quantity(ctx, &f, "amplitude", AMPLITUDE.example, &AMPLITUDE);
+        let fr = req_quantity(ctx, &f, "frequency", FREQUENCY.example, &FREQUENCY);
         let ph = match f.opt("phase") {
             Some(n) => quantity(ctx, n, &f.child("phase"), &PHASE),
             None => Some(Quantity::default_value(0.0)),
@@ -405,12 +378,8 @@ fn ramp(ctx: &mut Ctx, node: &Node, path: &str, owner: Range<usize>) -> Option<A
         owner.clone(),
         &["from", "to", "rate", "over", "start"],
     )?;
-    let from = f
-        .req(ctx, "from", "15 degC")
-        .and_then(|n| quantity(ctx, n, &f.child("from"), &TEMP));
-    let to = f
-        .req(ctx, "to", "35 degC")
-        .and_then(|n| quantity(ctx, n, &f.child("to"), &TEMP));
+    let from = req_quantity(ctx, &f, "from", "15 degC", &TEMP);
+    let to = req_quantity(ctx, &f, "to", "35 degC", &TEMP);
     let start = match f.opt("start") {
         Some(n) => quantity(ctx, n, &f.child("start"), &TIME),
         None => Some(Quantity::default_value(0.0)),
@@ -491,15 +460,9 @@ fn soak_cycle(
         owner.clone(),
         &["low", "high", "soak", "ramps", "start"],
     )?;
-    let low = f
-        .req(ctx, "low", "-40 degC")
-        .and_then(|n| quantity(ctx, n, &f.child("low"), &TEMP));
-    let high = f
-        .req(ctx, "high", "60 degC")
-        .and_then(|n| quantity(ctx, n, &f.child("high"), &TEMP));
-    let soak = f
-        .req(ctx, "soak", SOAK.example)
-        .and_then(|n| quantity(ctx, n, &f.child("soak"), &SOAK));
+    let low = req_quantity(ctx, &f, "low", "-40 degC", &TEMP);
+    let high = req_quantity(ctx, &f, "high", "60 degC", &TEMP);
+    let soak = req_quantity(ctx, &f, "soak", SOAK.example, &SOAK);
     let ramps = f
         .req(ctx, "ramps", "[1 K/min, -1 K/min, 2 K/min, -2 K/min]")
         .and_then(|n| quantity_list(ctx, n, &f.child("ramps"), &TEMP_RATE));
@@ -589,4 +552,51 @@ fn soak_cycle(
         soak,
         ramps,
     })
+}
+
+/// A profile parser: (ctx, node, path, owner key span, base dir, scene duration, files read).
+type ProfileParser<T> = fn(
+    &mut Ctx,
+    &Node,
+    &str,
+    Range<usize>,
+    &Path,
+    Option<&Quantity>,
+    &mut Vec<PathBuf>,
+) -> Option<T>;
+
+/// The profile `key` of a scene through `parse`, or `default()` when absent or null.
+fn profile<T>(
+    ctx: &mut Ctx,
+    f: &Fields,
+    key: &str,
+    (base_dir, duration): (&Path, Option<&Quantity>),
+    read: &mut Vec<PathBuf>,
+    parse: ProfileParser<T>,
+    default: impl FnOnce() -> T,
+) -> Option<T> {
+    match f.get(key) {
+        Some((k, n)) if n.kind != Kind::Null => parse(
+            ctx,
+            n,
+            &f.child(key),
+            k.span.clone(),
+            base_dir,
+            duration,
+            read,
+        ),
+        _ => Some(default()),
+    }
+}
+
+/// The required quantity `key` of a mapping (`example` shown when it is missing).
+fn req_quantity(
+    ctx: &mut Ctx,
+    f: &Fields,
+    key: &str,
+    example: &str,
+    ex: &Expect,
+) -> Option<Quantity> {
+    f.req(ctx, key, example)
+        .and_then(|n| quantity(ctx, n, &f.child(key), ex))
 }

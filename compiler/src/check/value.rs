@@ -5,8 +5,8 @@
 use std::ops::Range;
 
 use super::reader::Ctx;
-use crate::ir::{Interval, Poly, Quantity};
 use crate::front::syntax::{Kind, Node};
+use crate::ir::{Interval, Poly, Quantity};
 
 use crate::front::expr::{self, ExprError as PErr, Quantity as Qv, Value as Parsed, Var};
 use crate::front::units::Dimension as Dim;
@@ -312,45 +312,63 @@ pub(crate) struct PolyExpect {
 
 /// A polynomial in `pe.var`, either an expression string or a YAML list of coefficients.
 pub(crate) fn poly(ctx: &mut Ctx, node: &Node, path: &str, pe: &PolyExpect) -> Option<Poly> {
+    match &node.kind {
+        Kind::Seq(items) => poly_list(ctx, node, items, path, pe),
+        _ => poly_expr(ctx, node, path, pe),
+    }
+}
+
+/// The list form `[c0, c1, ...]`: one quantity per power.
+fn poly_list(
+    ctx: &mut Ctx,
+    node: &Node,
+    items: &[Node],
+    path: &str,
+    pe: &PolyExpect,
+) -> Option<Poly> {
     let max_deg = pe.coef_units.len() - 1;
     let mut coeffs = vec![0.0; pe.coef_units.len()];
-    if let Kind::Seq(items) = &node.kind {
-        if items.len() > coeffs.len() {
-            ctx.error(
-                items[coeffs.len()].span.clone(),
-                format!(
-                    "`{path}` has {} coefficients; the model allows degree {max_deg} ({} coefficients) in {}",
-                    items.len(),
-                    coeffs.len(),
-                    pe.var
-                ),
-            );
-            return None;
-        }
-        let mut ok = true;
-        for (i, item) in items.iter().enumerate() {
-            let sub = format!("{path}[{i}]");
-            // A bare 0 is a zero coefficient whatever its unit.
-            if matches!(item.kind, Kind::Int(0)) || item.kind == Kind::Float(0.0) {
-                continue;
-            }
-            let ex = Expect::new(pe.what, pe.coef_units[i], pe.example, Sign::Any);
-            match quantity(ctx, item, &sub, &ex) {
-                Some(q) => coeffs[i] = q.si,
-                None => ok = false,
-            }
-        }
-        let texts: Vec<&str> = items
-            .iter()
-            .map(|it| ctx.src.get(it.span.clone()).unwrap_or("?"))
-            .collect();
-        let text = format!("[{}]", texts.join(", "));
-        return ok.then(|| Poly {
-            coeffs,
-            span: node.span.clone(),
-            text,
-        });
+    if items.len() > coeffs.len() {
+        ctx.error(
+            items[coeffs.len()].span.clone(),
+            format!(
+                "`{path}` has {} coefficients; the model allows degree {max_deg} ({} coefficients) in {}",
+                items.len(),
+                coeffs.len(),
+                pe.var
+            ),
+        );
+        return None;
     }
+    let mut ok = true;
+    for (i, item) in items.iter().enumerate() {
+        let sub = format!("{path}[{i}]");
+        // A bare 0 is a zero coefficient whatever its unit.
+        if matches!(item.kind, Kind::Int(0)) || item.kind == Kind::Float(0.0) {
+            continue;
+        }
+        let ex = Expect::new(pe.what, pe.coef_units[i], pe.example, Sign::Any);
+        match quantity(ctx, item, &sub, &ex) {
+            Some(q) => coeffs[i] = q.si,
+            None => ok = false,
+        }
+    }
+    let texts: Vec<&str> = items
+        .iter()
+        .map(|it| ctx.src.get(it.span.clone()).unwrap_or("?"))
+        .collect();
+    let text = format!("[{}]", texts.join(", "));
+    ok.then(|| Poly {
+        coeffs,
+        span: node.span.clone(),
+        text,
+    })
+}
+
+/// The expression form, e.g. `0.5 deg/h + 0.08 deg/h/K*dT`.
+fn poly_expr(ctx: &mut Ctx, node: &Node, path: &str, pe: &PolyExpect) -> Option<Poly> {
+    let max_deg = pe.coef_units.len() - 1;
+    let mut coeffs = vec![0.0; pe.coef_units.len()];
     let expected = format!(
         "a polynomial like `{}` or a list of coefficients",
         pe.example

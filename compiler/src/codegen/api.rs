@@ -31,6 +31,7 @@ fn turn_on_accessor(p: &Parts) -> TokenStream {
 }
 
 /// Without a scene: `new(seed, dt_s)`, `step(rate, temp)`, `fill`.
+// Long: one `quote!` template of generated code, kept whole so it reads as the emitted API.
 pub(super) fn free_items(p: &Parts, head: Vec<TokenStream>, needs_t: bool) -> TokenStream {
     let fields = &p.fields;
     let names = &p.field_names;
@@ -64,42 +65,9 @@ pub(super) fn free_items(p: &Parts, head: Vec<TokenStream>, needs_t: bool) -> To
         TokenStream::new()
     };
     let turn_on = turn_on_accessor(p);
+    let free_types = free_types();
     quote! {
-        /// One simulated sample.
-        #[derive(Debug, Clone, Copy, PartialEq, Default)]
-        pub struct Output {
-            /// Output voltage after the output chain, V.
-            pub u_v: f64,
-            /// Gyro temperature T, K.
-            pub temp_gyro_k: f64,
-            /// Ṫ, K/s.
-            pub tdot_k_s: f64,
-            /// The saturation clamp acted on this sample.
-            pub saturated: bool,
-        }
-
-        /// The slices given to [`Simulator::fill`] differ in length.
-        #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-        pub struct LengthMismatch {
-            /// Length of the true-rate slice.
-            pub rate: usize,
-            /// Length of the ambient-temperature slice.
-            pub temp_ambient_k: usize,
-            /// Length of the output slice.
-            pub out: usize,
-        }
-
-        impl core::fmt::Display for LengthMismatch {
-            fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-                write!(
-                    f,
-                    "batch lengths differ: rate {}, temperature {}, output {}",
-                    self.rate, self.temp_ambient_k, self.out
-                )
-            }
-        }
-
-        impl core::error::Error for LengthMismatch {}
+        #free_types
 
         #coeff_struct
 
@@ -193,6 +161,7 @@ pub(super) fn free_items(p: &Parts, head: Vec<TokenStream>, needs_t: bool) -> To
 }
 
 /// With a scene: `new(seed)`, `next_sample`, `Iterator`, `fill`.
+// Long: one `quote!` template of generated code, kept whole so it reads as the emitted API.
 pub(super) fn scene_items(
     rt: &TokenStream,
     p: &Parts,
@@ -228,6 +197,7 @@ pub(super) fn scene_items(
         s.duration_s
     );
     let turn_on = turn_on_accessor(p);
+    let sample_type = sample_type();
     quote! {
         #[doc = #dt_doc]
         pub const DT_S: f64 = #dtl;
@@ -241,22 +211,7 @@ pub(super) fn scene_items(
         #rate_statics
         #ambient_statics
 
-        /// One sample of the scene.
-        #[derive(Debug, Clone, Copy, PartialEq, Default)]
-        pub struct Sample {
-            /// Time of the sample, s (`index · DT_S`).
-            pub t_s: f64,
-            /// True angular rate ω, rad/s.
-            pub rate_true_rad_s: f64,
-            /// Ambient temperature T_e, K.
-            pub temp_ambient_k: f64,
-            /// Gyro temperature T, K.
-            pub temp_gyro_k: f64,
-            /// Output voltage after the output chain, V.
-            pub u_v: f64,
-            /// The saturation clamp acted on this sample.
-            pub saturated: bool,
-        }
+        #sample_type
 
         #(#head)*
         #[doc = ""]
@@ -358,5 +313,68 @@ pub(super) fn scene_items(
         }
 
         impl ExactSizeIterator for Simulator {}
+    }
+}
+
+/// Without a scene: `Output` and `LengthMismatch`, shared with the stub module.
+pub(super) fn free_types() -> TokenStream {
+    quote! {
+    /// One simulated sample.
+    #[derive(Debug, Clone, Copy, PartialEq, Default)]
+    pub struct Output {
+        /// Output voltage after the output chain, V.
+        pub u_v: f64,
+        /// Gyro temperature T, K.
+        pub temp_gyro_k: f64,
+        /// Ṫ, K/s.
+        pub tdot_k_s: f64,
+        /// The saturation clamp acted on this sample.
+        pub saturated: bool,
+    }
+
+    /// The slices given to [`Simulator::fill`] differ in length.
+    #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+    pub struct LengthMismatch {
+        /// Length of the true-rate slice.
+        pub rate: usize,
+        /// Length of the ambient-temperature slice.
+        pub temp_ambient_k: usize,
+        /// Length of the output slice.
+        pub out: usize,
+    }
+
+    impl core::fmt::Display for LengthMismatch {
+        fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+            write!(
+                f,
+                "batch lengths differ: rate {}, temperature {}, output {}",
+                self.rate, self.temp_ambient_k, self.out
+            )
+        }
+    }
+
+    impl core::error::Error for LengthMismatch {}
+    }
+}
+
+/// With a scene: `Sample`, shared with the stub module.
+pub(super) fn sample_type() -> TokenStream {
+    quote! {
+    /// One sample of the scene.
+    #[derive(Debug, Clone, Copy, PartialEq, Default)]
+    pub struct Sample {
+        /// Time of the sample, s (`index · DT_S`).
+        pub t_s: f64,
+        /// True angular rate ω, rad/s.
+        pub rate_true_rad_s: f64,
+        /// Ambient temperature T_e, K.
+        pub temp_ambient_k: f64,
+        /// Gyro temperature T, K.
+        pub temp_gyro_k: f64,
+        /// Output voltage after the output chain, V.
+        pub u_v: f64,
+        /// The saturation clamp acted on this sample.
+        pub saturated: bool,
+    }
     }
 }

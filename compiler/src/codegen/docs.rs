@@ -7,7 +7,7 @@ use proc_macro2::TokenStream;
 use quote::quote;
 use sagnac_runtime::model::{GyroModel, Scene};
 
-use super::Options;
+use super::options::Options;
 use crate::ir::{self, Ir, Quantity};
 
 /// Source texts of the model values, for doc comments.
@@ -15,27 +15,47 @@ use crate::ir::{self, Ir, Quantity};
 pub struct Docs {
     /// The spec file as named in diagnostics.
     pub file: String,
+    /// The spec's `description`, if any.
     pub description: Option<String>,
+    /// Source text of `datasheet.range`.
     pub range: String,
+    /// Source text of `datasheet.scale_factor`.
     pub scale_factor: String,
+    /// Source text of the quantization noise `Q` (empty when absent).
     pub quantization: String,
+    /// Source text of the angle random walk `N`.
     pub arw: String,
+    /// Source text of the bias instability `B`.
     pub bias_instability: String,
+    /// Source text of the bias-instability τ window.
     pub bias_instability_window: String,
+    /// Source text of the rate random walk `K`.
     pub rrw: String,
+    /// Source text of the rate ramp `R`.
     pub rate_ramp: String,
     /// Per GM term (spec order): (σ text, correlation-time text).
     pub gauss_markov: Vec<(String, String)>,
+    /// Source text of the turn-on bias 1σ.
     pub turn_on_bias: String,
+    /// Source text of the turn-on scale-factor 1σ.
     pub turn_on_scale_factor: String,
+    /// Source text of the warm-up time constant.
     pub warmup_time_constant: String,
+    /// Source text of the thermal reference temperature.
     pub reference: String,
+    /// Source text of the calibrated temperature range.
     pub calibrated_range: String,
+    /// Source text of the polynomial b_T(dT).
     pub bias_t: String,
+    /// Source text of the polynomial b_Ṫ(Ṫ).
     pub bias_tdot: String,
+    /// Source text of the polynomial ΔS_T(dT).
     pub sf_t: String,
+    /// Source text of the polynomial ΔS_Ṫ(Ṫ).
     pub sf_tdot: String,
+    /// Source text of the ADC resolution (LSB).
     pub adc_resolution: String,
+    /// Source text of the bandwidth-filter corner.
     pub filter: String,
     /// The built-in scene, if one was asked for.
     pub scene: Option<SceneDocs>,
@@ -44,7 +64,9 @@ pub struct Docs {
 /// Source texts of a scene.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct SceneDocs {
+    /// Source text of the scene's sample rate.
     pub sample_rate: String,
+    /// Source text of the scene's duration.
     pub duration: String,
     /// One line describing the rate profile as written.
     pub rate: String,

@@ -4,6 +4,7 @@
 use proc_macro2::{Ident, Literal, TokenStream};
 use quote::{format_ident, quote};
 
+use super::docs::Docs;
 use super::lit;
 
 /// Where dt-dependent constants come from.
@@ -13,6 +14,15 @@ pub(crate) enum Dt {
     Known(f64),
     /// dt is a `try_new` argument: the runtime's constructors compute them there.
     Runtime,
+}
+
+/// What every simulator stage reads: the runtime's path in generated code, where dt-dependent
+/// constants come from, and the spec's source texts for the doc comments.
+#[derive(Clone, Copy)]
+pub(crate) struct Stage<'a> {
+    pub(crate) rt: &'a TokenStream,
+    pub(crate) dt: Dt,
+    pub(crate) docs: &'a Docs,
 }
 
 #[derive(Default)]
@@ -42,7 +52,13 @@ impl Parts {
         id
     }
 
-    pub(crate) fn coeff(&mut self, name: &str, ty: TokenStream, init: TokenStream, doc: &str) -> Ident {
+    pub(crate) fn coeff(
+        &mut self,
+        name: &str,
+        ty: TokenStream,
+        init: TokenStream,
+        doc: &str,
+    ) -> Ident {
         let id = format_ident!("{name}");
         let doc = format!(" {doc}");
         self.coeff_fields.push(quote!(#[doc = #doc] #id: #ty,));

@@ -5,8 +5,10 @@
 use proc_macro2::TokenStream;
 use quote::{format_ident, quote};
 
-use super::{Float, Options};
+use super::api;
+use super::options::{Float, Options};
 
+/// The stub module `module_name` for `opts` (see the module docs).
 pub fn stub_module(module_name: &str, opts: &Options) -> TokenStream {
     let name = syn::parse_str::<syn::Ident>(module_name).unwrap_or_else(|_| format_ident!("gyro"));
     let rt = &opts.runtime;
@@ -14,6 +16,7 @@ pub fn stub_module(module_name: &str, opts: &Options) -> TokenStream {
         Float::F64 => quote!(f64),
         Float::F32 => quote!(f32),
     };
+    let (sample_type, free_types) = (api::sample_type(), api::free_types());
     let sim = match (opts.simulator, opts.scene.is_some()) {
         (false, _) => TokenStream::new(),
         (true, true) => quote! {
@@ -21,15 +24,7 @@ pub fn stub_module(module_name: &str, opts: &Options) -> TokenStream {
             pub const SAMPLES: u64 = 0;
             pub const SCENE: &str = "";
             pub const SCENE_SEED: u64 = 0;
-            #[derive(Debug, Clone, Copy, PartialEq, Default)]
-            pub struct Sample {
-                pub t_s: f64,
-                pub rate_true_rad_s: f64,
-                pub temp_ambient_k: f64,
-                pub temp_gyro_k: f64,
-                pub u_v: f64,
-                pub saturated: bool,
-            }
+            #sample_type
             #[derive(Debug, Clone, Default)]
             pub struct Simulator {}
             impl Simulator {
@@ -48,19 +43,7 @@ pub fn stub_module(module_name: &str, opts: &Options) -> TokenStream {
             impl ExactSizeIterator for Simulator {}
         },
         (true, false) => quote! {
-            #[derive(Debug, Clone, Copy, PartialEq, Default)]
-            pub struct Output {
-                pub u_v: f64,
-                pub temp_gyro_k: f64,
-                pub tdot_k_s: f64,
-                pub saturated: bool,
-            }
-            #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-            pub struct LengthMismatch {
-                pub rate: usize,
-                pub temp_ambient_k: usize,
-                pub out: usize,
-            }
+            #free_types
             #[derive(Debug, Clone)]
             pub struct Simulator {}
             impl Simulator {

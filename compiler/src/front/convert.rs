@@ -6,11 +6,7 @@ use super::units::Dimension;
 
 /// Converts an SI value of dimension `dim` into the unit written in `unit`, e.g.
 /// `convert_to(1.1636e-5, dim, "deg/sqrt(h)") ≈ 0.04`. `degC` is handled affinely.
-pub fn convert_to(
-    value_si: f64,
-    dim: Dimension,
-    unit: &str,
-) -> Result<f64, ExprError> {
+pub fn convert_to(value_si: f64, dim: Dimension, unit: &str) -> Result<f64, ExprError> {
     let u = parse_unit(unit)?;
     if u.dim() != dim {
         return Err(ExprError {

@@ -15,18 +15,26 @@ use crate::diag::Diagnostic;
 /// One YAML node with the byte range it came from (for a scalar, its text incl. quotes).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Node {
+    /// Byte range in the source.
     pub span: Range<usize>,
+    /// What the node holds.
     pub kind: Kind,
 }
 
+/// A YAML node's value.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Kind {
+    /// `null`, `~` or an empty value.
     Null,
+    /// `true` or `false`.
     Bool(bool),
     /// An integer scalar (YAML core schema), kept wide enough for any u64 or i64.
     Int(i128),
+    /// A float scalar.
     Float(f64),
+    /// A string scalar.
     Str(String),
+    /// A sequence, in file order.
     Seq(Vec<Node>),
     /// Entries in file order; keys are nodes too (so they carry spans).
     Map(Vec<(Node, Node)>),

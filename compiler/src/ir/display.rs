@@ -3,7 +3,9 @@
 
 use std::fmt::{self, Write as _};
 
-use super::*;
+use super::{
+    AmbientProfile, Datasheet, Interval, Ir, Model, Poly, Quantity, RateProfile, Scene, Table,
+};
 
 fn num(x: f64) -> String {
     format!("{x:e}")
@@ -93,19 +95,35 @@ impl Out {
 impl fmt::Display for Ir {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let mut o = Out { s: String::new() };
-        o.line(0, &format!("sagnac {}", self.format_version));
-        o.line(0, &format!("gyro {:?}", self.gyro));
-        if let Some(d) = &self.description {
+        o.header(self);
+        o.datasheet(&self.datasheet);
+        o.model(&self.model);
+        for s in &self.scenes {
+            o.scene(s);
+        }
+        f.write_str(&o.s)
+    }
+}
+
+// One method per section of the printed form, in print order.
+impl Out {
+    fn header(&mut self, ir: &Ir) {
+        let o = self;
+        o.line(0, &format!("sagnac {}", ir.format_version));
+        o.line(0, &format!("gyro {:?}", ir.gyro));
+        if let Some(d) = &ir.description {
             o.line(0, &format!("description {d:?}"));
         }
-        let files: Vec<String> = self
+        let files: Vec<String> = ir
             .files_read
             .iter()
             .map(|p| format!("{:?}", p.display().to_string()))
             .collect();
         o.line(0, &format!("files_read [{}]", files.join(", ")));
+    }
 
-        let d = &self.datasheet;
+    fn datasheet(&mut self, d: &Datasheet) {
+        let o = self;
         o.line(0, "datasheet");
         o.q(1, "range", &d.range, "rad/s");
         o.q(1, "scale_factor", &d.scale_factor, "V/(rad/s)");
@@ -117,8 +135,10 @@ impl fmt::Display for Ir {
             Some(r) => o.interval(1, "operating_temperature", r, "K"),
             None => o.line(1, "operating_temperature = none"),
         }
+    }
 
-        let m = &self.model;
+    fn model(&mut self, m: &Model) {
+        let o = self;
         o.line(0, "model");
         o.line(1, "noise");
         let n = &m.noise;
@@ -164,84 +184,84 @@ impl fmt::Display for Ir {
         o.line(2, &format!("saturation = {}", m.output.saturation));
         o.oq(2, "adc_resolution", &m.output.adc_resolution, "V");
         o.oq(2, "filter", &m.output.filter, "Hz");
+    }
 
-        for s in &self.scenes {
-            o.line(0, &format!("scene {:?}", s.name));
-            o.q(1, "sample_rate", &s.sample_rate, "Hz");
-            o.q(1, "duration", &s.duration, "s");
-            o.line(1, &format!("samples = {}", s.samples()));
-            o.line(1, &format!("seed = {}", s.seed));
-            // Printed only when written, so specs without budgets print as before.
-            if let Some(b) = &s.budget {
-                o.line(1, "budget");
-                o.oq(2, "adev", &b.adev, "");
-                o.oq(2, "bias", &b.bias, "rad/s");
+    fn scene(&mut self, s: &Scene) {
+        let o = self;
+        o.line(0, &format!("scene {:?}", s.name));
+        o.q(1, "sample_rate", &s.sample_rate, "Hz");
+        o.q(1, "duration", &s.duration, "s");
+        o.line(1, &format!("samples = {}", s.samples()));
+        o.line(1, &format!("seed = {}", s.seed));
+        // Printed only when written, so specs without budgets print as before.
+        if let Some(b) = &s.budget {
+            o.line(1, "budget");
+            o.oq(2, "adev", &b.adev, "");
+            o.oq(2, "bias", &b.bias, "rad/s");
+        }
+        match &s.rate {
+            RateProfile::Static => o.line(1, "rate static"),
+            RateProfile::Constant(q) => {
+                o.line(1, "rate constant");
+                o.q(2, "value", q, "rad/s");
             }
-            match &s.rate {
-                RateProfile::Static => o.line(1, "rate static"),
-                RateProfile::Constant(q) => {
-                    o.line(1, "rate constant");
-                    o.q(2, "value", q, "rad/s");
-                }
-                RateProfile::Steps { dwell, rates } => {
-                    o.line(1, "rate steps");
-                    o.q(2, "dwell", dwell, "s");
-                    for (i, r) in rates.iter().enumerate() {
-                        o.q(2, &format!("rates[{i}]"), r, "rad/s");
-                    }
-                }
-                RateProfile::Sinusoid { offset, components } => {
-                    o.line(1, "rate sinusoid");
-                    o.q(2, "offset", offset, "rad/s");
-                    for (i, c) in components.iter().enumerate() {
-                        o.line(2, &format!("components[{i}]"));
-                        o.q(3, "amplitude", &c.amplitude, "rad/s");
-                        o.q(3, "frequency", &c.frequency, "Hz");
-                        o.q(3, "phase", &c.phase, "rad");
-                    }
-                }
-                RateProfile::Table(t) => {
-                    o.line(1, "rate csv");
-                    o.table(2, t, "rad/s");
+            RateProfile::Steps { dwell, rates } => {
+                o.line(1, "rate steps");
+                o.q(2, "dwell", dwell, "s");
+                for (i, r) in rates.iter().enumerate() {
+                    o.q(2, &format!("rates[{i}]"), r, "rad/s");
                 }
             }
-            match &s.ambient {
-                AmbientProfile::Constant(q) => {
-                    o.line(1, "ambient constant");
-                    o.q(2, "value", q, "K");
+            RateProfile::Sinusoid { offset, components } => {
+                o.line(1, "rate sinusoid");
+                o.q(2, "offset", offset, "rad/s");
+                for (i, c) in components.iter().enumerate() {
+                    o.line(2, &format!("components[{i}]"));
+                    o.q(3, "amplitude", &c.amplitude, "rad/s");
+                    o.q(3, "frequency", &c.frequency, "Hz");
+                    o.q(3, "phase", &c.phase, "rad");
                 }
-                AmbientProfile::Ramp {
-                    from,
-                    to,
-                    start,
-                    over,
-                } => {
-                    o.line(1, "ambient ramp");
-                    o.q(2, "from", from, "K");
-                    o.q(2, "to", to, "K");
-                    o.q(2, "start", start, "s");
-                    o.q(2, "over", over, "s");
-                }
-                AmbientProfile::SoakCycle {
-                    low,
-                    high,
-                    soak,
-                    ramps,
-                } => {
-                    o.line(1, "ambient soak_cycle");
-                    o.q(2, "low", low, "K");
-                    o.q(2, "high", high, "K");
-                    o.q(2, "soak", soak, "s");
-                    for (i, r) in ramps.iter().enumerate() {
-                        o.q(2, &format!("ramps[{i}]"), r, "K/s");
-                    }
-                }
-                AmbientProfile::Table(t) => {
-                    o.line(1, "ambient csv");
-                    o.table(2, t, "K");
-                }
+            }
+            RateProfile::Table(t) => {
+                o.line(1, "rate csv");
+                o.table(2, t, "rad/s");
             }
         }
-        f.write_str(&o.s)
+        match &s.ambient {
+            AmbientProfile::Constant(q) => {
+                o.line(1, "ambient constant");
+                o.q(2, "value", q, "K");
+            }
+            AmbientProfile::Ramp {
+                from,
+                to,
+                start,
+                over,
+            } => {
+                o.line(1, "ambient ramp");
+                o.q(2, "from", from, "K");
+                o.q(2, "to", to, "K");
+                o.q(2, "start", start, "s");
+                o.q(2, "over", over, "s");
+            }
+            AmbientProfile::SoakCycle {
+                low,
+                high,
+                soak,
+                ramps,
+            } => {
+                o.line(1, "ambient soak_cycle");
+                o.q(2, "low", low, "K");
+                o.q(2, "high", high, "K");
+                o.q(2, "soak", soak, "s");
+                for (i, r) in ramps.iter().enumerate() {
+                    o.q(2, &format!("ramps[{i}]"), r, "K/s");
+                }
+            }
+            AmbientProfile::Table(t) => {
+                o.line(1, "ambient csv");
+                o.table(2, t, "K");
+            }
+        }
     }
 }

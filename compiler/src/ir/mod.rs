@@ -5,9 +5,7 @@
 //! value with full (shortest round-trip) precision, then `# <source text>`.
 
 mod display;
-mod lower;
-
-pub use lower::lower_scene;
+pub(crate) mod lower;
 
 use std::ops::Range;
 use std::path::PathBuf;
@@ -15,7 +13,9 @@ use std::path::PathBuf;
 /// A checked number in SI, with where it came from.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Quantity {
+    /// The value in SI.
     pub si: f64,
+    /// Byte range in the spec; empty for defaults.
     pub span: Range<usize>,
     /// The source text, as written (e.g. `0.04 deg/sqrt(h)`); empty for defaults.
     pub text: String,
@@ -35,9 +35,13 @@ impl Quantity {
 /// A checked closed interval `lo .. hi` (lo < hi), SI.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Interval {
+    /// Lower bound, SI.
     pub lo: f64,
+    /// Upper bound, SI.
     pub hi: f64,
+    /// Byte range in the spec; empty for defaults.
     pub span: Range<usize>,
+    /// The source text, as written; empty for defaults.
     pub text: String,
 }
 
@@ -45,12 +49,16 @@ pub struct Interval {
 /// powers; always as long as the model's maximum degree + 1 (missing powers are 0).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Poly {
+    /// Coefficients, SI, ascending powers.
     pub coeffs: Vec<f64>,
+    /// Byte range in the spec; empty for defaults.
     pub span: Range<usize>,
+    /// The source text, as written; empty for defaults.
     pub text: String,
 }
 
 impl Poly {
+    /// The zero polynomial with `len` coefficients (an absent term).
     pub fn zero(len: usize) -> Self {
         Poly {
             coeffs: vec![0.0; len],
@@ -65,6 +73,7 @@ impl Poly {
     }
 }
 
+/// A checked spec: every section resolved, every number in SI.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Ir {
     /// The spec file as named by the caller.
@@ -74,10 +83,15 @@ pub struct Ir {
     pub files_read: Vec<PathBuf>,
     /// Value of the `sagnac:` format-version key.
     pub format_version: u32,
+    /// The gyro's name (`gyro:`).
     pub gyro: String,
+    /// The spec's `description`, if any.
     pub description: Option<String>,
+    /// The maker's figures.
     pub datasheet: Datasheet,
+    /// The error model.
     pub model: Model,
+    /// The built-in scenes, in file order.
     pub scenes: Vec<Scene>,
 }
 
@@ -101,11 +115,16 @@ pub struct Datasheet {
     pub operating_temperature: Option<Interval>,
 }
 
+/// The error model: noise, turn-on, thermal and output terms.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Model {
+    /// Noise terms.
     pub noise: Noise,
+    /// Turn-on (run-to-run) errors.
     pub turn_on: TurnOn,
+    /// The thermal model, if the spec has one.
     pub thermal: Option<Thermal>,
+    /// The output chain.
     pub output: Output,
 }
 
@@ -116,14 +135,17 @@ pub struct Noise {
     pub quantization: Option<Quantity>,
     /// N, rad/√s.
     pub arw: Option<Quantity>,
+    /// Bias instability B with its window and section density.
     pub bias_instability: Option<BiasInstability>,
     /// K, rad/s/√s.
     pub rrw: Option<Quantity>,
     /// R, rad/s².
     pub rate_ramp: Option<Quantity>,
+    /// Explicit Gauss–Markov terms, in file order.
     pub gauss_markov: Vec<GaussMarkov>,
 }
 
+/// Bias instability as the spec writes it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BiasInstability {
     /// B, rad/s.
@@ -134,6 +156,7 @@ pub struct BiasInstability {
     pub sections_per_decade: Quantity,
 }
 
+/// One first-order Gauss–Markov term.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GaussMarkov {
     /// Stationary σ, rad/s.
@@ -142,6 +165,7 @@ pub struct GaussMarkov {
     pub correlation_time: Quantity,
 }
 
+/// Errors drawn once per run.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TurnOn {
     /// Turn-on bias 1σ, rad/s (0 if absent).
@@ -150,6 +174,7 @@ pub struct TurnOn {
     pub scale_factor: Option<Quantity>,
 }
 
+/// The thermal model: warm-up lag and the bias and scale-factor polynomials.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Thermal {
     /// Warm-up time constant, s.
@@ -168,8 +193,10 @@ pub struct Thermal {
     pub sf_tdot: Poly,
 }
 
+/// The output chain: filter, saturation, ADC.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Output {
+    /// The output clamps at ±S0·range.
     pub saturation: bool,
     /// ADC LSB, V.
     pub adc_resolution: Option<Quantity>,
@@ -177,16 +204,22 @@ pub struct Output {
     pub filter: Option<Quantity>,
 }
 
+/// A built-in scene: a rate and an ambient-temperature profile over a duration.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Scene {
+    /// The scene's key in `scenes:`.
     pub name: String,
+    /// Byte range of the scene in the spec.
     pub span: Range<usize>,
     /// Hz.
     pub sample_rate: Quantity,
     /// s.
     pub duration: Quantity,
+    /// True rate over time.
     pub rate: RateProfile,
+    /// Ambient temperature over time.
     pub ambient: AmbientProfile,
+    /// Seed of the scene's run.
     pub seed: u64,
     /// Accuracy budget for planning the scene (`sagnac plan`); `None`: the planner's defaults.
     pub budget: Option<Budget>,
@@ -210,24 +243,32 @@ impl Scene {
     }
 }
 
+/// A scene's true rate over time.
 #[derive(Debug, Clone, PartialEq)]
 pub enum RateProfile {
+    /// Zero rate.
     Static,
     /// rad/s.
     Constant(Quantity),
     /// Each rate held for `dwell` in turn, the list repeating over the duration.
     Steps {
+        /// How long each rate is held, s.
         dwell: Quantity,
+        /// The rates, rad/s.
         rates: Vec<Quantity>,
     },
+    /// `offset + Σ amplitude · sin(2π·frequency·t + phase)`.
     Sinusoid {
+        /// Constant offset, rad/s.
         offset: Quantity,
+        /// The sine components.
         components: Vec<SineComponent>,
     },
     /// From a CSV file: t (s), rate (rad/s); linear interpolation, held at the ends.
     Table(Table),
 }
 
+/// One sine component of a rate profile.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SineComponent {
     /// rad/s.
@@ -238,24 +279,31 @@ pub struct SineComponent {
     pub phase: Quantity,
 }
 
+/// A profile table read from a CSV file.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Table {
     /// The CSV path as written in the spec.
     pub file: String,
+    /// Byte range of the `file` value in the spec.
     pub span: Range<usize>,
+    /// Sample times, s, increasing.
     pub t_s: Vec<f64>,
     /// SI values (rad/s or K).
     pub values: Vec<f64>,
 }
 
+/// A scene's ambient temperature over time.
 #[derive(Debug, Clone, PartialEq)]
 pub enum AmbientProfile {
     /// K.
     Constant(Quantity),
     /// Hold `from` until `start`, go linearly to `to` in `over`, then hold.
     Ramp {
+        /// Start temperature, K.
         from: Quantity,
+        /// End temperature, K.
         to: Quantity,
+        /// When the ramp starts, s.
         start: Quantity,
         /// Ramp time, s (given, or |to − from| / rate).
         over: Quantity,
@@ -263,8 +311,11 @@ pub enum AmbientProfile {
     /// Soak at one extreme, ramp to the other with the next rate of `ramps`, soak, ... The
     /// first soak is at `low` if the first ramp is positive, else at `high`.
     SoakCycle {
+        /// Lower soak temperature, K.
         low: Quantity,
+        /// Upper soak temperature, K.
         high: Quantity,
+        /// Soak time at each extreme, s.
         soak: Quantity,
         /// Signed ramp rates, K/s, alternating in sign.
         ramps: Vec<Quantity>,

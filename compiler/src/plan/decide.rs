@@ -3,9 +3,9 @@
 
 use sagnac_runtime::poly::horner;
 
+use super::terms::*;
 use super::theory::Stat;
 use super::types::*;
-use super::terms::*;
 
 /// Fixed inputs of the decision.
 pub(super) struct Ctx<'a> {
@@ -76,22 +76,18 @@ impl Accepted {
     }
 }
 
-/// What pruning one term changes.
-pub(super) struct Delta {
-    pub(super) loss: Vec<f64>,
-    pub(super) diff: Vec<f64>,
-    pub(super) white: f64,
-    pub(super) bias_var: f64,
-    pub(super) model_bias_var: f64,
-    pub(super) rate_var: f64,
-    pub(super) det_bias: f64,
-    pub(super) det_max: f64,
-    pub(super) turn_on: f64,
-}
+/// What pruning one term changes: the quantities [`Accepted`] sums, for one term
+/// (`det_bias` signed here, summed as its magnitude).
+pub(super) type Delta = Accepted;
 
 impl Delta {
     /// The change for `term` under `fate`; `None` for kept terms.
-    pub(super) fn of(ctx: &Ctx, term: &Term, fate: Fate, th: Option<&ThermalScene>) -> Option<Delta> {
+    pub(super) fn of(
+        ctx: &Ctx,
+        term: &Term,
+        fate: Fate,
+        th: Option<&ThermalScene>,
+    ) -> Option<Delta> {
         if fate == Fate::Kept {
             return None;
         }
@@ -213,7 +209,12 @@ impl Ctx<'_> {
 }
 
 /// The candidate fate of a term (what pruning it would mean), or `None` if it must stay.
-pub(super) fn candidate(t: &Term, dt: f64, duration: f64, th: Option<&ThermalScene>) -> Option<Fate> {
+pub(super) fn candidate(
+    t: &Term,
+    dt: f64,
+    duration: f64,
+    th: Option<&ThermalScene>,
+) -> Option<Fate> {
     match (t.slot, t.stat) {
         // ARW is the white-fold target and costs one draw: always kept.
         (Slot::Arw, _) => None,
@@ -281,4 +282,3 @@ pub(super) fn decide(ctx: &Ctx, terms: &mut [Term], duration: f64, th: Option<&T
         );
     }
 }
-

@@ -39,8 +39,8 @@ pub use theory::Stat;
 pub use types::*;
 
 use decide::{Accepted, Ctx, decide};
-use prune::pruned_model;
 pub use prune::draws;
+use prune::pruned_model;
 use terms::{ThermalScene, full_model, noise_terms, tau_grid, thermal_terms};
 
 /// Samples of a scene as the runtime's scene driver counts them.
@@ -149,6 +149,5 @@ pub fn plan_scene(ir: &crate::Ir, name: &str) -> Option<Result<Plan, String>> {
         b.and_then(|b| b.adev.as_ref()).map(|q| q.si),
         b.and_then(|b| b.bias.as_ref()).map(|q| q.si),
     );
-    Some(plan(&ir.model(), &crate::ir::lower_scene(s), budget))
+    Some(plan(&ir.model(), &crate::ir::lower::lower_scene(s), budget))
 }
-

@@ -4,9 +4,9 @@ use sagnac_runtime::model::GyroModel;
 use sagnac_runtime::noise::bi_correlation_times;
 use sagnac_runtime::poly::{horner, trimmed};
 
-use super::types::*;
 use super::decide::*;
 use super::terms::*;
+use super::types::*;
 
 pub(super) fn pruned_model(
     full: &GyroModel,
@@ -81,4 +81,3 @@ pub fn draws(m: &GyroModel) -> usize {
             .count()
         + bi
 }
-

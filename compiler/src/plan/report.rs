@@ -3,7 +3,7 @@
 use std::fmt::{self, Write as _};
 
 use super::theory::Stat;
-use super::types::{Fate, Plan, RAD_S_PER_DEG_H, Slot, Term};
+use super::types::{Fate, Plan, Slot, Term};
 
 /// Three significant digits, fixed notation for ordinary magnitudes.
 pub fn g3(x: f64) -> String {
@@ -37,7 +37,7 @@ pub fn secs(t: f64) -> String {
 }
 
 fn deg_h(x: f64) -> String {
-    g3(x / RAD_S_PER_DEG_H)
+    g3(in_unit(x, "deg/h"))
 }
 
 fn pct(x: f64) -> String {
@@ -95,7 +95,7 @@ pub(super) fn why(
         ),
         (Fate::FoldedConstant, _) => format!(
             "constant ambient {} degC: evaluated once (exact)",
-            g3(constant_k.unwrap_or(0.0) - 273.15)
+            g3(in_unit(constant_k.unwrap_or(0.0), "degC"))
         ),
         (Fate::Kept, None) => format!("up to {} deg/h over the scene", deg_h(t.bias)),
         (Fate::Dropped, None) if t.bias == 0.0 => "no effect in this scene".into(),
@@ -106,6 +106,16 @@ pub(super) fn why(
 impl fmt::Display for Plan {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let mut o = String::new();
+        self.header(&mut o);
+        self.term_table(&mut o);
+        self.predictions(&mut o);
+        f.write_str(&o)
+    }
+}
+
+// The report's three parts, in print order.
+impl Plan {
+    fn header(&self, o: &mut String) {
         let duration = self.samples as f64 * self.dt;
         let _ = writeln!(
             o,
@@ -150,6 +160,9 @@ impl fmt::Display for Plan {
                 g3(p.per_decade)
             );
         }
+    }
+
+    fn term_table(&self, o: &mut String) {
         let _ = writeln!(o);
         let mut head = format!("{:<34}", "term");
         for &m in &self.char_m {
@@ -183,6 +196,10 @@ impl fmt::Display for Plan {
                 t.why
             );
         }
+    }
+
+    fn predictions(&self, o: &mut String) {
+        let b = &self.budget;
         let _ = writeln!(o);
         let (ce, ce_at) = self.max_curve_err();
         let (dr, dr_at) = self.max_diff_ratio();
@@ -241,6 +258,12 @@ impl fmt::Display for Plan {
                 deg_h(pb)
             );
         }
-        f.write_str(&o)
     }
+}
+
+/// `si` expressed in `unit`, through the unit table.
+fn in_unit(si: f64, unit: &str) -> f64 {
+    crate::front::expr::parse_unit(unit)
+        .expect("report units are in the unit table")
+        .from_si(si)
 }

@@ -250,4 +250,3 @@ pub(super) fn thermal_terms(th: &Thermal, ts: &ThermalScene) -> Vec<Term> {
     }
     out
 }
-

@@ -19,7 +19,12 @@ pub enum Stat {
     /// Rate ramp R (rad/s²), deterministic.
     Ramp(f64),
     /// Point-sampled first-order GM: stationary σ, correlation time Tc.
-    Gm { sigma: f64, tc: f64 },
+    Gm {
+        /// Stationary σ, rad/s.
+        sigma: f64,
+        /// Correlation time Tc, s.
+        tc: f64,
+    },
 }
 
 impl Stat {

@@ -4,12 +4,9 @@ use sagnac_runtime::model::GyroModel;
 
 use super::theory::Stat;
 
-/// rad/s per deg/h.
-pub const RAD_S_PER_DEG_H: f64 = std::f64::consts::PI / 180.0 / 3600.0;
 /// Default ADEV budget: 1 % — below what an Allan plot with realistic confidence intervals
 /// can show, so a pruned simulation is indistinguishable in the Allan domain.
 pub const DEFAULT_ADEV: f64 = 0.01;
-/// Default bias budget: 0.01 deg/h, an order below a navigation-grade gyro's bias stability.
 /// Default bias budget, relative: 1 % of the full noise model's own bias spread over the scene
 /// (1σ of the scene-mean rate noise), the same standard as the ADEV default.
 pub const DEFAULT_BIAS_REL: f64 = 0.01;
@@ -31,6 +28,7 @@ pub struct Budget {
     pub bias_rad_s: f64,
     /// Which of the two were defaults (for the report).
     pub default_adev: bool,
+    /// The bias budget was the default.
     pub default_bias: bool,
 }
 
@@ -38,11 +36,14 @@ pub struct Budget {
 /// model's own bias spread over the scene.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct BudgetSpec {
+    /// ADEV budget, relative; `None`: [`DEFAULT_ADEV`].
     pub adev_rel: Option<f64>,
+    /// Bias budget (3σ), rad/s; `None`: [`DEFAULT_BIAS_REL`] of the spread.
     pub bias_rad_s: Option<f64>,
 }
 
 impl BudgetSpec {
+    /// A budget from optional ADEV (relative) and bias (rad/s) bounds.
     pub fn new(adev_rel: Option<f64>, bias_rad_s: Option<f64>) -> Self {
         BudgetSpec {
             adev_rel,
@@ -63,22 +64,32 @@ impl BudgetSpec {
 /// Where a term lives in the model.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Slot {
+    /// Quantization noise.
     Quantization,
+    /// Angle random walk.
     Arw,
+    /// Rate random walk.
     Rrw,
+    /// Rate ramp.
     Ramp,
     /// Index in the full model's Gauss–Markov list (its stream id).
     Gm(usize),
+    /// Thermal bias polynomial in dT.
     BiasT,
+    /// Thermal bias polynomial in Ṫ.
     BiasTdot,
+    /// Thermal scale-factor polynomial in dT.
     SfT,
+    /// Thermal scale-factor polynomial in Ṫ.
     SfTdot,
 }
 
 /// What the plan does with a term.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Fate {
+    /// Simulated as in the full model.
     Kept,
+    /// Left out (σ or coefficients 0).
     Dropped,
     /// Replaced by white noise merged into ARW.
     FoldedWhite,
@@ -89,6 +100,7 @@ pub enum Fate {
 }
 
 impl Fate {
+    /// A short label for reports.
     pub fn label(self) -> &'static str {
         match self {
             Fate::Kept => "kept",
@@ -103,11 +115,15 @@ impl Fate {
 /// One term of the full model and its fate.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Term {
+    /// The term as the report names it.
     pub name: String,
+    /// Where it lives in the model.
     pub slot: Slot,
     /// Statistics of a noise unit; `None` for a thermal term.
     pub stat: Option<Stat>,
+    /// What the plan does with it.
     pub fate: Fate,
+    /// Why, in one line.
     pub why: String,
     /// The term's own ADEV at the plan's characteristic τs (rad/s); empty for thermal terms.
     pub adev: Vec<f64>,
@@ -119,10 +135,15 @@ pub struct Term {
 /// Bias-instability placement: the spec's window, the scene's, and the sections used.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BiPlacement {
+    /// Bias instability B, rad/s.
     pub b_rad_s: f64,
+    /// The spec's τ window, s.
     pub spec_window_s: (f64, f64),
+    /// The scene's τ window `[dt, duration]`, s.
     pub scene_window_s: (f64, f64),
+    /// The window the sections cover (the union), s.
     pub window_s: (f64, f64),
+    /// Sections per decade.
     pub per_decade: f64,
     /// Slots of the sections in the full model's GM list.
     pub slots: std::ops::Range<usize>,
@@ -131,14 +152,23 @@ pub struct BiPlacement {
 /// The planner's result.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Plan {
+    /// The gyro's name.
     pub gyro: String,
+    /// The scene's name.
     pub scene: String,
+    /// Sample period, s.
     pub dt: f64,
+    /// Samples in the scene.
     pub samples: u64,
+    /// The budget, resolved.
     pub budget: Budget,
+    /// The spec's model made explicit for the scene.
     pub full: GyroModel,
+    /// The model the plan simulates.
     pub pruned: GyroModel,
+    /// Every term of the full model with its fate.
     pub terms: Vec<Term>,
+    /// Where the bias-instability sections went, if the model has them.
     pub bi: Option<BiPlacement>,
     /// Cluster sizes of the prediction grid (8 per decade up to `floor((N−1)/2)`).
     pub taus_m: Vec<u64>,
@@ -194,4 +224,3 @@ pub(super) fn max_at(v: &[f64], m: &[u64], dt: f64) -> (f64, f64) {
         },
     )
 }
-

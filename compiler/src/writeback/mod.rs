@@ -20,7 +20,9 @@ use crate::front::syntax::{self, Kind, Node};
 /// A value to write: one line of spec text, or a mapping of them.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Val {
+    /// One line of spec text, e.g. `0.04 deg/sqrt(h)`.
     Text(String),
+    /// A mapping, written as a block below the key.
     Map(Vec<(String, Val)>),
     /// Keep the value; set the trailing comment of the key's line to the edit's note (for a
     /// section whose old comment, e.g. "ILLUSTRATIVE", no longer holds).
@@ -30,12 +32,16 @@ pub enum Val {
 /// Set `path` (keys from the root) to `value`, with an optional trailing comment.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Edit {
+    /// Keys from the root, e.g. `["model", "noise", "arw"]`.
     pub path: Vec<String>,
+    /// What to write.
     pub value: Val,
+    /// Trailing comment for the line, if any.
     pub note: Option<String>,
 }
 
 impl Edit {
+    /// An edit that writes `value` as text at `path`.
     pub fn text(path: &[&str], value: impl Into<String>, note: Option<&str>) -> Self {
         Edit {
             path: path.iter().map(|s| s.to_string()).collect(),
@@ -292,12 +298,12 @@ fn render(out: &mut String, indent: usize, key: &str, v: &Val, note: Option<&str
 // ---------------------------------------------------------------------------------------
 // Values in engineering units.
 
-const RAD_S_TO_DEG_H: f64 = 180.0 / std::f64::consts::PI * 3600.0;
-const RAD_TO_ARCSEC: f64 = 180.0 / std::f64::consts::PI * 3600.0;
-const RAD_SQRT_S_TO_DEG_SQRT_H: f64 = 180.0 / std::f64::consts::PI * 60.0;
-const RRW_TO_DEG_H_SQRT_H: f64 = 180.0 / std::f64::consts::PI * 216_000.0;
-const RAMP_TO_DEG_H2: f64 = 180.0 / std::f64::consts::PI * 12_960_000.0;
-const KELVIN_0C: f64 = 273.15;
+/// `si` expressed in `unit`, through the unit table (the same table that reads it back).
+fn in_unit(si: f64, unit: &str) -> f64 {
+    crate::front::expr::parse_unit(unit)
+        .expect("write-back units are in the unit table")
+        .from_si(si)
+}
 
 /// A number as the spec language reads it, shortest round-trip digits.
 pub fn num(x: f64) -> String {
@@ -316,59 +322,46 @@ pub fn num(x: f64) -> String {
     s
 }
 
-/// `[c0 u0, c1 u1, …]` from SI coefficients and (factor, unit) per power.
-fn coeff_list(c: &[f64], units: &[(f64, &str)]) -> String {
+/// `[c0 u0, c1 u1, …]` from SI coefficients and the unit of each power.
+fn coeff_list(c: &[f64], units: &[&str]) -> String {
     let items: Vec<String> = c
         .iter()
         .zip(units)
-        .map(|(v, (k, u))| {
+        .map(|(v, u)| {
             if *v == 0.0 {
                 "0".to_string()
             } else {
-                format!("{} {u}", num(v * k))
+                format!("{} {u}", num(in_unit(*v, u)))
             }
         })
         .collect();
     format!("[{}]", items.join(", "))
 }
 
-fn bias_t_units() -> [(f64, &'static str); 4] {
-    [
-        (RAD_S_TO_DEG_H, "deg/h"),
-        (RAD_S_TO_DEG_H, "deg/h/K"),
-        (RAD_S_TO_DEG_H, "deg/h/K^2"),
-        (RAD_S_TO_DEG_H, "deg/h/K^3"),
-    ]
-}
-// Per K/s → per K/min: divide by 60.
-fn bias_tdot_units() -> [(f64, &'static str); 2] {
-    [
-        (RAD_S_TO_DEG_H, "deg/h"),
-        (RAD_S_TO_DEG_H / 60.0, "deg/h/(K/min)"),
-    ]
-}
-fn sf_t_units() -> [(f64, &'static str); 4] {
-    [
-        (1e6, "ppm"),
-        (1e6, "ppm/K"),
-        (1e6, "ppm/K^2"),
-        (1e6, "ppm/K^3"),
-    ]
-}
-fn sf_tdot_units() -> [(f64, &'static str); 2] {
-    [(1e6, "ppm"), (1e6 / 60.0, "ppm/(K/min)")]
-}
+/// Units the thermal polynomials are written in, per power.
+const BIAS_T_UNITS: [&str; 4] = ["deg/h", "deg/h/K", "deg/h/K^2", "deg/h/K^3"];
+const BIAS_TDOT_UNITS: [&str; 2] = ["deg/h", "deg/h/(K/min)"];
+const SF_T_UNITS: [&str; 4] = ["ppm", "ppm/K", "ppm/K^2", "ppm/K^3"];
+const SF_TDOT_UNITS: [&str; 2] = ["ppm", "ppm/(K/min)"];
 
 /// A fitted thermal model (SI, as `sagnac_runtime::model::Thermal`) with 1σ standard errors.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ThermalFit {
+    /// b_T coefficients, rad/s per K^i.
     pub bias_t: [f64; 4],
+    /// b_Ṫ coefficients, rad/s per (K/s)^i.
     pub bias_tdot: [f64; 2],
+    /// ΔS_T coefficients, relative per K^i.
     pub sf_t: [f64; 4],
+    /// ΔS_Ṫ coefficients, relative per (K/s)^i.
     pub sf_tdot: [f64; 2],
+    /// 1σ standard errors of `bias_t`.
     pub bias_t_se: [f64; 4],
+    /// 1σ standard errors of `bias_tdot`.
     pub bias_tdot_se: [f64; 2],
+    /// 1σ standard errors of `sf_t`.
     pub sf_t_se: [f64; 4],
+    /// 1σ standard errors of `sf_tdot`.
     pub sf_tdot_se: [f64; 2],
     /// K.
     pub calibrated_k: (f64, f64),
@@ -391,7 +384,7 @@ pub fn thermal_edits(fit: &ThermalFit, has_thermal: bool, note: &str) -> Vec<Edi
         });
         edits.push(Edit {
             path: p("reference"),
-            value: Val::Text(format!("{} degC", num(fit.t_ref_k - KELVIN_0C))),
+            value: Val::Text(format!("{} degC", num(in_unit(fit.t_ref_k, "degC")))),
             note: None,
         });
     }
@@ -403,28 +396,28 @@ pub fn thermal_edits(fit: &ThermalFit, has_thermal: bool, note: &str) -> Vec<Edi
         });
     }
     // Round the range outwards at 1 mK so the written range contains every fitted sample.
-    let lo = ((fit.calibrated_k.0 - KELVIN_0C) * 1e3).floor() / 1e3;
-    let hi = ((fit.calibrated_k.1 - KELVIN_0C) * 1e3).ceil() / 1e3;
+    let lo = (in_unit(fit.calibrated_k.0, "degC") * 1e3).floor() / 1e3;
+    let hi = (in_unit(fit.calibrated_k.1, "degC") * 1e3).ceil() / 1e3;
     let items: [(&str, String, String); 4] = [
         (
             "bias_t",
-            coeff_list(&fit.bias_t, &bias_t_units()),
-            coeff_list(&fit.bias_t_se, &bias_t_units()),
+            coeff_list(&fit.bias_t, &BIAS_T_UNITS),
+            coeff_list(&fit.bias_t_se, &BIAS_T_UNITS),
         ),
         (
             "bias_tdot",
-            coeff_list(&fit.bias_tdot, &bias_tdot_units()),
-            coeff_list(&fit.bias_tdot_se, &bias_tdot_units()),
+            coeff_list(&fit.bias_tdot, &BIAS_TDOT_UNITS),
+            coeff_list(&fit.bias_tdot_se, &BIAS_TDOT_UNITS),
         ),
         (
             "sf_t",
-            coeff_list(&fit.sf_t, &sf_t_units()),
-            coeff_list(&fit.sf_t_se, &sf_t_units()),
+            coeff_list(&fit.sf_t, &SF_T_UNITS),
+            coeff_list(&fit.sf_t_se, &SF_T_UNITS),
         ),
         (
             "sf_tdot",
-            coeff_list(&fit.sf_tdot, &sf_tdot_units()),
-            coeff_list(&fit.sf_tdot_se, &sf_tdot_units()),
+            coeff_list(&fit.sf_tdot, &SF_TDOT_UNITS),
+            coeff_list(&fit.sf_tdot_se, &SF_TDOT_UNITS),
         ),
     ];
     edits.push(Edit {
@@ -456,10 +449,15 @@ pub fn thermal_edits(fit: &ThermalFit, has_thermal: bool, note: &str) -> Vec<Edi
 /// as it is in the spec. Each with its 1σ standard error if known.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct NoiseFit {
+    /// Quantization Q, rad.
     pub quantization_rad: Option<(f64, Option<f64>)>,
+    /// Angle random walk N, rad/√s.
     pub arw_rad_per_sqrt_s: Option<(f64, Option<f64>)>,
+    /// Bias instability B, rad/s.
     pub bias_instability_rad_s: Option<(f64, Option<f64>)>,
+    /// Rate random walk K, rad/s/√s.
     pub rrw_rad_per_s_sqrt_s: Option<(f64, Option<f64>)>,
+    /// Rate ramp R, rad/s².
     pub rate_ramp_rad_s2: Option<(f64, Option<f64>)>,
 }
 
@@ -468,35 +466,15 @@ pub struct NoiseFit {
 pub fn noise_edits(fit: &NoiseFit, bi_is_map: bool, note: &str) -> Vec<Edit> {
     let mut edits = Vec::new();
     let mut se_entries = Vec::new();
-    type Row<'a> = (&'a str, Option<(f64, Option<f64>)>, f64, &'a str);
+    type Row<'a> = (&'a str, Option<(f64, Option<f64>)>, &'a str);
     let terms: [Row; 5] = [
-        (
-            "quantization",
-            fit.quantization_rad,
-            RAD_TO_ARCSEC,
-            "arcsec",
-        ),
-        (
-            "arw",
-            fit.arw_rad_per_sqrt_s,
-            RAD_SQRT_S_TO_DEG_SQRT_H,
-            "deg/sqrt(h)",
-        ),
-        (
-            "bias_instability",
-            fit.bias_instability_rad_s,
-            RAD_S_TO_DEG_H,
-            "deg/h",
-        ),
-        (
-            "rrw",
-            fit.rrw_rad_per_s_sqrt_s,
-            RRW_TO_DEG_H_SQRT_H,
-            "deg/h/sqrt(h)",
-        ),
-        ("rate_ramp", fit.rate_ramp_rad_s2, RAMP_TO_DEG_H2, "deg/h/h"),
+        ("quantization", fit.quantization_rad, "arcsec"),
+        ("arw", fit.arw_rad_per_sqrt_s, "deg/sqrt(h)"),
+        ("bias_instability", fit.bias_instability_rad_s, "deg/h"),
+        ("rrw", fit.rrw_rad_per_s_sqrt_s, "deg/h/sqrt(h)"),
+        ("rate_ramp", fit.rate_ramp_rad_s2, "deg/h/h"),
     ];
-    for (key, v, k, unit) in terms {
+    for (key, v, unit) in terms {
         let Some((value, se)) = v else { continue };
         let mut path = vec!["model".to_string(), "noise".to_string(), key.to_string()];
         if key == "bias_instability" && bi_is_map {
@@ -504,13 +482,13 @@ pub fn noise_edits(fit: &NoiseFit, bi_is_map: bool, note: &str) -> Vec<Edit> {
         }
         edits.push(Edit {
             path,
-            value: Val::Text(format!("{} {unit}", num(value * k))),
+            value: Val::Text(format!("{} {unit}", num(in_unit(value, unit)))),
             note: Some(note.into()),
         });
         if let Some(se) = se {
             se_entries.push((
                 key.to_string(),
-                Val::Text(format!("{} {unit}", num(se * k))),
+                Val::Text(format!("{} {unit}", num(in_unit(se, unit)))),
             ));
         }
     }
@@ -532,6 +510,8 @@ pub fn noise_edits(fit: &NoiseFit, bi_is_map: bool, note: &str) -> Vec<Edit> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    const RAD_SQRT_S_TO_DEG_SQRT_H: f64 = 180.0 / std::f64::consts::PI * 60.0;
 
     const SPEC: &str = "sagnac: 1\ngyro: T\ndatasheet:\n  range: 100 deg/s\n  scale_factor: 10 mV/(deg/s)\nmodel:\n  noise:\n    arw: 0.1 deg/sqrt(h)   # old comment\n  thermal:\n    warmup_time_constant: 300 s\n    reference: 20 degC\n    calibrated_range: 0 degC .. 40 degC\n    bias_t: 1 deg/h + 0.1 deg/h/K*dT\n";
 

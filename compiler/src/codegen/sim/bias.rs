@@ -29,8 +29,22 @@ pub(super) fn bias_and_scale(
     let dtk = quote!(dtk);
     let tdot = quote!(tdot_k_s);
     let bias = [
-        (polys.bias_t, &dtk, "b_t", "b_T(dT)", docs.bias_t.as_str(), "rad/s, dT in K"),
-        (polys.bias_tdot, &tdot, "b_tdot", "b_Ṫ(Ṫ)", docs.bias_tdot.as_str(), "rad/s, Ṫ in K/s"),
+        (
+            polys.bias_t,
+            &dtk,
+            "b_t",
+            "b_T(dT)",
+            docs.bias_t.as_str(),
+            "rad/s, dT in K",
+        ),
+        (
+            polys.bias_tdot,
+            &tdot,
+            "b_tdot",
+            "b_Ṫ(Ṫ)",
+            docs.bias_tdot.as_str(),
+            "rad/s, Ṫ in K/s",
+        ),
     ];
     for (c, x, name, label, text, unit) in bias {
         if let Some(b) = poly_term(p, c, x, name, label, (text, unit)) {
@@ -38,8 +52,22 @@ pub(super) fn bias_and_scale(
         }
     }
     let sf = [
-        (polys.sf_t, &dtk, "ds_t", "ΔS_T(dT)", docs.sf_t.as_str(), "relative"),
-        (polys.sf_tdot, &tdot, "ds_tdot", "ΔS_Ṫ(Ṫ)", docs.sf_tdot.as_str(), "relative"),
+        (
+            polys.sf_t,
+            &dtk,
+            "ds_t",
+            "ΔS_T(dT)",
+            docs.sf_t.as_str(),
+            "relative",
+        ),
+        (
+            polys.sf_tdot,
+            &tdot,
+            "ds_tdot",
+            "ΔS_Ṫ(Ṫ)",
+            docs.sf_tdot.as_str(),
+            "relative",
+        ),
     ];
     let mut scale_factors: Vec<TokenStream> = Vec::new();
     for (c, x, name, label, text, unit) in sf {

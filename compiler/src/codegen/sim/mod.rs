@@ -13,9 +13,9 @@ use sagnac_runtime::scene::SceneSim;
 use sagnac_runtime::simulator::Simulator;
 use sagnac_runtime::thermal::ThermalCoeffs;
 
-use crate::codegen::docs::{Docs, attrs};
-use crate::codegen::parts::{Dt, Parts, kerr};
 use crate::codegen::api::{free_items, scene_items};
+use crate::codegen::docs::{Docs, attrs};
+use crate::codegen::parts::{Dt, Parts, Stage, kerr};
 
 mod bias;
 mod noise;
@@ -64,9 +64,10 @@ pub(super) fn simulator(
     let needs_tdot = tdot_in_model || scene.is_none();
 
     // 1. thermal
-    thermal::thermal(&mut p, rt, dt, th, docs, needs_tdot, needs_dtk)?;
+    let stage = Stage { rt, dt, docs };
+    thermal::thermal(&mut p, stage, th, (needs_tdot, needs_dtk))?;
     // 2. noise, in the runtime's fold order
-    let needs_t = noise::noise(&mut p, rt, dt, nz, docs)?;
+    let needs_t = noise::noise(&mut p, stage, nz)?;
     // 3–5. bias, scale factor, u
     let polys = bias::ThermalPolys {
         bias_t: &bias_t,
@@ -77,7 +78,7 @@ pub(super) fn simulator(
     bias::bias_and_scale(&mut p, rt, model, docs, &polys);
 
     // 6. output chain
-    output::output_chain(&mut p, rt, dt, model, docs)?;
+    output::output_chain(&mut p, stage, model)?;
 
     let mut head = vec![
         format!(
@@ -108,4 +109,3 @@ pub(super) fn simulator(
         _ => Ok(free_items(&p, head, needs_t)),
     }
 }
-

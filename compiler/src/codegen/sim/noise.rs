@@ -3,27 +3,22 @@
 use proc_macro2::{Ident, Literal, TokenStream};
 use quote::{format_ident, quote};
 use sagnac_runtime::gm::GmSection;
+use sagnac_runtime::model::Noise;
 use sagnac_runtime::noise::{Arw, Quantization, Rrw, bi_correlation_times, bi_section_sigma};
 
-use crate::codegen::docs::{Docs, value};
-use crate::codegen::parts::{Dt, Parts, idx, kerr, l};
+use crate::codegen::docs::value;
+use crate::codegen::parts::{Dt, Parts, Stage, idx, kerr, l};
 
 /// Step 2: each present noise term with its own stream; returns whether `t` is needed (ramp).
-pub(super) fn noise(
-    p: &mut Parts,
-    rt: &TokenStream,
-    dt: Dt,
-    nz: &sagnac_runtime::model::Noise,
-    docs: &Docs,
-) -> Result<bool, String> {
+pub(super) fn noise(p: &mut Parts, s: Stage<'_>, nz: &Noise) -> Result<bool, String> {
     if nz.quantization_rad > 0.0 {
-        quantization(p, rt, dt, nz, docs)?;
+        quantization(p, s, nz)?;
     }
     if nz.arw_rad_per_sqrt_s > 0.0 {
-        arw(p, rt, dt, nz, docs)?;
+        arw(p, s, nz)?;
     }
     if nz.rrw_rad_per_s_sqrt_s > 0.0 {
-        rrw(p, rt, dt, nz, docs)?;
+        rrw(p, s, nz)?;
     }
     let needs_t = nz.rate_ramp_rad_s2 != 0.0;
     if needs_t {
@@ -32,27 +27,22 @@ pub(super) fn noise(
         p.noise.push(format_ident!("n_ramp"));
         p.term_docs.push(value(
             "rate ramp R",
-            &docs.rate_ramp,
+            &s.docs.rate_ramp,
             nz.rate_ramp_rad_s2,
             "rad/s²",
         ));
     }
     if nz.bias_instability_rad_s > 0.0 {
-        bias_instability(p, rt, dt, nz, docs)?;
+        bias_instability(p, s, nz)?;
     }
-    gauss_markov(p, rt, dt, nz, docs)?;
+    gauss_markov(p, s, nz)?;
 
     Ok(needs_t)
 }
 
 /// Quantization: the difference of two unit angle draws, times `Q/dt`.
-fn quantization(
-    p: &mut Parts,
-    rt: &TokenStream,
-    dt: Dt,
-    nz: &sagnac_runtime::model::Noise,
-    docs: &Docs,
-) -> Result<(), String> {
+fn quantization(p: &mut Parts, s: Stage<'_>, nz: &Noise) -> Result<(), String> {
+    let Stage { rt, dt, docs } = s;
     let q = l(nz.quantization_rad);
     let gain = match known_dt(dt) {
         Some(dt) => l(Quantization::new(0, nz.quantization_rad, dt)
@@ -96,13 +86,8 @@ fn quantization(
 }
 
 /// Angle random walk: one draw times `N/√dt`.
-fn arw(
-    p: &mut Parts,
-    rt: &TokenStream,
-    dt: Dt,
-    nz: &sagnac_runtime::model::Noise,
-    docs: &Docs,
-) -> Result<(), String> {
+fn arw(p: &mut Parts, s: Stage<'_>, nz: &Noise) -> Result<(), String> {
+    let Stage { rt, dt, docs } = s;
     let n = l(nz.arw_rad_per_sqrt_s);
     let gain = match known_dt(dt) {
         Some(dt) => {
@@ -134,13 +119,8 @@ fn arw(
 }
 
 /// Rate random walk: a Brownian path, averaged over the sample (a bridge).
-fn rrw(
-    p: &mut Parts,
-    rt: &TokenStream,
-    dt: Dt,
-    nz: &sagnac_runtime::model::Noise,
-    docs: &Docs,
-) -> Result<(), String> {
+fn rrw(p: &mut Parts, s: Stage<'_>, nz: &Noise) -> Result<(), String> {
+    let Stage { rt, dt, docs } = s;
     let k = l(nz.rrw_rad_per_s_sqrt_s);
     let (step_gain, bridge_gain) = match known_dt(dt) {
         Some(dt) => {
@@ -192,16 +172,10 @@ fn rrw(
 }
 
 /// Bias instability: a sum of Gauss–Markov sections spread over the decades of its window.
-fn bias_instability(
-    p: &mut Parts,
-    rt: &TokenStream,
-    dt: Dt,
-    nz: &sagnac_runtime::model::Noise,
-    docs: &Docs,
-) -> Result<(), String> {
+fn bias_instability(p: &mut Parts, s: Stage<'_>, nz: &Noise) -> Result<(), String> {
+    let Stage { rt, dt, docs } = s;
     let g = &nz.bias_instability_generator;
-    let tcs =
-        bi_correlation_times(g.tau_lo_s, g.tau_hi_s, g.sections_per_decade).map_err(kerr)?;
+    let tcs = bi_correlation_times(g.tau_lo_s, g.tau_hi_s, g.sections_per_decade).map_err(kerr)?;
     let sigma = bi_section_sigma(nz.bias_instability_rad_s, g.sections_per_decade);
     let sections: Vec<(u32, f64, f64)> = tcs
         .iter()
@@ -241,44 +215,39 @@ fn bias_instability(
 }
 
 /// The model's Gauss–Markov terms with a non-zero σ, summed.
-fn gauss_markov(
-    p: &mut Parts,
-    rt: &TokenStream,
-    dt: Dt,
-    nz: &sagnac_runtime::model::Noise,
-    docs: &Docs,
-) -> Result<(), String> {
-let gms: Vec<(u32, f64, f64)> = nz
-    .gauss_markov
-    .iter()
-    .enumerate()
-    .filter(|(_, g)| g.sigma_rad_s > 0.0)
-    .map(|(i, g)| (i as u32, g.sigma_rad_s, g.tau_s))
-    .collect();
-if !gms.is_empty() {
-    gm_sum(
-        p,
-        rt,
-        dt,
-        "gm",
-        quote!(GaussMarkov),
-        &gms,
-        "Gauss–Markov term",
-    )?;
-    p.noise.push(format_ident!("n_gm"));
-    for &(i, sigma, tc) in &gms {
-        let (ts, tt) = docs
-            .gauss_markov
-            .get(i as usize)
-            .cloned()
-            .unwrap_or_default();
-        p.term_docs.push(format!(
-            "Gauss–Markov term {i}: {}, {}",
-            value("σ", &ts, sigma, "rad/s"),
-            value("Tc", &tt, tc, "s")
-        ));
+fn gauss_markov(p: &mut Parts, s: Stage<'_>, nz: &Noise) -> Result<(), String> {
+    let Stage { rt, dt, docs } = s;
+    let gms: Vec<(u32, f64, f64)> = nz
+        .gauss_markov
+        .iter()
+        .enumerate()
+        .filter(|(_, g)| g.sigma_rad_s > 0.0)
+        .map(|(i, g)| (i as u32, g.sigma_rad_s, g.tau_s))
+        .collect();
+    if !gms.is_empty() {
+        gm_sum(
+            p,
+            rt,
+            dt,
+            "gm",
+            quote!(GaussMarkov),
+            &gms,
+            "Gauss–Markov term",
+        )?;
+        p.noise.push(format_ident!("n_gm"));
+        for &(i, sigma, tc) in &gms {
+            let (ts, tt) = docs
+                .gauss_markov
+                .get(i as usize)
+                .cloned()
+                .unwrap_or_default();
+            p.term_docs.push(format!(
+                "Gauss–Markov term {i}: {}, {}",
+                value("σ", &ts, sigma, "rad/s"),
+                value("Tc", &tt, tc, "s")
+            ));
+        }
     }
-}
     Ok(())
 }
 

@@ -1,21 +1,15 @@
 //! Step 6 of a sample: bandwidth filter, saturation clamp, ADC rounding.
 
-use proc_macro2::TokenStream;
 use quote::quote;
 use sagnac_runtime::model::GyroModel;
 use sagnac_runtime::output::Bandwidth;
 
-use crate::codegen::docs::{Docs, value};
-use crate::codegen::parts::{Dt, Parts, kerr, l};
+use crate::codegen::docs::value;
+use crate::codegen::parts::{Dt, Parts, Stage, kerr, l};
 
 /// Step 6: bandwidth filter, saturation clamp, ADC rounding.
-pub(super) fn output_chain(
-    p: &mut Parts,
-    rt: &TokenStream,
-    dt: Dt,
-    model: &GyroModel,
-    docs: &Docs,
-) -> Result<(), String> {
+pub(super) fn output_chain(p: &mut Parts, s: Stage<'_>, model: &GyroModel) -> Result<(), String> {
+    let Stage { rt, dt, docs } = s;
     let s0 = model.scale_factor_v_per_rad_s;
     let out = &model.output;
     if let Some(fc) = out.filter_hz {
@@ -76,4 +70,3 @@ pub(super) fn output_chain(
 
     Ok(())
 }
-

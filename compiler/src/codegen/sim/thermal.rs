@@ -1,22 +1,19 @@
 //! Step 1 of a sample: the warm-up lag (or T = T_e), Ṫ and dT.
 
-use proc_macro2::TokenStream;
 use quote::quote;
 use sagnac_runtime::lag::Lag;
 
-use crate::codegen::docs::{Docs, value};
-use crate::codegen::parts::{Dt, Parts, kerr, l};
+use crate::codegen::docs::value;
+use crate::codegen::parts::{Dt, Parts, Stage, kerr, l};
 
 /// Step 1: the warm-up lag (or T = T_e), Ṫ and dT = T − T_ref as far as they are used.
 pub(super) fn thermal(
     p: &mut Parts,
-    rt: &TokenStream,
-    dt: Dt,
+    s: Stage<'_>,
     th: Option<&sagnac_runtime::model::Thermal>,
-    docs: &Docs,
-    needs_tdot: bool,
-    needs_dtk: bool,
+    (needs_tdot, needs_dtk): (bool, bool),
 ) -> Result<(), String> {
+    let Stage { rt, dt, docs } = s;
     if let Some(th) = th {
         let tau = l(th.tau_warmup_s);
         let (phi, gamma) = match dt {
@@ -77,4 +74,3 @@ pub(super) fn thermal(
 
     Ok(())
 }
-

@@ -8,10 +8,10 @@ use std::sync::LazyLock;
 use pest::iterators::Pair;
 use pest::pratt_parser::{Assoc, Op, PrattParser};
 
-use crate::front::units::{Dimension, Rational};
 use super::parse::*;
 use super::unit::*;
 use super::value::*;
+use crate::front::units::{Dimension, Rational};
 
 pub(super) fn range_bound(e: &Ev) -> Result<Quantity, ExprError> {
     if e.has_var {
@@ -432,4 +432,3 @@ pub(super) fn mul_ev(l: Ev, r: &Ev, span: Range<usize>) -> Result<Ev, ExprError>
 }
 
 // --- units
-

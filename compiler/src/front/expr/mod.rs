@@ -11,8 +11,6 @@
 //! Every result is in SI (rad, s, K, V) and finite. Errors carry byte spans into the
 //! parsed string; no input panics (nesting is limited to [`MAX_DEPTH`]).
 
-
-
 use pest::Parser as _;
 
 use crate::front::units::{Dimension, Unit};
@@ -32,7 +30,6 @@ use value::{err, err_hint};
 pub use value::{
     CoefficientError, ExprError, MAX_DEPTH, MAX_POLY_DEGREE, Polynomial, Quantity, Value, Var,
 };
-
 
 /// Parses a quantity, a range or a polynomial.
 pub fn parse_value(src: &str) -> Result<Value, ExprError> {
@@ -90,4 +87,3 @@ pub fn parse_unit(src: &str) -> Result<Unit, ExprError> {
 pub fn dim_of(unit: &str) -> Result<Dimension, ExprError> {
     parse_unit(unit).map(|u| u.dim())
 }
-

@@ -57,19 +57,49 @@ pub(super) fn syntax_error(src: &str, e: &pest::error::Error<Rule>, unit_mode: b
         pest::error::InputLocation::Span((s, _)) => s,
     }
     .min(src.len());
-    // What was expected, in a fixed order; unit rules tried after a number read as "a unit".
-    const VALUE: &str = "a number, unit or variable";
-    const ORDER: [&str; 9] = [
-        VALUE,
-        "a unit",
-        "`(`",
-        "an operator",
-        "`^`",
-        "an exponent such as `2`, `-1` or `(1/2)`",
-        "`)`",
-        "`..`",
-        "end of input",
-    ];
+    let (seen, wants) = expected_kinds(e, unit_mode);
+    let rest = &src[pos..];
+    let (found_len, found) = found_token(rest);
+    let expected = match wants.as_slice() {
+        [] => "a valid expression".to_string(),
+        [one] => one.to_string(),
+        [init @ .., last] => format!("{} or {last}", init.join(", ")),
+    };
+    let product_missing = seen[3]
+        && !unit_mode
+        && (rest.starts_with('(') || rest.starts_with("dT") || rest.starts_with("Tdot"));
+    let hint = if rest.starts_with(',') {
+        Some("the decimal separator is `.`; several values are written as a YAML list".to_string())
+    } else {
+        product_missing
+            .then(|| "write `*` for a product, e.g. `2 * (1 + dT)`, `50 ppm/K * dT`".to_string())
+    };
+    ExprError {
+        span: pos..pos + found_len,
+        message: format!("expected {expected}, found {found}"),
+        hint,
+    }
+}
+
+// What was expected, in a fixed order; unit rules tried after a number read as "a unit".
+const VALUE: &str = "a number, unit or variable";
+const ORDER: [&str; 9] = [
+    VALUE,
+    "a unit",
+    "`(`",
+    "an operator",
+    "`^`",
+    "an exponent such as `2`, `-1` or `(1/2)`",
+    "`)`",
+    "`..`",
+    "end of input",
+];
+
+/// The kinds of token pest expected (flags in [`ORDER`]), and their names in that order.
+fn expected_kinds(
+    e: &pest::error::Error<Rule>,
+    unit_mode: bool,
+) -> ([bool; ORDER.len()], Vec<&'static str>) {
     let mut seen = [false; ORDER.len()];
     if let pest::error::ErrorVariant::ParsingError { positives, .. } = &e.variant {
         for r in positives {
@@ -122,7 +152,11 @@ pub(super) fn syntax_error(src: &str, e: &pest::error::Error<Rule>, unit_mode: b
         .filter(|(_, s)| *s)
         .map(|(w, _)| *w)
         .collect();
-    let rest = &src[pos..];
+    (seen, wants)
+}
+
+/// The token at the error: its byte length and how a message names it.
+fn found_token(rest: &str) -> (usize, String) {
     let found_len = match rest.chars().next() {
         None => 0,
         Some(c) if c.is_alphanumeric() || c == '_' => rest
@@ -136,25 +170,7 @@ pub(super) fn syntax_error(src: &str, e: &pest::error::Error<Rule>, unit_mode: b
     } else {
         format!("`{}`", &rest[..found_len])
     };
-    let expected = match wants.as_slice() {
-        [] => "a valid expression".to_string(),
-        [one] => one.to_string(),
-        [init @ .., last] => format!("{} or {last}", init.join(", ")),
-    };
-    let product_missing = seen[3]
-        && !unit_mode
-        && (rest.starts_with('(') || rest.starts_with("dT") || rest.starts_with("Tdot"));
-    let hint = if rest.starts_with(',') {
-        Some("the decimal separator is `.`; several values are written as a YAML list".to_string())
-    } else {
-        product_missing
-            .then(|| "write `*` for a product, e.g. `2 * (1 + dT)`, `50 ppm/K * dT`".to_string())
-    };
-    ExprError {
-        span: pos..pos + found_len,
-        message: format!("expected {expected}, found {found}"),
-        hint,
-    }
+    (found_len, found)
 }
 
 // ---------------------------------------------------------------------------------------

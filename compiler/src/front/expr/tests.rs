@@ -431,8 +431,8 @@ fn coefficient_list_form() {
         poly("0.5 deg/h + 0.08 deg/h/K*dT - 2e-3 deg/h/K^2*dT^2 + 5e-5 deg/h/K^3*dT^3")
     );
     assert_coeffs(&p, Var::DT, &[0.5 * r, 0.08 * r, -2e-3 * r, 5e-5 * r]);
-    let x = Polynomial::from_coefficients(Var::DT, &[c("1 deg/h"), c("1 deg/h")], None)
-        .unwrap_err();
+    let x =
+        Polynomial::from_coefficients(Var::DT, &[c("1 deg/h"), c("1 deg/h")], None).unwrap_err();
     assert_eq!(x.index, 1);
     assert!(x.message.contains("angle/time/temperature"), "{x:?}");
     let x = Polynomial::from_coefficients(
@@ -442,8 +442,7 @@ fn coefficient_list_form() {
     )
     .unwrap_err();
     assert_eq!(x.index, 0);
-    let p =
-        Polynomial::from_coefficients(Var::Tdot, &[c("0"), c("20 ppm/(K/min)")], None).unwrap();
+    let p = Polynomial::from_coefficients(Var::Tdot, &[c("0"), c("20 ppm/(K/min)")], None).unwrap();
     assert_coeffs(&p, Var::Tdot, &[0.0, 20e-6 * 60.0]);
     assert!(Polynomial::from_coefficients(Var::DT, &[], None).is_err());
     assert!(Polynomial::from_coefficients(Var::DT, &[c("25 degC")], None).is_err());
@@ -467,8 +466,7 @@ fn printing_parses_back() {
     ] {
         let v = parse_value(src).unwrap();
         let printed = v.to_string();
-        let back =
-            parse_value(&printed).unwrap_or_else(|e| panic!("{src} -> {printed}: {e:?}"));
+        let back = parse_value(&printed).unwrap_or_else(|e| panic!("{src} -> {printed}: {e:?}"));
         assert_eq!(back, v, "{src} -> {printed}");
     }
     assert_eq!(

@@ -4,9 +4,9 @@ use std::ops::Range;
 
 use pest::iterators::Pair;
 
-use crate::front::units::{Atom, MAX_EXPONENT, Rational, Unit, UnitOpError};
 use super::parse::*;
 use super::value::*;
+use crate::front::units::{Atom, MAX_EXPONENT, Rational, Unit, UnitOpError};
 
 // --- exponents
 
@@ -20,7 +20,11 @@ pub(super) enum Exp {
 
 /// `in_unit`: the exponent of a unit factor, where `K^2/3` can only be a mistake; in an
 /// expression `dT^2/2` is a legitimate (dT^2)/2, so only `^1/n` is flagged there.
-pub(super) fn parse_exponent(p: Pair<'_, Rule>, src: &str, in_unit: bool) -> Result<Exp, ExprError> {
+pub(super) fn parse_exponent(
+    p: Pair<'_, Rule>,
+    src: &str,
+    in_unit: bool,
+) -> Result<Exp, ExprError> {
     let span = span_of(&p);
     let body = p
         .into_inner()
@@ -233,4 +237,3 @@ pub(super) fn lookup(p: &Pair<'_, Rule>) -> Result<Atom, ExprError> {
         }
     })
 }
-

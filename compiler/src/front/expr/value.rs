@@ -5,7 +5,6 @@ use std::collections::BTreeMap;
 use std::fmt;
 use std::ops::Range;
 
-
 use crate::front::units::{CELSIUS_OFFSET, Dimension, Rational};
 
 /// Deepest nesting (parentheses plus unary operators) accepted.
@@ -20,8 +19,11 @@ pub(super) const AFFINE_HINT: &str = "degC is an absolute temperature; temperatu
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[error("{message}")]
 pub struct ExprError {
+    /// Byte range in the parsed string.
     pub span: Range<usize>,
+    /// What is wrong, one line.
     pub message: String,
+    /// How to fix it, if there is a clear way.
     pub hint: Option<String>,
 }
 
@@ -33,7 +35,11 @@ pub(super) fn err(span: Range<usize>, message: impl Into<String>) -> ExprError {
     }
 }
 
-pub(super) fn err_hint(span: Range<usize>, message: impl Into<String>, hint: impl Into<String>) -> ExprError {
+pub(super) fn err_hint(
+    span: Range<usize>,
+    message: impl Into<String>,
+    hint: impl Into<String>,
+) -> ExprError {
     ExprError {
         span,
         message: message.into(),
@@ -54,6 +60,7 @@ pub enum Var {
 }
 
 impl Var {
+    /// The name as written in expressions.
     pub const fn name(self) -> &'static str {
         match self {
             Var::DT => "dT",
@@ -61,6 +68,7 @@ impl Var {
         }
     }
 
+    /// The variable's dimension.
     pub const fn dim(self) -> Dimension {
         match self {
             Var::DT => Dimension::TEMPERATURE,
@@ -74,6 +82,7 @@ impl Var {
 pub struct Quantity {
     /// The value in SI units (rad, s, K, V); for `-40 degC` it is 233.15 (K).
     pub value: f64,
+    /// The value's dimension.
     pub dim: Dimension,
     /// Written in degC, i.e. an absolute temperature (not a difference).
     pub absolute_temperature: bool,
@@ -94,6 +103,7 @@ pub struct Polynomial {
 /// A parsed expression.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Value {
+    /// A single quantity.
     Quantity(Quantity),
     /// `lo .. hi`; both bounds have the same dimension (order is not checked here).
     Range(Quantity, Quantity),
@@ -142,11 +152,14 @@ impl Value {
 pub struct CoefficientError {
     /// Index of the offending coefficient in the list.
     pub index: usize,
+    /// What is wrong with the coefficient.
     pub message: String,
+    /// How to fix it, if there is a clear way.
     pub hint: Option<String>,
 }
 
 impl Polynomial {
+    /// The constant polynomial `value` (no terms when it is 0).
     pub fn constant(value: f64, dim: Dimension) -> Polynomial {
         let mut terms = BTreeMap::new();
         if value != 0.0 {
@@ -204,6 +217,7 @@ impl Polynomial {
         self.terms.keys().all(|k| *k == (0, 0))
     }
 
+    /// The coefficient of `dT^0 · Tdot^0`.
     pub fn constant_term(&self) -> f64 {
         self.terms.get(&(0, 0)).copied().unwrap_or(0.0)
     }
@@ -491,4 +505,3 @@ pub(super) fn celsius_text(value_k: f64) -> String {
         .map(Decimal::render)
         .unwrap_or_else(|| fmt_num(value_k - CELSIUS_OFFSET))
 }
-

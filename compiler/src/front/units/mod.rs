@@ -48,8 +48,11 @@ const fn gcd(mut a: i64, mut b: i64) -> i64 {
 }
 
 impl Rational {
+    /// 0.
     pub const ZERO: Rational = Rational { num: 0, den: 1 };
+    /// 1.
     pub const ONE: Rational = Rational { num: 1, den: 1 };
+    /// 1/2.
     pub const HALF: Rational = Rational { num: 1, den: 2 };
 
     /// `num/den`, reduced. Panics if `den == 0` (a programming error: use
@@ -87,26 +90,32 @@ impl Rational {
         Rational::new(n, 1)
     }
 
+    /// The numerator.
     pub const fn num(self) -> i32 {
         self.num
     }
 
+    /// The denominator (positive).
     pub const fn den(self) -> i32 {
         self.den
     }
 
+    /// True for 0.
     pub const fn is_zero(self) -> bool {
         self.num == 0
     }
 
+    /// True when the denominator is 1.
     pub const fn is_integer(self) -> bool {
         self.den == 1
     }
 
+    /// The value as a float.
     pub fn to_f64(self) -> f64 {
         f64::from(self.num) / f64::from(self.den)
     }
 
+    /// `self + o`, `None` on overflow.
     pub fn checked_add(self, o: Rational) -> Option<Rational> {
         let (a, b, c, d) = (
             i64::from(self.num),
@@ -117,10 +126,12 @@ impl Rational {
         Rational::checked_new(a * d + c * b, b * d)
     }
 
+    /// `self − o`, `None` on overflow.
     pub fn checked_sub(self, o: Rational) -> Option<Rational> {
         self.checked_add(o.checked_neg()?)
     }
 
+    /// `self · o`, `None` on overflow.
     pub fn checked_mul(self, o: Rational) -> Option<Rational> {
         Rational::checked_new(
             i64::from(self.num) * i64::from(o.num),
@@ -128,6 +139,7 @@ impl Rational {
         )
     }
 
+    /// `−self`, `None` on overflow.
     pub fn checked_neg(self) -> Option<Rational> {
         Rational::checked_new(-i64::from(self.num), i64::from(self.den))
     }
@@ -205,13 +217,18 @@ fn write_product(
 /// A base dimension. The SI unit of each is rad, s, K, V.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum BaseDim {
+    /// Angle (rad).
     Angle = 0,
+    /// Time (s).
     Time = 1,
+    /// Temperature (K).
     Temperature = 2,
+    /// Voltage (V).
     Voltage = 3,
 }
 
 impl BaseDim {
+    /// Every base dimension, in exponent order.
     pub const ALL: [BaseDim; 4] = [
         BaseDim::Angle,
         BaseDim::Time,
@@ -219,6 +236,7 @@ impl BaseDim {
         BaseDim::Voltage,
     ];
 
+    /// The name used in messages (`angle`, `time`, ...).
     pub const fn name(self) -> &'static str {
         match self {
             BaseDim::Angle => "angle",
@@ -228,6 +246,7 @@ impl BaseDim {
         }
     }
 
+    /// The SI unit's symbol.
     pub const fn si_symbol(self) -> &'static str {
         match self {
             BaseDim::Angle => "rad",
@@ -245,10 +264,15 @@ impl BaseDim {
 pub struct Dimension([Rational; 4]);
 
 impl Dimension {
+    /// A pure number.
     pub const DIMENSIONLESS: Dimension = Dimension([Rational::ZERO; 4]);
+    /// rad.
     pub const ANGLE: Dimension = Dimension::from_ints(1, 0, 0, 0);
+    /// s.
     pub const TIME: Dimension = Dimension::from_ints(0, 1, 0, 0);
+    /// K.
     pub const TEMPERATURE: Dimension = Dimension::from_ints(0, 0, 1, 0);
+    /// V.
     pub const VOLTAGE: Dimension = Dimension::from_ints(0, 0, 0, 1);
     /// 1/time (Hz).
     pub const FREQUENCY: Dimension = Dimension::from_ints(0, -1, 0, 0);
@@ -277,14 +301,17 @@ impl Dimension {
         ])
     }
 
+    /// The exponent of base dimension `b`.
     pub const fn exponent(&self, b: BaseDim) -> Rational {
         self.0[b as usize]
     }
 
+    /// True when every exponent is 0.
     pub fn is_dimensionless(&self) -> bool {
         self.0.iter().all(|e| e.is_zero())
     }
 
+    /// The product's dimension, `None` on exponent overflow.
     pub fn checked_mul(&self, o: &Dimension) -> Option<Dimension> {
         let mut out = [Rational::ZERO; 4];
         for (i, e) in out.iter_mut().enumerate() {
@@ -293,6 +320,7 @@ impl Dimension {
         Some(Dimension(out))
     }
 
+    /// The quotient's dimension, `None` on exponent overflow.
     pub fn checked_div(&self, o: &Dimension) -> Option<Dimension> {
         let mut out = [Rational::ZERO; 4];
         for (i, e) in out.iter_mut().enumerate() {
@@ -301,6 +329,7 @@ impl Dimension {
         Some(Dimension(out))
     }
 
+    /// The dimension raised to `p`, `None` on exponent overflow.
     pub fn checked_pow(&self, p: Rational) -> Option<Dimension> {
         let mut out = [Rational::ZERO; 4];
         for (i, e) in out.iter_mut().enumerate() {
@@ -362,14 +391,20 @@ impl Div for Dimension {
 /// An SI prefix, allowed only on the SI-style units (s, Hz, V, rad, K).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Prefix {
+    /// No prefix.
     None,
+    /// µ (or `u`), 1e-6.
     Micro,
+    /// m, 1e-3.
     Milli,
+    /// k, 1e3.
     Kilo,
+    /// M, 1e6.
     Mega,
 }
 
 impl Prefix {
+    /// The prefix's factor.
     pub const fn factor(self) -> f64 {
         match self {
             Prefix::None => 1.0,
@@ -408,6 +443,7 @@ pub struct UnitDef {
     pub symbol: &'static str,
     /// Multiply a value in this unit by `factor` to get SI.
     pub factor: f64,
+    /// The unit's dimension.
     pub dim: Dimension,
     /// Accepts the SI prefixes µ/u, m, k, M.
     pub prefixable: bool,
@@ -462,18 +498,22 @@ pub struct Atom {
 }
 
 impl Atom {
+    /// The table entry.
     pub fn def(&self) -> &'static UnitDef {
         &UNITS[usize::from(self.index)]
     }
 
+    /// The prefix (possibly none).
     pub fn prefix(&self) -> Prefix {
         self.prefix
     }
 
+    /// Multiply a value in this atom by this to get SI.
     pub fn factor(&self) -> f64 {
         self.prefix.factor() * self.def().factor
     }
 
+    /// True for `degC`.
     pub fn is_affine(&self) -> bool {
         self.def().affine
     }
@@ -538,7 +578,9 @@ impl Atom {
 /// An unknown unit name, with a "did you mean" suggestion when one is close.
 #[derive(Clone, Debug, PartialEq)]
 pub struct UnknownUnit {
+    /// The name as written.
     pub name: String,
+    /// A known name it is probably a typo of.
     pub suggestion: Option<String>,
 }
 
@@ -607,6 +649,7 @@ impl Unit {
         }
     }
 
+    /// The atom to the first power.
     pub fn from_atom(a: Atom) -> Unit {
         let mut terms = BTreeMap::new();
         terms.insert(a, Rational::ONE);
@@ -675,14 +718,17 @@ impl Unit {
         })
     }
 
+    /// Multiply a value in this unit by this (then add [`Unit::offset`]) to get SI.
     pub fn factor(&self) -> f64 {
         self.factor
     }
 
+    /// The SI offset: 273.15 for `degC`, else 0.
     pub fn offset(&self) -> f64 {
         self.offset
     }
 
+    /// The unit's dimension.
     pub fn dim(&self) -> Dimension {
         self.dim
     }
@@ -692,6 +738,7 @@ impl Unit {
         self.offset != 0.0
     }
 
+    /// Atoms and their exponents, in canonical order.
     pub fn terms(&self) -> impl Iterator<Item = (Atom, Rational)> + '_ {
         self.terms.iter().map(|(a, e)| (*a, *e))
     }
@@ -706,6 +753,7 @@ impl Unit {
         (si - self.offset) / self.factor
     }
 
+    /// The product unit; affine units cannot be multiplied.
     pub fn checked_mul(&self, o: &Unit) -> Result<Unit, UnitOpError> {
         if self.is_affine() || o.is_affine() {
             return Err(UnitOpError::Affine);
@@ -713,6 +761,7 @@ impl Unit {
         Unit::from_terms(self.terms().chain(o.terms()))
     }
 
+    /// The quotient unit; affine units cannot be divided.
     pub fn checked_div(&self, o: &Unit) -> Result<Unit, UnitOpError> {
         if self.is_affine() || o.is_affine() {
             return Err(UnitOpError::Affine);
@@ -725,6 +774,7 @@ impl Unit {
         Unit::from_terms(self.terms().chain(inv))
     }
 
+    /// The unit raised to `p`; affine units cannot be raised.
     pub fn checked_pow(&self, p: Rational) -> Result<Unit, UnitOpError> {
         if self.is_affine() {
             return Err(UnitOpError::Affine);
