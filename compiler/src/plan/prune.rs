@@ -1,7 +1,7 @@
 //! Stage 3: the pruned model — the full model with each unit's fate applied.
 
 use sagnac_runtime::model::GyroModel;
-use sagnac_runtime::noise::bi_correlation_times;
+use sagnac_runtime::model::bi_correlation_times;
 use sagnac_runtime::poly::{horner, trimmed};
 
 use super::decide::*;

@@ -3,7 +3,7 @@
 
 use sagnac_runtime::lag::Lag;
 use sagnac_runtime::model::{GaussMarkov, GyroModel, RateProfile, Scene, Thermal};
-use sagnac_runtime::noise::{bi_correlation_times, bi_section_sigma};
+use sagnac_runtime::model::{bi_correlation_times, bi_section_sigma};
 use sagnac_runtime::poly::{horner, trimmed};
 use sagnac_runtime::profile::Ambient;
 

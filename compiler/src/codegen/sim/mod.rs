@@ -9,8 +9,7 @@
 
 use proc_macro2::TokenStream;
 use sagnac_runtime::model::{GyroModel, Scene};
-use sagnac_runtime::scene::SceneSim;
-use sagnac_runtime::simulator::Simulator;
+use sagnac_runtime::model::{validate_scene, validate_simulator};
 use sagnac_runtime::thermal::ThermalCoeffs;
 
 use crate::codegen::api::{free_items, scene_items};
@@ -33,11 +32,11 @@ pub(super) fn simulator(
     // The scene driver's own sample count: round(duration · rate).
     let (dt, samples) = match scene {
         Some(s) => {
-            let sim = SceneSim::new(model, s, None, None).map_err(kerr)?;
-            (Dt::Known(sim.dt()), sim.len())
+            let timing = validate_scene(model, s, None).map_err(kerr)?;
+            (Dt::Known(timing.dt), timing.len)
         }
         None => {
-            Simulator::new(model, 0, 1.0).map_err(kerr)?;
+            validate_simulator(model, 1.0).map_err(kerr)?;
             (Dt::Runtime, 0)
         }
     };

@@ -4,7 +4,8 @@ use proc_macro2::{Ident, Literal, TokenStream};
 use quote::{format_ident, quote};
 use sagnac_runtime::gm::GmSection;
 use sagnac_runtime::model::Noise;
-use sagnac_runtime::noise::{Arw, Quantization, Rrw, bi_correlation_times, bi_section_sigma};
+use sagnac_runtime::kernel::noise_gains::{arw_gain, quantization_gain, rrw_gains};
+use sagnac_runtime::model::{bi_correlation_times, bi_section_sigma};
 
 use crate::codegen::docs::value;
 use crate::codegen::parts::{Dt, Parts, Stage, idx, kerr, l};
@@ -45,9 +46,7 @@ fn quantization(p: &mut Parts, s: Stage<'_>, nz: &Noise) -> Result<(), String> {
     let Stage { rt, dt, docs } = s;
     let q = l(nz.quantization_rad);
     let gain = match known_dt(dt) {
-        Some(dt) => l(Quantization::new(0, nz.quantization_rad, dt)
-            .map_err(kerr)?
-            .gain),
+        Some(dt) => l(quantization_gain(nz.quantization_rad, dt).map_err(kerr)?),
         None => {
             p.init.push(quote! {
                 let q_kernel = #rt::noise::Quantization::new(seed, #q, dt_s)?;
@@ -94,7 +93,7 @@ fn arw(p: &mut Parts, s: Stage<'_>, nz: &Noise) -> Result<(), String> {
             p.init.push(quote! {
                 let arw_stream = #rt::stream::Stream::new(seed, #rt::stream::TermId::Arw);
             });
-            l(Arw::new(0, nz.arw_rad_per_sqrt_s, dt).map_err(kerr)?.gain)
+            l(arw_gain(nz.arw_rad_per_sqrt_s, dt).map_err(kerr)?)
         }
         None => {
             p.init.push(quote! {
@@ -128,8 +127,8 @@ fn rrw(p: &mut Parts, s: Stage<'_>, nz: &Noise) -> Result<(), String> {
                 let rrw_stream = #rt::stream::Stream::new(seed, #rt::stream::TermId::Rrw);
                 let rrw_b = 0.0;
             });
-            let r = Rrw::new(0, nz.rrw_rad_per_s_sqrt_s, dt).map_err(kerr)?;
-            (l(r.step_gain), l(r.bridge_gain))
+            let (step, bridge) = rrw_gains(nz.rrw_rad_per_s_sqrt_s, dt).map_err(kerr)?;
+            (l(step), l(bridge))
         }
         None => {
             p.init.push(quote! {
