@@ -11,6 +11,8 @@
 pub mod expr;
 pub mod units;
 
+#[cfg(feature = "analysis")]
+pub mod analysis_join;
 pub mod check;
 pub mod codegen;
 pub mod diag;

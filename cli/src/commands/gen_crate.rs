@@ -5,9 +5,11 @@ use std::path::{Path, PathBuf};
 use sagnac_compiler::codegen::{Float, Options};
 use sagnac_compiler::standalone::{self, RuntimeDep};
 
-use crate::atomic;
+use crate::error::{Error, Result};
+use crate::io::atomic;
 
-#[derive(clap::Args)]
+/// `sagnac gen`'s arguments.
+#[derive(clap::Args, Debug)]
 #[command(
     after_help = "Examples:\n  sagnac gen spec/vg910q.yaml --out generated/vg910q\n  \
 sagnac gen spec/vg910q.yaml --out /tmp/vg_static --scene static_day\n\n\
@@ -39,20 +41,23 @@ pub struct Args {
     pub runtime_path: Option<String>,
 }
 
-#[derive(Clone, Copy, clap::ValueEnum)]
+/// Precision of the generated compensator.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub enum Precision {
+    /// f64.
     F64,
+    /// f32 (for FPU-less or single-precision targets).
     F32,
 }
 
-pub fn run(args: Args) -> u8 {
-    let checked = match sagnac_compiler::compile_file(&args.spec) {
-        Ok(c) => c,
-        Err(d) => {
-            eprint!("{}", d.render_plain());
-            return 1;
-        }
+/// Write the crate; only files whose contents changed are rewritten.
+pub fn run(args: Args) -> Result<()> {
+    // Plain diagnostics: the crate's header embeds the summary, not terminal colours.
+    let diagnosed = |d: &sagnac_compiler::Diagnostics| {
+        eprint!("{}", d.render_plain());
+        Error::Diagnosed { unreadable: false }
     };
+    let checked = sagnac_compiler::compile_file(&args.spec).map_err(|d| diagnosed(&d))?;
     if !checked.warnings.is_empty() {
         eprint!("{}", checked.warnings.render_plain());
     }
@@ -72,29 +77,16 @@ pub fn run(args: Args) -> u8 {
         Some(p) => RuntimeDep::Path(p.clone()),
         None => default_runtime_dep(&args.out),
     };
-    let summary = crate::check::summary(&checked.ir);
-    let files = match standalone::standalone_crate(&checked, &opts, &runtime, &summary) {
-        Ok(f) => f,
-        Err(d) => {
-            eprint!("{}", d.render_plain());
-            return 1;
-        }
-    };
-    if let Err(msg) = check_out_dir(&args.out, &args.spec) {
-        eprintln!("error: {msg}");
-        return 1;
-    }
+    let summary = crate::summary::summary(&checked.ir);
+    let files = standalone::standalone_crate(&checked, &opts, &runtime, &summary)
+        .map_err(|d| diagnosed(&d))?;
+    check_out_dir(&args.out, &args.spec).map_err(Error::Input)?;
     let mut changed = 0;
     for f in &files {
         let path = args.out.join(&f.path);
-        match atomic::write_if_changed(&path, f.contents.as_bytes()) {
-            Ok(true) => changed += 1,
-            Ok(false) => {}
-            Err(e) => {
-                eprintln!("error: cannot write {}: {e}", path.display());
-                return 3;
-            }
-        }
+        let wrote = atomic::write_if_changed(&path, f.contents.as_bytes())
+            .map_err(|e| Error::Io(format!("cannot write {}: {e}", path.display())))?;
+        changed += usize::from(wrote);
     }
     eprintln!(
         "wrote {} ({} of {} files changed)",
@@ -102,7 +94,7 @@ pub fn run(args: Args) -> u8 {
         changed,
         files.len()
     );
-    0
+    Ok(())
 }
 
 fn quote_runtime() -> sagnac_compiler::codegen::TokenStream {
@@ -190,5 +182,27 @@ fn check_out_dir(out: &Path, spec: &Path) -> Result<(), String> {
             "{} exists and was not written by `sagnac gen`; refusing to write into it",
             out.display()
         ))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn relative_paths() {
+        let rel = relative_path(Path::new("/a/b/out"), Path::new("/a/runtime"));
+        assert_eq!(rel.as_deref(), Some("../../runtime"));
+        assert_eq!(display_spec(Path::new("./spec/x.yaml")), "spec/x.yaml");
+    }
+
+    #[test]
+    fn refuses_foreign_folders() {
+        let dir = tempfile::tempdir().unwrap();
+        let spec = dir.path().join("s.yaml");
+        assert!(check_out_dir(&dir.path().join("new"), &spec).is_ok());
+        std::fs::write(dir.path().join("mine.txt"), "x").unwrap();
+        let e = check_out_dir(dir.path(), &spec).unwrap_err();
+        assert!(e.contains("was not written by `sagnac gen`"), "{e}");
     }
 }

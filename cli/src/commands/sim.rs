@@ -9,14 +9,21 @@ use std::fs::File;
 use std::io::{BufWriter, IsTerminal, Write};
 use std::path::{Path, PathBuf};
 
+use sagnac_runtime::model::{GyroModel, Scene};
 use sagnac_runtime::scene::{Sample, SceneSim};
 use sagnac_runtime::simulator::Terms;
+
+use crate::args::{C0, DEG};
+use crate::error::{Error, Result};
+use crate::io::atomic;
+use crate::spec;
 
 const CHUNK: usize = 1 << 16;
 /// Runs shorter than this many samples finish too fast to need a progress bar.
 const PROGRESS_MIN_SAMPLES: u64 = 2_000_000;
 
-#[derive(clap::Args)]
+/// `sagnac sim`'s arguments.
+#[derive(clap::Args, Debug)]
 pub struct Args {
     /// The gyro spec (YAML).
     spec: PathBuf,
@@ -38,8 +45,6 @@ pub struct Args {
     terms: bool,
 }
 
-const DEG: f64 = 180.0 / std::f64::consts::PI;
-const C0: f64 = 273.15;
 const BASE_COLUMNS: [&str; 6] = [
     "t_s",
     "rate_true_dps",
@@ -94,12 +99,12 @@ enum Format {
     Npy,
 }
 
-enum Sink {
-    Csv(BufWriter<File>),
-    Npy(npyz::NpyWriter<f64, BufWriter<File>>),
+enum Sink<'f> {
+    Csv(BufWriter<&'f mut File>),
+    Npy(npyz::NpyWriter<f64, BufWriter<&'f mut File>>),
 }
 
-impl Sink {
+impl Sink<'_> {
     fn write_row(&mut self, values: &[f64]) -> std::io::Result<()> {
         match self {
             Sink::Csv(w) => {
@@ -118,10 +123,7 @@ impl Sink {
 
     fn finish(self) -> std::io::Result<()> {
         match self {
-            Sink::Csv(mut w) => {
-                w.flush()?;
-                w.into_inner().map_err(|e| e.into_error())?.sync_all()
-            }
+            Sink::Csv(mut w) => w.flush(),
             Sink::Npy(w) => w.finish(),
         }
     }
@@ -150,61 +152,28 @@ fn parse_duration(src: &str) -> Result<f64, String> {
     Ok(q.value)
 }
 
-fn same_file(a: &Path, b: &Path) -> bool {
-    match (a.canonicalize(), b.canonicalize()) {
-        (Ok(a), Ok(b)) => a == b,
-        _ => false,
-    }
-}
-
-pub fn run(args: Args) -> u8 {
-    match run_inner(&args) {
-        Ok(()) => 0,
-        Err((code, msg)) => {
-            if !msg.is_empty() {
-                eprintln!("error: {msg}");
-            }
-            code
-        }
-    }
-}
-
-fn run_inner(args: &Args) -> Result<(), (u8, String)> {
-    let format = match args
-        .out
+fn out_format(out: &Path) -> Result<Format> {
+    match out
         .extension()
         .and_then(|e| e.to_str())
         .map(str::to_ascii_lowercase)
         .as_deref()
     {
-        Some("csv") => Format::Csv,
-        Some("npy") => Format::Npy,
-        _ => {
-            return Err((
-                2,
-                format!(
-                    "--out {}: the file name must end in .csv or .npy",
-                    args.out.display()
-                ),
-            ));
-        }
-    };
-    if same_file(&args.spec, &args.out) {
-        return Err((
-            1,
-            format!(
-                "--out {} is the spec file itself; refusing to overwrite it",
-                args.out.display()
-            ),
-        ));
+        Some("csv") => Ok(Format::Csv),
+        Some("npy") => Ok(Format::Npy),
+        _ => Err(Error::Usage(format!(
+            "--out {}: the file name must end in .csv or .npy",
+            out.display()
+        ))),
     }
-    let checked = match sagnac_compiler::compile_file(&args.spec) {
-        Ok(c) => c,
-        Err(d) => {
-            eprint!("{}", d.render(std::io::stderr().is_terminal()));
-            return Err((1, String::new()));
-        }
-    };
+}
+
+/// The model and scene the arguments ask for.
+fn model_and_scene(args: &Args) -> Result<(GyroModel, Scene)> {
+    let checked = sagnac_compiler::compile_file(&args.spec).map_err(|d| {
+        eprint!("{}", d.render(std::io::stderr().is_terminal()));
+        Error::Diagnosed { unreadable: false }
+    })?;
     if !checked.warnings.is_empty() {
         eprint!(
             "{}",
@@ -219,25 +188,22 @@ fn run_inner(args: &Args) -> Result<(), (u8, String)> {
         } else {
             format!("scenes: {}", names.join(", "))
         };
-        return Err((
-            1,
-            format!(
-                "no scene `{}` in {} ({list})",
-                args.scene,
-                args.spec.display()
-            ),
-        ));
+        return Err(Error::Input(format!(
+            "no scene `{}` in {} ({list})",
+            args.scene,
+            args.spec.display()
+        )));
     };
-    let duration = args
-        .duration
-        .as_deref()
-        .map(parse_duration)
-        .transpose()
-        .map_err(|e| (1, e))?;
-    let model = ir.model();
-    let mut sim = SceneSim::new(&model, &scene, args.seed, duration)
-        .map_err(|e| (1, format!("cannot simulate: {e}")))?;
+    Ok((ir.model(), scene))
+}
 
+/// Simulate and stream the samples into `file`.
+fn stream(
+    args: &Args,
+    format: &Format,
+    sim: &mut SceneSim,
+    file: &mut File,
+) -> std::io::Result<()> {
     let columns: Vec<&str> = BASE_COLUMNS
         .iter()
         .chain(if args.terms {
@@ -247,82 +213,103 @@ fn run_inner(args: &Args) -> Result<(), (u8, String)> {
         })
         .copied()
         .collect();
-    let dir = args
-        .out
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let file_name = args
-        .out
-        .file_name()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let tmp = dir.join(format!(".{file_name}.tmp-{}", std::process::id()));
-    let io_err = |e: std::io::Error| (3, format!("writing {}: {e}", tmp.display()));
-
-    let result = (|| {
-        let file = BufWriter::new(File::create(&tmp)?);
-        let mut sink = match format {
-            Format::Csv => {
-                let mut w = file;
-                writeln!(w, "{}", columns.join(","))?;
-                Sink::Csv(w)
-            }
-            Format::Npy => {
-                use npyz::WriterBuilder;
-                let w = npyz::WriteOptions::new()
-                    .default_dtype()
-                    .shape(&[sim.len(), columns.len() as u64])
-                    .writer(file)
-                    .begin_nd()?;
-                Sink::Npy(w)
-            }
-        };
-        let bar = if sim.len() >= PROGRESS_MIN_SAMPLES && std::io::stderr().is_terminal() {
-            indicatif::ProgressBar::new(sim.len())
-        } else {
-            indicatif::ProgressBar::hidden()
-        };
-        let mut samples = vec![Sample::default(); CHUNK];
-        let mut terms = vec![Terms::default(); if args.terms { CHUNK } else { 0 }];
-        let mut values = Vec::with_capacity(columns.len());
-        // Output is bit-identical for any thread count (one random stream per term).
-        let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
-        loop {
-            let n = if args.terms {
-                sim.fill_terms(&mut samples, &mut terms)
-            } else {
-                sim.fill_parallel(&mut samples, threads)
-            };
-            if n == 0 {
-                break;
-            }
-            for (i, sample) in samples[..n].iter().enumerate() {
-                row(sample, terms.get(i), &mut values);
-                sink.write_row(&values)?;
-            }
-            bar.inc(n as u64);
+    let file = BufWriter::new(file);
+    let mut sink = match format {
+        Format::Csv => {
+            let mut w = file;
+            writeln!(w, "{}", columns.join(","))?;
+            Sink::Csv(w)
         }
-        bar.finish_and_clear();
-        sink.finish()
-    })();
-    if let Err(e) = result {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(io_err(e));
+        Format::Npy => {
+            use npyz::WriterBuilder;
+            let w = npyz::WriteOptions::new()
+                .default_dtype()
+                .shape(&[sim.len(), columns.len() as u64])
+                .writer(file)
+                .begin_nd()?;
+            Sink::Npy(w)
+        }
+    };
+    let bar = if sim.len() >= PROGRESS_MIN_SAMPLES && std::io::stderr().is_terminal() {
+        indicatif::ProgressBar::new(sim.len())
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    let mut samples = vec![Sample::default(); CHUNK];
+    let mut terms = vec![Terms::default(); if args.terms { CHUNK } else { 0 }];
+    let mut values = Vec::with_capacity(columns.len());
+    // Output is bit-identical for any thread count (one random stream per term).
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    loop {
+        let n = if args.terms {
+            sim.fill_terms(&mut samples, &mut terms)
+        } else {
+            sim.fill_parallel(&mut samples, threads)
+        };
+        if n == 0 {
+            break;
+        }
+        for (i, sample) in samples[..n].iter().enumerate() {
+            row(sample, terms.get(i), &mut values);
+            sink.write_row(&values)?;
+        }
+        bar.inc(n as u64);
     }
-    std::fs::rename(&tmp, &args.out).map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        (
-            3,
-            format!("renaming {} to {}: {e}", tmp.display(), args.out.display()),
-        )
-    })?;
-    Ok(())
+    bar.finish_and_clear();
+    sink.finish()
+}
+
+/// Simulate the scene into `--out`, atomically.
+pub fn run(args: Args) -> Result<()> {
+    let format = out_format(&args.out)?;
+    if spec::same_file(&args.spec, &args.out) {
+        return Err(Error::Input(format!(
+            "--out {} is the spec file itself; refusing to overwrite it",
+            args.out.display()
+        )));
+    }
+    let (model, scene) = model_and_scene(&args)?;
+    let duration = args
+        .duration
+        .as_deref()
+        .map(parse_duration)
+        .transpose()
+        .map_err(Error::Input)?;
+    let mut sim = SceneSim::new(&model, &scene, args.seed, duration)
+        .map_err(|e| Error::Input(format!("cannot simulate: {e}")))?;
+    atomic::write_with(&args.out, |f| stream(&args, &format, &mut sim, f))
+        .map_err(|e| crate::error::writing(&args.out, e))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn output_formats() {
+        assert!(matches!(out_format(Path::new("a.CSV")), Ok(Format::Csv)));
+        assert!(matches!(out_format(Path::new("a.npy")), Ok(Format::Npy)));
+        assert_eq!(out_format(Path::new("a.txt")).err().unwrap().exit_code(), 2);
+    }
+
+    #[test]
+    fn rows_in_engineering_units() {
+        let s = Sample {
+            t_s: 1.0,
+            rate_true_rad_s: std::f64::consts::PI,
+            temp_ambient_k: C0,
+            temp_gyro_k: C0 + 1.0,
+            u_v: 0.5,
+            saturated: true,
+        };
+        let mut v = Vec::new();
+        row(&s, None, &mut v);
+        let want = [1.0, 180.0, 0.0, 1.0, 0.5, 1.0];
+        assert!(
+            v.iter().zip(want).all(|(a, b)| (a - b).abs() < 1e-9),
+            "{v:?}"
+        );
+    }
 
     #[test]
     fn durations_in_the_spec_language() {

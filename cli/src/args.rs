@@ -1,0 +1,170 @@
+//! Arguments several commands share, declared once and flattened into each command
+//! (`#[command(flatten)]`), so their names and help texts cannot drift apart.
+
+use sagnac_runtime::analysis::TauSet;
+
+pub use crate::io::recording::ColumnSel;
+
+/// 180/π: degrees per radian.
+pub const DEG: f64 = 180.0 / std::f64::consts::PI;
+/// (deg/h) per (rad/s).
+pub const DEG_H: f64 = DEG * 3600.0;
+/// 0 °C in K.
+pub const C0: f64 = 273.15;
+
+/// The one column an analysis reads (allan, identify).
+#[derive(clap::Args, Debug, Clone)]
+pub struct SampledColumn {
+    /// Column to analyse: a CSV header name or a 0-based index (needed when there are several).
+    #[arg(long)]
+    pub column: Option<ColumnSel>,
+    /// Sample rate in Hz (default: from the t_s column).
+    #[arg(long)]
+    pub rate: Option<f64>,
+    /// Multiply every sample by X first (a number or a fraction such as 1/0.007).
+    #[arg(long, default_value = "1", value_parser = parse_scale)]
+    pub scale: f64,
+}
+
+/// Time and output columns of a loop recording (calibrate, compensate, compare).
+#[derive(clap::Args, Debug, Clone)]
+pub struct OutputColumns {
+    /// Time column (s).
+    #[arg(long, default_value = "t_s")]
+    pub time: ColumnSel,
+    /// Gyro output column (V).
+    #[arg(long, default_value = "u_v")]
+    pub output: ColumnSel,
+}
+
+/// The gyro temperature column and its unit (calibrate, compensate).
+#[derive(clap::Args, Debug, Clone)]
+pub struct TemperatureColumn {
+    /// Gyro temperature column.
+    #[arg(long, default_value = "temp_gyro_c")]
+    pub temperature: ColumnSel,
+    /// Unit of the temperature column.
+    #[arg(long, value_enum, default_value_t = TempUnit::DegC)]
+    pub temp_unit: TempUnit,
+}
+
+/// Unit of a rate column.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum RateUnit {
+    /// deg/s.
+    #[value(name = "deg/s")]
+    DegS,
+    /// rad/s.
+    #[value(name = "rad/s")]
+    RadS,
+}
+
+impl RateUnit {
+    /// The factor to rad/s.
+    pub fn to_rad_s(self) -> f64 {
+        match self {
+            RateUnit::DegS => 1.0 / DEG,
+            RateUnit::RadS => 1.0,
+        }
+    }
+}
+
+/// Unit of a temperature column.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum TempUnit {
+    /// °C.
+    #[value(name = "degC")]
+    DegC,
+    /// K.
+    K,
+}
+
+impl TempUnit {
+    /// `v` in K.
+    pub fn to_k(self, v: f64) -> f64 {
+        match self {
+            TempUnit::DegC => v + C0,
+            TempUnit::K => v,
+        }
+    }
+}
+
+/// `--scale`: a number or a fraction `a/b`, finite and non-zero.
+pub fn parse_scale(s: &str) -> Result<f64, String> {
+    let num = |t: &str| {
+        t.trim()
+            .parse::<f64>()
+            .map_err(|_| format!("`{s}` is not a number or a/b"))
+    };
+    let v = match s.split_once('/') {
+        Some((a, b)) => num(a)? / num(b)?,
+        None => num(s)?,
+    };
+    if v.is_finite() && v != 0.0 {
+        Ok(v)
+    } else {
+        Err(format!("scale must be finite and non-zero, got {s}"))
+    }
+}
+
+/// `--taus`: octave, decade, all, or a comma-separated list of positive τ in seconds.
+pub fn parse_taus(s: &str) -> Result<TauSet, String> {
+    match s.trim() {
+        "octave" => Ok(TauSet::Octave),
+        "decade" => Ok(TauSet::Decade),
+        "all" => Ok(TauSet::All),
+        list => list
+            .split(',')
+            .map(|t| {
+                let t = t.trim();
+                match t.parse::<f64>() {
+                    Ok(x) if x.is_finite() && x > 0.0 => Ok(x),
+                    _ => Err(format!(
+                        "`{t}` is not a positive τ in seconds (use octave, decade, all or a list like 0.01,0.1,1)"
+                    )),
+                }
+            })
+            .collect::<Result<Vec<f64>, String>>()
+            .map(TauSet::Seconds),
+    }
+}
+
+/// `--ci`: a probability in (0, 1).
+pub fn parse_level(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(v) if v > 0.0 && v < 1.0 => Ok(v),
+        _ => Err(format!("`{s}` must be a probability in (0, 1), e.g. 0.95")),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn scales() {
+        assert_eq!(parse_scale("2").unwrap(), 2.0);
+        assert_eq!(parse_scale("1/4").unwrap(), 0.25);
+        assert!(parse_scale("0").is_err());
+        assert!(parse_scale("a/b").unwrap_err().contains("not a number"));
+    }
+
+    #[test]
+    fn tau_sets_and_levels() {
+        assert_eq!(parse_taus("decade").unwrap(), TauSet::Decade);
+        assert_eq!(
+            parse_taus("0.1, 1").unwrap(),
+            TauSet::Seconds(vec![0.1, 1.0])
+        );
+        assert!(parse_taus("1,-2").unwrap_err().starts_with("`-2`"));
+        assert_eq!(parse_level("0.95").unwrap(), 0.95);
+        assert!(parse_level("1").is_err());
+    }
+
+    #[test]
+    fn units() {
+        assert_eq!(TempUnit::DegC.to_k(25.0), 298.15);
+        assert_eq!(TempUnit::K.to_k(300.0), 300.0);
+        assert_eq!(RateUnit::RadS.to_rad_s(), 1.0);
+    }
+}

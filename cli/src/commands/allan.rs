@@ -1,0 +1,434 @@
+//! `sagnac allan`: Allan-type deviations of a recording with confidence intervals, an
+//! optional noise fit (Q, N, B, K, R) and an SVG plot.
+
+use std::fmt::Write as _;
+use std::io::Write as _;
+use std::path::PathBuf;
+
+use sagnac_runtime::analysis::{self, AllanPoint, Kind, NoiseFit, NoiseSpec, ONE_SIGMA, TauSet};
+use serde::Serialize;
+
+use crate::args::{SampledColumn, parse_level, parse_taus};
+use crate::error::{Error, Result, writing};
+use crate::io::recording::{Loaded, ReadOptions, load_theta};
+use crate::io::{atomic, plot};
+use crate::spec::file_name;
+use crate::steps::noise::{self, fit_table};
+
+/// `--kind`: the estimator.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum KindArg {
+    /// Overlapping Allan deviation.
+    Oadev,
+    /// Allan deviation (non-overlapping).
+    Adev,
+    /// Modified Allan deviation.
+    Mdev,
+    /// Overlapping Hadamard deviation.
+    Ohdev,
+    /// Total deviation.
+    Totdev,
+}
+
+impl From<KindArg> for Kind {
+    fn from(k: KindArg) -> Kind {
+        match k {
+            KindArg::Oadev => Kind::Oadev,
+            KindArg::Adev => Kind::Adev,
+            KindArg::Mdev => Kind::Mdev,
+            KindArg::Ohdev => Kind::Ohdev,
+            KindArg::Totdev => Kind::Totdev,
+        }
+    }
+}
+
+/// `--format`: what goes to stdout.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Format {
+    /// A fixed-width table with a header line.
+    Table,
+    /// `tau,m,n,dev,dev_lo,dev_hi`.
+    Csv,
+    /// One JSON object (points and fit).
+    Json,
+}
+
+/// `sagnac allan`'s arguments.
+#[derive(clap::Args, Debug)]
+#[command(after_help = "\
+Units: the deviations are in the input's units after --scale; the fit table assumes the \
+input (after --scale) is a rate in deg/s and prints Q in arcsec, N in deg/√h, B in deg/h, \
+K in deg/h/√h and R in deg/h². Convert a volt output with --scale 1/S0 (e.g. --scale 1/0.007 \
+for 7 mV per deg/s).
+
+Input: CSV with a header (a column named t_s gives the rate) or one number per line, `#` lines \
+skipped; or .npy (1-D, or 2-D with one row per sample, column 0 taken as t_s when --rate is \
+absent; f64, f32 or integer — integers take the exact i64 path). NaN, inf and time gaps are \
+errors naming the sample.
+
+Exit codes: 0 ok, 1 bad input, 2 usage, 3 I/O failure.")]
+pub struct Args {
+    /// Recording: .csv or .npy.
+    file: PathBuf,
+    #[command(flatten)]
+    sampled: SampledColumn,
+    /// Estimator.
+    #[arg(long, value_enum, default_value_t = KindArg::Oadev)]
+    kind: KindArg,
+    /// τ set: octave, decade (1, 2, 4, 10, 20, 40 …), all, or a comma-separated list of τ in
+    /// seconds (each rounded to a whole number of samples).
+    #[arg(long, default_value = "octave", value_parser = parse_taus)]
+    taus: TauSet,
+    /// Output format on stdout.
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    format: Format,
+    /// Write a log-log SVG plot of the deviation with confidence bars (and the fit with --fit).
+    #[arg(long, value_name = "FILE.svg")]
+    plot: Option<PathBuf>,
+    /// Identify Q, N, B, K, R (weighted NNLS on the Allan polynomial, τ ≤ T/4) and use the
+    /// fitted model's dominant noise type for the confidence intervals.
+    #[arg(long)]
+    fit: bool,
+    /// Two-sided confidence level of the intervals (default 1σ = 0.6827).
+    #[arg(long, default_value_t = ONE_SIGMA, value_parser = parse_level)]
+    ci: f64,
+    /// TOTDEV: apply the SP 1065 bias correction for the identified noise type.
+    #[arg(long)]
+    totdev_bias: bool,
+    /// OADEV/OHDEV: evaluate the difference every m/S samples only (e.g. 8: ~5x faster on long
+    /// records, EDF from Greenhall–Riley for the stride, ≥ 98 % of the full EDF).
+    #[arg(long, value_name = "S")]
+    stride: Option<usize>,
+    /// Worker threads (0 = all cores); the results do not depend on it.
+    #[arg(long, default_value_t = 0)]
+    threads: usize,
+}
+
+/// What the analysis found: the displayed points and the fit (with `--fit`).
+struct Analysis {
+    points: Vec<AllanPoint>,
+    fit: Option<NoiseFit>,
+}
+
+/// The deviations at `--taus` with intervals; with `--fit`, the two-round fit on octave τ and
+/// the intervals from the fitted model's noise types.
+fn analyse(args: &Args, rec: &Loaded) -> Result<Analysis> {
+    let shown = args.file.display().to_string();
+    let input = |e: analysis::AnalysisError| Error::Input(format!("{shown}: {e}"));
+    let kind: Kind = args.kind.into();
+    let n_rate = rec.theta.len_rate();
+    let ms = analysis::resolve_taus(&args.taus, n_rate, rec.dt, kind).map_err(input)?;
+    let compute = |ms: &[usize]| match args.stride {
+        Some(s) => analysis::deviations_strided(&rec.theta, kind, ms, args.threads, s),
+        None => analysis::deviations(&rec.theta, kind, ms, args.threads),
+    };
+    // EDF, interval and bias correction; with --stride the EDF of the strided estimator.
+    let finish = |raw: &[analysis::RawPoint], alphas: &[i32], bias: bool| {
+        let mut pts =
+            analysis::finish_points(raw, alphas, kind, n_rate, args.ci, bias).map_err(input)?;
+        if let Some(s) = args.stride {
+            for p in &mut pts {
+                p.edf = analysis::edf_strided(kind, p.alpha, p.m, n_rate, s);
+                let (lo, hi) = analysis::ci_factors(p.edf, 1.0 - args.ci);
+                p.dev_lo = p.dev * lo;
+                p.dev_hi = p.dev * hi;
+            }
+        }
+        Ok::<_, Error>(pts)
+    };
+    let raw = compute(&ms).map_err(input)?;
+    let auto = analysis::noise_alphas(&rec.theta, &raw, &NoiseSpec::Auto);
+    let points = finish(&raw, &auto, args.totdev_bias)?;
+    if !args.fit {
+        return Ok(Analysis { points, fit: None });
+    }
+    // Fit on octave-spaced points with m ≤ N/4, whatever τ set is displayed.
+    let fit_ms = analysis::resolve_taus(&TauSet::Octave, n_rate, rec.dt, kind).map_err(input)?;
+    let fit_raw = if fit_ms == ms {
+        raw.clone()
+    } else {
+        compute(&fit_ms).map_err(input)?
+    };
+    let fit_auto = analysis::noise_alphas(&rec.theta, &fit_raw, &NoiseSpec::Auto);
+    let fit_pts = finish(&fit_raw, &fit_auto, false)?;
+    let first = analysis::identify(&analysis::fit_points(&fit_pts, n_rate), kind).map_err(input)?;
+    // Second round: EDFs (weights) from the fitted model's noise types.
+    let spec = NoiseSpec::Model(Box::new(first));
+    let model_alphas = analysis::noise_alphas(&rec.theta, &fit_raw, &spec);
+    let fit_pts = finish(&fit_raw, &model_alphas, false)?;
+    let f = analysis::identify(&analysis::fit_points(&fit_pts, n_rate), kind).map_err(input)?;
+    let alphas = analysis::noise_alphas(&rec.theta, &raw, &NoiseSpec::Model(Box::new(f.clone())));
+    Ok(Analysis {
+        points: finish(&raw, &alphas, args.totdev_bias)?,
+        fit: Some(f),
+    })
+}
+
+/// Analyse the recording; print the result, write the plot.
+pub fn run(args: Args) -> Result<()> {
+    let rec = load_theta(
+        &args.file,
+        &ReadOptions {
+            column: args.sampled.column.clone(),
+            rate: args.sampled.rate,
+            scale: args.sampled.scale,
+        },
+    )?;
+    let kind: Kind = args.kind.into();
+    let Analysis { points, fit } = analyse(&args, &rec)?;
+    let header = format!(
+        "{} [{}], {} samples at {} Hz, {}, {:.1} % confidence{}",
+        args.file.display(),
+        rec.column,
+        rec.samples,
+        1.0 / rec.dt,
+        kind.name(),
+        args.ci * 100.0,
+        if rec.theta.is_exact() {
+            ", exact integer path"
+        } else {
+            ""
+        }
+    );
+    let out = match args.format {
+        Format::Table => {
+            let mut s = table(&header, &points);
+            if let Some(f) = &fit {
+                s.push('\n');
+                s.push_str(&fit_table(f));
+            }
+            s
+        }
+        Format::Csv => {
+            if let Some(f) = &fit {
+                eprint!("{}", fit_table(f));
+            }
+            csv(&points)
+        }
+        Format::Json => json(&header, kind, &points, fit.as_ref()),
+    };
+    if let Some(path) = &args.plot {
+        let title = format!(
+            "{} of {}",
+            kind.name().to_uppercase(),
+            file_name(&args.file)
+        );
+        let svg = plot::allan_svg(
+            &points,
+            fit.as_ref(),
+            &title,
+            "deviation [input units]",
+            kind.name(),
+        )
+        .map_err(Error::Io)?;
+        atomic::write(path, svg.as_bytes()).map_err(|e| writing(path, e))?;
+    }
+    let mut stdout = std::io::stdout().lock();
+    stdout
+        .write_all(out.as_bytes())
+        .and_then(|_| stdout.flush())
+        .map_err(|e| Error::Io(format!("writing stdout: {e}")))
+}
+
+fn noise_name(alpha: i32) -> &'static str {
+    match alpha {
+        2 => "WPM/Q",
+        1 => "FPM",
+        0 => "WFM/ARW",
+        -1 => "FFM/BI",
+        _ => "RWFM/RRW",
+    }
+}
+
+fn table(header: &str, points: &[AllanPoint]) -> String {
+    let mut s = format!("# {header}\n");
+    let _ = writeln!(
+        s,
+        "{:>12} {:>10} {:>10} {:>13} {:>13} {:>13} {:>10}  noise",
+        "tau_s", "m", "n", "dev", "dev_lo", "dev_hi", "edf"
+    );
+    for p in points {
+        let _ = writeln!(
+            s,
+            "{:>12.6e} {:>10} {:>10} {:>13.6e} {:>13.6e} {:>13.6e} {:>10.4}  {}",
+            p.tau,
+            p.m,
+            p.n,
+            p.dev,
+            p.dev_lo,
+            p.dev_hi,
+            p.edf,
+            noise_name(p.alpha)
+        );
+    }
+    s
+}
+
+fn csv(points: &[AllanPoint]) -> String {
+    let mut s = String::from("tau,m,n,dev,dev_lo,dev_hi\n");
+    for p in points {
+        let _ = writeln!(
+            s,
+            "{:e},{},{},{:e},{:e},{:e}",
+            p.tau, p.m, p.n, p.dev, p.dev_lo, p.dev_hi
+        );
+    }
+    s
+}
+
+/// The `--format json` document (non-finite numbers are `null`).
+#[derive(Serialize)]
+struct Json<'a> {
+    source: &'a str,
+    kind: &'a str,
+    points: Vec<JsonPoint>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    fit: Option<JsonFit<'a>>,
+}
+
+#[derive(Serialize)]
+struct JsonPoint {
+    tau: f64,
+    m: usize,
+    n: usize,
+    dev: f64,
+    dev_lo: f64,
+    dev_hi: f64,
+    edf: f64,
+    alpha: i32,
+}
+
+#[derive(Serialize)]
+#[allow(non_snake_case)]
+struct JsonTerms<'a> {
+    Q: JsonTerm<'a>,
+    N: JsonTerm<'a>,
+    B: JsonTerm<'a>,
+    K: JsonTerm<'a>,
+    R: JsonTerm<'a>,
+}
+
+#[derive(Serialize)]
+struct JsonTerm<'a> {
+    value: f64,
+    std_err: Option<f64>,
+    ci95: [f64; 2],
+    unit: &'a str,
+    identified: bool,
+}
+
+#[derive(Serialize)]
+struct JsonFit<'a> {
+    units: &'a str,
+    terms: JsonTerms<'a>,
+    min_dev_deg_h: f64,
+    min_tau_s: f64,
+    b_from_min_deg_h: f64,
+    chi2_red: f64,
+}
+
+fn json_fit(f: &NoiseFit) -> JsonFit<'static> {
+    let [q, n, b, k, r] = noise::rows(f, &noise::UNITS)
+        .map(|(_, k, unit, t)| JsonTerm {
+            value: t.value * k,
+            std_err: t.std_err.map(|v| v * k),
+            ci95: [t.ci95.0 * k, t.ci95.1 * k],
+            unit,
+            identified: t.identified,
+        })
+        .collect::<Vec<_>>()
+        .try_into()
+        .unwrap_or_else(|_| unreachable!("five terms"));
+    JsonFit {
+        units: "input deg/s",
+        terms: JsonTerms {
+            Q: q,
+            N: n,
+            B: b,
+            K: k,
+            R: r,
+        },
+        min_dev_deg_h: f.min_dev * 3600.0,
+        min_tau_s: f.min_tau,
+        b_from_min_deg_h: f.b_from_min * 3600.0,
+        chi2_red: f.chi2_red,
+    }
+}
+
+fn json(header: &str, kind: Kind, points: &[AllanPoint], fit: Option<&NoiseFit>) -> String {
+    let doc = Json {
+        source: header,
+        kind: kind.name(),
+        points: points
+            .iter()
+            .map(|p| JsonPoint {
+                tau: p.tau,
+                m: p.m,
+                n: p.n,
+                dev: p.dev,
+                dev_lo: p.dev_lo,
+                dev_hi: p.dev_hi,
+                edf: p.edf,
+                alpha: p.alpha,
+            })
+            .collect(),
+        fit: fit.map(json_fit),
+    };
+    let mut s = serde_json::to_string(&doc).unwrap_or_else(|e| unreachable!("plain data: {e}"));
+    s.push('\n');
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::testing::{parse, try_parse};
+
+    fn point(tau: f64, dev: f64) -> AllanPoint {
+        AllanPoint {
+            tau,
+            m: 1,
+            n: 10,
+            var: dev * dev,
+            dev,
+            dev_lo: dev / 2.0,
+            dev_hi: f64::INFINITY,
+            edf: 9.0,
+            alpha: 0,
+        }
+    }
+
+    #[test]
+    fn arguments() {
+        let a = parse::<Args>(&[
+            "allan", "r.csv", "--kind", "mdev", "--taus", "1,2", "--scale", "1/4", "--fit",
+        ]);
+        assert_eq!(a.kind, KindArg::Mdev);
+        assert_eq!(a.taus, TauSet::Seconds(vec![1.0, 2.0]));
+        assert_eq!(a.sampled.scale, 0.25);
+        assert!(a.fit && a.ci == ONE_SIGMA);
+        assert!(try_parse::<Args>(&["allan", "r.csv", "--ci", "2"]).is_err());
+    }
+
+    #[test]
+    fn formats() {
+        let pts = [point(0.5, 2.0)];
+        let t = table("h", &pts);
+        assert!(t.starts_with("# h\n") && t.contains("WFM/ARW"), "{t}");
+        assert_eq!(
+            csv(&pts),
+            "tau,m,n,dev,dev_lo,dev_hi\n5e-1,1,10,2e0,1e0,inf\n"
+        );
+        let j = json(
+            "a \"b\"",
+            Kind::Oadev,
+            &pts,
+            Some(&crate::steps::noise::tests::fit()),
+        );
+        let v: serde_json::Value = serde_json::from_str(&j).unwrap();
+        assert_eq!(v["source"], "a \"b\"");
+        assert_eq!(v["points"][0]["dev_hi"], serde_json::Value::Null);
+        assert!((v["fit"]["terms"]["N"]["value"].as_f64().unwrap() - 0.06).abs() < 1e-12);
+        assert!(j.contains("\"fit\":{") && j.contains("\"N\":{\"value\":"));
+    }
+}

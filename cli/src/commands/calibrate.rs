@@ -1,0 +1,160 @@
+//! `sagnac calibrate SPEC RECORDING --out CALIBRATED.yaml`: fit the thermal model (S0, ΔS_T
+//! cubic, ΔS_Ṫ linear, b_T cubic, b_Ṫ linear) to a thermal-chamber / rate-table recording and
+//! write the spec with the fitted values and their standard errors.
+
+use std::path::{Path, PathBuf};
+
+use sagnac_compiler::analysis_join::thermal_fit;
+use sagnac_compiler::emit;
+use sagnac_runtime::calibrate::{self, CalibError, Options, Recording};
+
+use crate::args::{ColumnSel, OutputColumns, RateUnit, TemperatureColumn};
+use crate::error::{Error, Result, writing};
+use crate::io::atomic;
+use crate::io::columns::load_columns;
+use crate::spec::{file_name, load_spec, not_an_input};
+use crate::steps::thermal::report;
+
+/// `sagnac calibrate`'s arguments.
+#[derive(clap::Args, Debug)]
+#[command(after_help = "\
+Recording: CSV with a header (or .npy with the columns as indices) holding time, table rate, \
+gyro output and gyro temperature; the defaults are the names `sagnac sim` writes. Samples at \
+the output range (|u| ≥ S0·range) are left out of the fit, as are samples within --settle \
+seconds of a change of the table rate.
+
+Standard errors come from the spec's noise model (bias instability and rate random walk \
+correlate the residual over hours; a white-noise formula would be far too optimistic). Run \
+`sagnac identify` on a static recording first if the spec's noise section is not measured.
+
+Exit codes: 0 ok, 1 bad input or the data cannot be calibrated (the message says what to \
+record), 2 usage, 3 I/O failure.")]
+pub struct Args {
+    /// The gyro spec (its datasheet scale factor and range, thermal reference, noise model).
+    spec: PathBuf,
+    /// The recording (.csv or .npy).
+    recording: PathBuf,
+    /// Write the calibrated spec here (the input spec is never overwritten).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    #[command(flatten)]
+    columns: OutputColumns,
+    /// Table-rate column.
+    #[arg(long, default_value = "rate_true_dps")]
+    rate: ColumnSel,
+    #[command(flatten)]
+    temperature: TemperatureColumn,
+    /// Unit of the table-rate column.
+    #[arg(long, value_enum, default_value_t = RateUnit::DegS)]
+    rate_unit: RateUnit,
+    /// Savitzky–Golay window for Ṫ in samples (odd, ≥ 3); default: the MSE-optimal rule.
+    #[arg(long)]
+    window: Option<usize>,
+    /// Leave out samples within this many seconds of a table-rate change.
+    #[arg(long, default_value_t = 0.0)]
+    settle: f64,
+    /// Fit without the Ṫ terms (to see what they are worth; not for production).
+    #[arg(long)]
+    no_tdot: bool,
+    /// Standard errors from the residual as if it were white (ignores the spec's noise model).
+    #[arg(long)]
+    white_se: bool,
+}
+
+/// `--window` as a half width (None: the MSE rule).
+fn half_width(window: Option<usize>) -> Result<Option<usize>> {
+    match window {
+        Some(l) if l >= 3 && l % 2 == 1 => Ok(Some(l / 2)),
+        Some(l) => Err(Error::Input(format!(
+            "--window {l}: the window must be an odd number of samples ≥ 3"
+        ))),
+        None => Ok(None),
+    }
+}
+
+/// Fit the thermal model; print the report, write the calibrated spec with `--out`.
+pub fn run(args: Args) -> Result<()> {
+    if let Some(out) = &args.out {
+        not_an_input(out, &[&args.spec, &args.recording])?;
+    }
+    let (checked, src) = load_spec(&args.spec)?;
+    let model = checked.ir.model();
+    let data = load_columns(
+        &args.recording,
+        &args.columns.time,
+        &[
+            ("rate", &args.rate),
+            ("output", &args.columns.output),
+            ("temperature", &args.temperature.temperature),
+        ],
+    )?;
+    let k_rate = args.rate_unit.to_rad_s();
+    let w: Vec<f64> = data.cols[0].iter().map(|v| v * k_rate).collect();
+    let unit = args.temperature.temp_unit;
+    let temp: Vec<f64> = data.cols[2].iter().map(|v| unit.to_k(*v)).collect();
+    let half_width = half_width(args.window)?;
+    let (t_ref, tau_warmup, has_thermal) = match &model.thermal {
+        Some(th) => (th.t_ref_k, th.tau_warmup_s, true),
+        None => (25.0 + crate::args::C0, 600.0, false),
+    };
+    let s0 = model.scale_factor_v_per_rad_s;
+    let opts = Options {
+        s0,
+        u_max: Some(s0.abs() * model.range_rad_s),
+        t_ref_k: t_ref,
+        half_width,
+        tdot_terms: !args.no_tdot,
+        noise: (!args.white_se).then(|| model.noise.clone()),
+        settle_s: args.settle,
+    };
+    let rec = Recording {
+        t_s: &data.t,
+        rate_rad_s: &w,
+        u_v: &data.cols[1],
+        temp_k: &temp,
+    };
+    let shown = args.recording.display().to_string();
+    let cal = calibrate::calibrate(&rec, &opts).map_err(|e| match e {
+        CalibError::Input(m) => Error::Input(format!("{shown}: {m}")),
+        CalibError::Inseparable { message, .. } => Error::Input(format!("{shown}: {message}")),
+    })?;
+    print!("{}", report(&shown, &cal));
+    if let Some(out) = &args.out {
+        let fit = thermal_fit(&cal, tau_warmup);
+        let note = format!(
+            "fitted by sagnac calibrate from {}",
+            file_name(&args.recording)
+        );
+        let edits = emit::thermal_edits(&fit, has_thermal, &note);
+        let base = args.spec.parent().unwrap_or(Path::new(""));
+        let text =
+            emit::apply(&args.spec.display().to_string(), &src, base, &edits).map_err(Error::Io)?;
+        atomic::write(out, text.as_bytes()).map_err(|e| writing(out, e))?;
+        println!("wrote {}", out.display());
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::args::TempUnit;
+    use crate::testing::parse;
+
+    #[test]
+    fn arguments_and_defaults() {
+        let a = parse::<Args>(&["calibrate", "s.yaml", "r.csv", "--temp-unit", "k"]);
+        assert_eq!(a.columns.time, ColumnSel::Name("t_s".into()));
+        assert_eq!(a.columns.output, ColumnSel::Name("u_v".into()));
+        assert_eq!(a.rate, ColumnSel::Name("rate_true_dps".into()));
+        assert_eq!(a.temperature.temp_unit, TempUnit::K);
+        assert_eq!(a.rate_unit, RateUnit::DegS);
+    }
+
+    #[test]
+    fn windows() {
+        assert_eq!(half_width(Some(5)).unwrap(), Some(2));
+        assert_eq!(half_width(None).unwrap(), None);
+        assert_eq!(half_width(Some(4)).unwrap_err().exit_code(), 1);
+    }
+}

@@ -1,0 +1,155 @@
+//! The columns the loop commands (calibrate, compensate, compare) take from a recording,
+//! checked: finite values, time strictly increasing and uniform, errors naming the line.
+
+use std::path::Path;
+
+use crate::error::Error;
+use crate::io::recording::{ColumnSel, Table, read_table};
+
+/// Selected columns of a recording, checked.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Columns {
+    /// Time, s.
+    pub t: Vec<f64>,
+    /// The wanted columns, in the order asked for.
+    pub cols: Vec<Vec<f64>>,
+    /// Mean sample period, s.
+    pub dt: f64,
+}
+
+/// Where row `i` is, for messages: `file:line` for CSV, `file: row i` for .npy.
+fn at(shown: &str, table: &Table, i: usize) -> String {
+    match table.lines.get(i) {
+        Some(l) => format!("{shown}:{l}"),
+        None => format!("{shown}: row {i}"),
+    }
+}
+
+/// Read `path` and take the time column and the `wanted` (what, column) columns.
+pub fn load_columns(
+    path: &Path,
+    time: &ColumnSel,
+    wanted: &[(&str, &ColumnSel)],
+) -> Result<Columns, Error> {
+    let shown = path.display().to_string();
+    columns_of(&shown, &read_table(path)?, time, wanted)
+}
+
+/// [`load_columns`] on a table in memory; `shown` names it in messages.
+pub fn columns_of(
+    shown: &str,
+    table: &Table,
+    time: &ColumnSel,
+    wanted: &[(&str, &ColumnSel)],
+) -> Result<Columns, Error> {
+    if table.rows() == 0 {
+        return Err(Error::Input(format!("{shown}: no data rows")));
+    }
+    let find = |what: &str, sel: &ColumnSel| {
+        table
+            .find(sel)
+            .map_err(|e| Error::Input(format!("{shown}: {what} column: {e}")))
+    };
+    let tc = find("time", time)?;
+    let mut idx = Vec::new();
+    for (what, sel) in wanted {
+        idx.push((what, find(what, sel)?));
+    }
+    for (what, c) in std::iter::once((&"time", tc)).chain(idx.iter().map(|(w, c)| (*w, *c))) {
+        if let Some(i) = table.columns[c].iter().position(|v| !v.is_finite()) {
+            return Err(Error::Input(format!(
+                "{}: {what} (`{}`) is {}; NaN and infinite values are not allowed",
+                at(shown, table, i),
+                table.names[c],
+                table.columns[c][i]
+            )));
+        }
+    }
+    let t = table.columns[tc].clone();
+    let dt = uniform_period(shown, table, &t)?;
+    let cols = idx.iter().map(|(_, c)| table.columns[*c].clone()).collect();
+    Ok(Columns { t, cols, dt })
+}
+
+/// The mean period of a strictly increasing time column whose steps stay within 1 %.
+fn uniform_period(shown: &str, table: &Table, t: &[f64]) -> Result<f64, Error> {
+    for i in 1..t.len() {
+        if t[i] == t[i - 1] {
+            return Err(Error::Input(format!(
+                "{}: time {} s repeats the previous row (duplicated sample?)",
+                at(shown, table, i),
+                t[i]
+            )));
+        }
+        if t[i] < t[i - 1] {
+            return Err(Error::Input(format!(
+                "{}: time {} s is before the previous row's {} s; time must increase",
+                at(shown, table, i),
+                t[i],
+                t[i - 1]
+            )));
+        }
+    }
+    if t.len() < 2 {
+        return Err(Error::Input(format!(
+            "{shown}: a single row is not a recording"
+        )));
+    }
+    let dt = (t[t.len() - 1] - t[0]) / (t.len() - 1) as f64;
+    for i in 1..t.len() {
+        let step = t[i] - t[i - 1];
+        if (step - dt).abs() > 0.01 * dt {
+            return Err(Error::Input(format!(
+                "{}: time step {step} s, the mean period is {dt} s: gaps and jitter over 1 % \
+                 are not supported (split the recording at the gap)",
+                at(shown, table, i)
+            )));
+        }
+    }
+    Ok(dt)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn table(t: &[f64], u: &[f64]) -> Table {
+        Table {
+            names: vec!["t_s".into(), "u_v".into()],
+            columns: vec![t.to_vec(), u.to_vec()],
+            lines: (2..2 + t.len()).collect(),
+            named: true,
+        }
+    }
+
+    #[test]
+    fn takes_the_wanted_columns() {
+        let tb = table(&[0.0, 0.5, 1.0], &[1.0, 2.0, 3.0]);
+        let u = ColumnSel::Name("u_v".into());
+        let c = columns_of("r.csv", &tb, &ColumnSel::Index(0), &[("output", &u)]).unwrap();
+        assert_eq!(c.dt, 0.5);
+        assert_eq!(c.cols, vec![vec![1.0, 2.0, 3.0]]);
+    }
+
+    #[test]
+    fn errors_name_the_line() {
+        let u = ColumnSel::Name("u_v".into());
+        let t = ColumnSel::Name("t_s".into());
+        let bad = table(&[0.0, 1.0, 1.0], &[1.0, 2.0, 3.0]);
+        let e = columns_of("r.csv", &bad, &t, &[("output", &u)]).unwrap_err();
+        assert_eq!(
+            e.message().unwrap(),
+            "r.csv:4: time 1 s repeats the previous row (duplicated sample?)"
+        );
+        let nan = table(&[0.0, 1.0, 2.0], &[1.0, f64::NAN, 3.0]);
+        let e = columns_of("r.csv", &nan, &t, &[("output", &u)]).unwrap_err();
+        assert!(
+            e.message()
+                .unwrap()
+                .starts_with("r.csv:3: output (`u_v`) is NaN")
+        );
+        let missing = ColumnSel::Name("temp".into());
+        let e = columns_of("r.csv", &nan, &t, &[("temperature", &missing)]).unwrap_err();
+        assert_eq!(e.exit_code(), 1);
+    }
+}

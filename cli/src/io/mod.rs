@@ -1,0 +1,7 @@
+//! Files in and out: recordings (CSV and `.npy`), the checked columns the loop commands take
+//! from them, atomic writes, and the SVG plots.
+
+pub mod atomic;
+pub mod columns;
+pub mod plot;
+pub mod recording;

@@ -1,0 +1,93 @@
+//! Loading a spec for a command: the compiler's diagnostics on stderr, the right exit code,
+//! and the guards every writing command shares (never overwrite an input).
+
+use std::io::IsTerminal;
+use std::path::Path;
+
+use sagnac_compiler::{Checked, Diagnostics};
+
+use crate::error::Error;
+
+/// Colour diagnostics when stderr is a terminal and NO_COLOR is unset.
+pub fn auto_color() -> bool {
+    std::io::stderr().is_terminal() && std::env::var_os("NO_COLOR").is_none()
+}
+
+/// The failure for diagnostics already printed: exit 3 when the spec could not be read.
+pub fn diagnosed(d: &Diagnostics) -> Error {
+    let unreadable = d.len() == 1
+        && d.iter()
+            .all(|d| d.message.starts_with("cannot read the spec file"));
+    Error::Diagnosed { unreadable }
+}
+
+/// Check a spec, printing its errors or warnings (coloured when `color`).
+pub fn compile(path: &Path, color: bool) -> Result<Checked, Error> {
+    let checked = sagnac_compiler::compile_file(path).map_err(|d| {
+        eprint!("{}", d.render(color));
+        diagnosed(&d)
+    })?;
+    if !checked.warnings.is_empty() {
+        eprint!("{}", checked.warnings.render(color));
+    }
+    Ok(checked)
+}
+
+/// Check a spec for a loop command (errors exit 1, colour when stderr is a terminal);
+/// returns it with its source text.
+pub fn load_spec(path: &Path) -> Result<(Checked, String), Error> {
+    let checked = compile(path, std::io::stderr().is_terminal())
+        .map_err(|_| Error::Diagnosed { unreadable: false })?;
+    let src = std::fs::read_to_string(path)
+        .map_err(|e| Error::Io(format!("reading {}: {e}", path.display())))?;
+    Ok((checked, src))
+}
+
+/// Whether two paths name the same existing file.
+pub fn same_file(a: &Path, b: &Path) -> bool {
+    match (a.canonicalize(), b.canonicalize()) {
+        (Ok(a), Ok(b)) => a == b,
+        _ => false,
+    }
+}
+
+/// Refuse an output path that is one of the inputs.
+pub fn not_an_input(out: &Path, inputs: &[&Path]) -> Result<(), Error> {
+    match inputs.iter().find(|i| same_file(out, i)) {
+        Some(_) => Err(Error::Input(format!(
+            "{} is an input of this command; refusing to overwrite it",
+            out.display()
+        ))),
+        None => Ok(()),
+    }
+}
+
+/// The file name of `p` for messages and notes (the whole path when it has none).
+pub fn file_name(p: &Path) -> String {
+    p.file_name().map_or_else(
+        || p.display().to_string(),
+        |n| n.to_string_lossy().into_owned(),
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn inputs_are_never_outputs() {
+        let dir = tempfile::tempdir().unwrap();
+        let spec = dir.path().join("a.yaml");
+        std::fs::write(&spec, "x").unwrap();
+        let e = not_an_input(&dir.path().join("./a.yaml"), &[&spec]).unwrap_err();
+        assert_eq!(e.exit_code(), 1);
+        assert!(not_an_input(&dir.path().join("b.yaml"), &[&spec]).is_ok());
+        assert_eq!(file_name(&spec), "a.yaml");
+    }
+
+    #[test]
+    fn unreadable_spec_exits_3() {
+        let e = compile(Path::new("/nonexistent/spec.yaml"), false).unwrap_err();
+        assert_eq!(e.exit_code(), 3);
+    }
+}

@@ -1,0 +1,91 @@
+//! The scenes part of the summary.
+
+use std::fmt::Write as _;
+
+use sagnac_compiler::expr::parse_unit;
+use sagnac_compiler::ir::{AmbientProfile, Quantity, RateProfile, Scene};
+
+use super::{eng, row, temp, time};
+use crate::number::{si5, sig6};
+
+fn list(qs: &[Quantity], f: impl Fn(f64) -> f64, unit: &str) -> String {
+    let v: Vec<String> = qs.iter().map(|q| sig6(f(q.si))).collect();
+    format!("{} {unit}", v.join(", "))
+}
+
+pub(super) fn scene(o: &mut String, s: &Scene) {
+    let _ = writeln!(o, "  {}", s.name);
+    row(
+        o,
+        4,
+        "sampling",
+        &format!(
+            "{} Hz for {} ({} s) = {} samples, seed {}",
+            sig6(s.sample_rate.si),
+            time(s.duration.si),
+            si5(s.duration.si),
+            s.samples(),
+            s.seed
+        ),
+    );
+    let dps = |x: f64| x.to_degrees();
+    let rate = match &s.rate {
+        RateProfile::Static => "static (ω = 0)".to_owned(),
+        RateProfile::Constant(q) => format!("constant {}", eng(q.si, "deg/s", "deg/s", "rad/s")),
+        RateProfile::Steps { dwell, rates } => format!(
+            "steps of {} through [{}], repeating",
+            time(dwell.si),
+            list(rates, dps, "deg/s")
+        ),
+        RateProfile::Sinusoid { offset, components } => {
+            let c: Vec<String> = components
+                .iter()
+                .map(|c| {
+                    format!(
+                        "{} deg/s at {} Hz, phase {} deg",
+                        sig6(dps(c.amplitude.si)),
+                        sig6(c.frequency.si),
+                        sig6(c.phase.si.to_degrees())
+                    )
+                })
+                .collect();
+            format!(
+                "sinusoid, offset {} deg/s + {}",
+                sig6(dps(offset.si)),
+                c.join(" + ")
+            )
+        }
+        RateProfile::Table(t) => format!("CSV {} ({} points)", t.file, t.t_s.len()),
+    };
+    row(o, 4, "rate", &rate);
+    let c = |k: f64| sig6(parse_unit("degC").map_or(k, |u| u.from_si(k)));
+    let amb = match &s.ambient {
+        AmbientProfile::Constant(q) => format!("constant {}", temp(q.si)),
+        AmbientProfile::Ramp {
+            from,
+            to,
+            start,
+            over,
+        } => format!(
+            "ramp {} → {} degC over {} starting at {}",
+            c(from.si),
+            c(to.si),
+            time(over.si),
+            time(start.si)
+        ),
+        AmbientProfile::SoakCycle {
+            low,
+            high,
+            soak,
+            ramps,
+        } => format!(
+            "soak cycle {} .. {} degC, soaks of {}, ramps [{}]",
+            c(low.si),
+            c(high.si),
+            time(soak.si),
+            list(ramps, |x| x * 60.0, "K/min")
+        ),
+        AmbientProfile::Table(t) => format!("CSV {} ({} points)", t.file, t.t_s.len()),
+    };
+    row(o, 4, "ambient", &amb);
+}

@@ -1,0 +1,123 @@
+//! The join from the runtime's analysis results to the spec writer: a thermal calibration or
+//! a noise identification turned into the values [`crate::emit`] writes into a spec, so a
+//! library user can close the loop (measure → spec) without the CLI.
+//!
+//! Needs the `analysis` feature (the runtime's calibration and identification types).
+
+use sagnac_runtime::analysis::{NoiseFit, Term};
+use sagnac_runtime::calibrate::{Calibration, Coef};
+
+use crate::emit::{NoiseFit as SpecNoise, ThermalFit};
+use crate::syntax::{self, Node};
+
+/// Degrees per radian: the identification runs on deg/s data.
+const DEG: f64 = 180.0 / std::f64::consts::PI;
+
+/// The calibrated thermal model as the spec writer takes it: values and standard errors of
+/// b_T, b_Ṫ, ΔS_T, ΔS_Ṫ (the Ṫ polynomials' constant terms are 0 by construction), the
+/// calibrated range and reference, and `tau_warmup_s` for a spec that has no thermal section.
+pub fn thermal_fit(cal: &Calibration, tau_warmup_s: f64) -> ThermalFit {
+    let v4 = |c: &[Coef; 4]| [c[0].value, c[1].value, c[2].value, c[3].value];
+    let s4 = |c: &[Coef; 4]| [c[0].std_err, c[1].std_err, c[2].std_err, c[3].std_err];
+    ThermalFit {
+        bias_t: v4(&cal.bias_t),
+        bias_tdot: [0.0, cal.bias_tdot[1].value],
+        sf_t: v4(&cal.sf_t),
+        sf_tdot: [0.0, cal.sf_tdot[1].value],
+        bias_t_se: s4(&cal.bias_t),
+        bias_tdot_se: [0.0, cal.bias_tdot[1].std_err],
+        sf_t_se: s4(&cal.sf_t),
+        sf_tdot_se: [0.0, cal.sf_tdot[1].std_err],
+        calibrated_k: cal.calibrated_k,
+        t_ref_k: cal.t_ref_k,
+        tau_warmup_s,
+    }
+}
+
+/// A noise fit made on deg/s data as SI values for the spec: identified terms with their
+/// standard error, the others as 0 (absent).
+pub fn spec_noise(f: &NoiseFit) -> SpecNoise {
+    let si = 1.0 / DEG;
+    let v = |t: Term| {
+        if t.identified {
+            Some((t.value * si, t.std_err.map(|e| e * si)))
+        } else {
+            Some((0.0, None))
+        }
+    };
+    SpecNoise {
+        quantization_rad: v(f.q),
+        arw_rad_per_sqrt_s: v(f.n),
+        bias_instability_rad_s: v(f.b),
+        rrw_rad_per_s_sqrt_s: v(f.k),
+        rate_ramp_rad_s2: v(f.r),
+    }
+}
+
+/// Is `model.noise.bias_instability` written as a mapping (`value:`, `window:` …) in `src`?
+/// [`crate::emit::noise_edits`] then replaces only its `value`. False when `src` does not
+/// parse.
+pub fn bi_is_map(src: &str) -> bool {
+    let Ok(root) = syntax::parse("spec", src) else {
+        return false;
+    };
+    let get = |n: &Node, key: &str| {
+        n.as_map()
+            .and_then(|m| m.iter().find(|(k, _)| k.key_text() == key))
+            .map(|(_, v)| v.clone())
+    };
+    get(&root, "model")
+        .and_then(|m| get(&m, "noise"))
+        .and_then(|n| get(&n, "bias_instability"))
+        .is_some_and(|b| b.as_map().is_some())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn term(value: f64, identified: bool) -> Term {
+        Term {
+            value,
+            std_err: Some(value / 10.0),
+            ci95: (0.0, 2.0 * value),
+            identified,
+            a: value * value,
+            a_std_err: None,
+        }
+    }
+
+    #[test]
+    fn bias_instability_as_mapping_or_value() {
+        let map = "model:\n  noise:\n    bias_instability:\n      value: 0.01 deg/h\n";
+        assert!(bi_is_map(map));
+        assert!(!bi_is_map(
+            "model:\n  noise:\n    bias_instability: 0.01 deg/h\n"
+        ));
+        assert!(!bi_is_map("model: [unclosed"));
+    }
+
+    #[test]
+    fn unidentified_terms_are_written_as_zero() {
+        let t = term(DEG, true);
+        let off = term(1.0, false);
+        let fit = NoiseFit {
+            q: off,
+            n: t,
+            b: off,
+            k: t,
+            r: off,
+            kind: sagnac_runtime::analysis::Kind::Oadev,
+            min_dev: 1.0,
+            min_tau: 1.0,
+            b_from_min: 1.0,
+            points: 5,
+            tau_range: (1.0, 16.0),
+            chi2_red: 1.0,
+        };
+        let s = spec_noise(&fit);
+        assert_eq!(s.quantization_rad, Some((0.0, None)));
+        let (v, se) = s.arw_rad_per_sqrt_s.unwrap();
+        assert!((v - 1.0).abs() < 1e-15 && (se.unwrap() - 0.1).abs() < 1e-15);
+    }
+}
