@@ -26,3 +26,10 @@ pub fn white(n: usize, seed: u64) -> Vec<f64> {
         })
         .collect()
 }
+
+/// A spec of the repository, by file name.
+pub fn repo_spec(name: &str) -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../spec")
+        .join(name)
+}

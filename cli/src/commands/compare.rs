@@ -130,3 +130,27 @@ pub fn run(args: Args) -> Result<()> {
     print!("{}", c.text);
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::testing::{parse, repo_spec};
+
+    #[test]
+    fn the_default_scene_is_the_first_static_one() {
+        let spec = repo_spec("vg910q.yaml");
+        let checked = sagnac_compiler::compile_file(&spec).unwrap();
+        let a = parse::<Args>(&["compare", "s.yaml", "r.csv", "--ci", "0.9"]);
+        assert_eq!(a.ci, 0.9);
+        assert_eq!(a.columns.output, crate::args::ColumnSel::Name("u_v".into()));
+        assert_eq!(scene_name(&a, &checked.ir).unwrap(), "static_day");
+        let b = parse::<Args>(&["compare", "s.yaml", "r.csv", "--scene", "x"]);
+        assert_eq!(scene_name(&b, &checked.ir).unwrap(), "x");
+    }
+
+    #[test]
+    fn levels_outside_0_1_are_usage_errors() {
+        let a = parse::<Args>(&["compare", "s.yaml", "r.csv", "--ci", "1.5"]);
+        assert_eq!(run(a).unwrap_err().exit_code(), 2);
+    }
+}

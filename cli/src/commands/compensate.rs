@@ -156,6 +156,33 @@ fn summary(model: &GyroModel, data: &Columns, rate: &[f64], flags: &[Flags]) -> 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::testing::repo_spec;
+
+    #[test]
+    fn summary_of_a_small_recording() {
+        let model = sagnac_compiler::compile_file(&repo_spec("vg910q.yaml"))
+            .unwrap()
+            .ir
+            .model();
+        let s0 = model.scale_factor_v_per_rad_s;
+        let n = 400;
+        let truth_dps = vec![1.0; n];
+        let data = Columns {
+            t: (0..n).map(|i| i as f64).collect(),
+            // Output of a perfect gyro at 1 deg/s, temperature at the reference.
+            cols: vec![vec![s0 / DEG; n], vec![25.0; n], truth_dps],
+            dt: 1.0,
+        };
+        let temp: Vec<f64> = data.cols[1].iter().map(|t| t + crate::args::C0).collect();
+        let mut comp = compensator(&model, data.dt, 120).unwrap();
+        let (rate, flags) = compensate_all(&mut comp, &data.cols[0], &temp);
+        let s = summary(&model, &data, &rate, &flags);
+        assert!(
+            s.starts_with("# compensated 400 samples at 1.000 Hz; flagged:"),
+            "{s}"
+        );
+        assert!(s.contains("error vs the true rate over"), "{s}");
+    }
 
     #[test]
     fn output_files() {

@@ -44,3 +44,24 @@ pub fn run(args: Args) -> Result<()> {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::testing::{parse, repo_spec};
+
+    #[test]
+    fn unknown_scenes_are_input_errors() {
+        let spec = repo_spec("vg910q.yaml");
+        let mut a = parse::<Args>(&["plan", "x.yaml", "--scene", "nowhere"]);
+        a.spec = spec;
+        let e = run(a).unwrap_err();
+        assert_eq!(e.exit_code(), 1);
+        let m = e.message().unwrap();
+        assert!(
+            m.starts_with("the spec has no scene `nowhere`; its scenes: "),
+            "{m}"
+        );
+        assert!(m.contains("static_day"), "{m}");
+    }
+}

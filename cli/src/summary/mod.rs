@@ -67,7 +67,7 @@ pub(super) fn row(out: &mut String, indent: usize, label: &str, value: &str) {
     let _ = writeln!(out, "{:indent$}{label:<width$} {value}", "");
 }
 
-fn poly_rows(out: &mut String, label: &str, var: &str, p: &Poly, units: &[(&str, &str, &str)]) {
+fn poly_rows(out: &mut String, label: &str, var: &str, p: &Poly, units: &[Units]) {
     row(
         out,
         4,
@@ -170,17 +170,13 @@ fn model(o: &mut String, ir: &Ir) {
     match &n.bias_instability {
         Some(b) => {
             row(o, 4, "bias instability B", &rate(b.value.si));
-            row(
-                o,
-                6,
-                "flat over τ",
-                &format!(
-                    "{} .. {} s, {} GM sections/decade",
-                    sig6(b.window.lo),
-                    sig6(b.window.hi),
-                    sig6(b.sections_per_decade.si)
-                ),
+            let flat = format!(
+                "{} .. {} s, {} GM sections/decade",
+                sig6(b.window.lo),
+                sig6(b.window.hi),
+                sig6(b.sections_per_decade.si)
             );
+            row(o, 6, "flat over τ", &flat);
         }
         None => row(o, 4, "bias instability B", "—"),
     }
@@ -228,6 +224,29 @@ fn model(o: &mut String, ir: &Ir) {
     );
 }
 
+/// Units of a polynomial's coefficients: (parseable, printed, SI).
+type Units = (&'static str, &'static str, &'static str);
+const BIAS_T: [Units; 4] = [
+    ("deg/h", "deg/h", "rad/s"),
+    ("deg/h/K", "deg/h/K", "rad/s/K"),
+    ("deg/h/K^2", "deg/h/K²", "rad/s/K²"),
+    ("deg/h/K^3", "deg/h/K³", "rad/s/K³"),
+];
+const BIAS_TDOT: [Units; 2] = [
+    ("deg/h", "deg/h", "rad/s"),
+    ("deg/h/(K/min)", "deg/h/(K/min)", "rad/s/(K/s)"),
+];
+const SF_T: [Units; 4] = [
+    ("ppm", "ppm", ""),
+    ("ppm/K", "ppm/K", "1/K"),
+    ("ppm/K^2", "ppm/K²", "1/K²"),
+    ("ppm/K^3", "ppm/K³", "1/K³"),
+];
+const SF_TDOT: [Units; 2] = [
+    ("ppm", "ppm", ""),
+    ("ppm/(K/min)", "ppm/(K/min)", "1/(K/s)"),
+];
+
 fn thermal(o: &mut String, t: &Thermal) {
     let _ = writeln!(o, "  thermal (eq. 7-8; dT = T − T_ref in K, Tdot in K/s)");
     row(
@@ -247,30 +266,10 @@ fn thermal(o: &mut String, t: &Thermal) {
         "calibrated range",
         &interval_temp(&t.calibrated_range),
     );
-    let b = [
-        ("deg/h", "deg/h", "rad/s"),
-        ("deg/h/K", "deg/h/K", "rad/s/K"),
-        ("deg/h/K^2", "deg/h/K²", "rad/s/K²"),
-        ("deg/h/K^3", "deg/h/K³", "rad/s/K³"),
-    ];
-    poly_rows(o, "bias b_T(dT)", "dT", &t.bias_t, &b);
-    let bd = [
-        ("deg/h", "deg/h", "rad/s"),
-        ("deg/h/(K/min)", "deg/h/(K/min)", "rad/s/(K/s)"),
-    ];
-    poly_rows(o, "bias b_Ṫ(Tdot)", "Tdot", &t.bias_tdot, &bd);
-    let s = [
-        ("ppm", "ppm", ""),
-        ("ppm/K", "ppm/K", "1/K"),
-        ("ppm/K^2", "ppm/K²", "1/K²"),
-        ("ppm/K^3", "ppm/K³", "1/K³"),
-    ];
-    poly_rows(o, "SF ΔS_T(dT)", "dT", &t.sf_t, &s);
-    let sd = [
-        ("ppm", "ppm", ""),
-        ("ppm/(K/min)", "ppm/(K/min)", "1/(K/s)"),
-    ];
-    poly_rows(o, "SF ΔS_Ṫ(Tdot)", "Tdot", &t.sf_tdot, &sd);
+    poly_rows(o, "bias b_T(dT)", "dT", &t.bias_t, &BIAS_T);
+    poly_rows(o, "bias b_Ṫ(Tdot)", "Tdot", &t.bias_tdot, &BIAS_TDOT);
+    poly_rows(o, "SF ΔS_T(dT)", "dT", &t.sf_t, &SF_T);
+    poly_rows(o, "SF ΔS_Ṫ(Tdot)", "Tdot", &t.sf_tdot, &SF_TDOT);
 }
 
 fn output(o: &mut String, out: &Output, clamp: f64) {
