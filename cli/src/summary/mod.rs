@@ -1,92 +1,15 @@
 //! The human summary of a checked spec (`sagnac check`, and the header of a `sagnac gen`
 //! crate): engineering units with the SI value beside each.
 
+mod format;
 mod scene;
 
 use std::fmt::Write as _;
 
-use sagnac_compiler::expr::parse_unit;
-use sagnac_compiler::ir::{Datasheet, Interval, Ir, Output, Poly, Quantity, Thermal};
+use sagnac_compiler::ir::{Datasheet, Ir, Output, Thermal};
 
 use crate::number::{si5, sig6};
-
-/// `value unit (si si_unit)`; `unit` is parseable, `shown` is how it is printed.
-pub(super) fn eng(x: f64, unit: &str, shown: &str, si_unit: &str) -> String {
-    let v = parse_unit(unit).map_or(x, |u| u.from_si(x));
-    let si_part = if si_unit.is_empty() {
-        si5(x)
-    } else {
-        format!("{} {si_unit}", si5(x))
-    };
-    format!("{} {shown} ({si_part})", sig6(v))
-}
-
-fn opt(q: &Option<Quantity>, f: impl Fn(f64) -> String) -> String {
-    q.as_ref().map_or_else(|| "—".to_owned(), |q| f(q.si))
-}
-
-fn rate(x: f64) -> String {
-    eng(x, "deg/h", "deg/h", "rad/s")
-}
-fn rel(x: f64) -> String {
-    eng(x, "ppm", "ppm", "")
-}
-pub(super) fn temp(x: f64) -> String {
-    eng(x, "degC", "degC", "K")
-}
-fn interval_temp(r: &Interval) -> String {
-    let c = |k: f64| sig6(parse_unit("degC").map_or(k, |u| u.from_si(k)));
-    format!(
-        "{} .. {} degC ({} .. {} K)",
-        c(r.lo),
-        c(r.hi),
-        sig6(r.lo),
-        sig6(r.hi)
-    )
-}
-
-/// A time in the largest unit that gives a value ≥ 1 (h, min, s, ms).
-pub(super) fn time(x: f64) -> String {
-    // Prefer the largest unit that gives a whole number; fall back to s (or ms below 1 s).
-    let whole = |f: f64| x >= f && (x / f).fract() == 0.0;
-    let (u, f) = if whole(3600.0) {
-        ("h", 3600.0)
-    } else if whole(60.0) {
-        ("min", 60.0)
-    } else if x >= 1.0 || x == 0.0 {
-        ("s", 1.0)
-    } else {
-        ("ms", 1e-3)
-    };
-    format!("{} {u}", sig6(x / f))
-}
-
-pub(super) fn row(out: &mut String, indent: usize, label: &str, value: &str) {
-    // Values line up in one column whatever the label's indent.
-    let width = 28usize.saturating_sub(indent);
-    let _ = writeln!(out, "{:indent$}{label:<width$} {value}", "");
-}
-
-fn poly_rows(out: &mut String, label: &str, var: &str, p: &Poly, units: &[Units]) {
-    row(
-        out,
-        4,
-        label,
-        if p.text.is_empty() {
-            "0 (absent)"
-        } else {
-            &p.text
-        },
-    );
-    for (i, (c, (u, shown, si_u))) in p.coeffs.iter().zip(units).enumerate() {
-        let power = match i {
-            0 => String::new(),
-            1 => format!("·{var}"),
-            _ => format!("·{var}^{i}"),
-        };
-        row(out, 6, &format!("c{i}{power}"), &eng(*c, u, shown, si_u));
-    }
-}
+use format::{Units, eng, interval_temp, opt, poly_rows, rate, rel, row, temp, time};
 
 /// The human summary printed by `sagnac check`.
 pub fn summary(ir: &Ir) -> String {
@@ -155,18 +78,16 @@ fn model(o: &mut String, ir: &Ir) {
     let n = &m.noise;
     let _ = writeln!(o, "model");
     let _ = writeln!(o, "  noise (IEEE 952)");
-    row(
+    let noise_row = |o: &mut String, label: &str, q: &Option<_>, (u, shown, si): Units| {
+        row(o, 4, label, &opt(q, |x| eng(x, u, shown, si)));
+    };
+    noise_row(
         o,
-        4,
         "quantization Q",
-        &opt(&n.quantization, |x| eng(x, "arcsec", "arcsec", "rad")),
+        &n.quantization,
+        ("arcsec", "arcsec", "rad"),
     );
-    row(
-        o,
-        4,
-        "ARW N",
-        &opt(&n.arw, |x| eng(x, "deg/sqrt(h)", "deg/√h", "rad/√s")),
-    );
+    noise_row(o, "ARW N", &n.arw, ("deg/sqrt(h)", "deg/√h", "rad/√s"));
     match &n.bias_instability {
         Some(b) => {
             row(o, 4, "bias instability B", &rate(b.value.si));
@@ -180,17 +101,17 @@ fn model(o: &mut String, ir: &Ir) {
         }
         None => row(o, 4, "bias instability B", "—"),
     }
-    row(
+    noise_row(
         o,
-        4,
         "RRW K",
-        &opt(&n.rrw, |x| eng(x, "deg/h/sqrt(h)", "deg/h/√h", "rad/s/√s")),
+        &n.rrw,
+        ("deg/h/sqrt(h)", "deg/h/√h", "rad/s/√s"),
     );
-    row(
+    noise_row(
         o,
-        4,
         "rate ramp R",
-        &opt(&n.rate_ramp, |x| eng(x, "deg/h^2", "deg/h²", "rad/s²")),
+        &n.rate_ramp,
+        ("deg/h^2", "deg/h²", "rad/s²"),
     );
     for (i, g) in n.gauss_markov.iter().enumerate() {
         row(
@@ -224,8 +145,6 @@ fn model(o: &mut String, ir: &Ir) {
     );
 }
 
-/// Units of a polynomial's coefficients: (parseable, printed, SI).
-type Units = (&'static str, &'static str, &'static str);
 const BIAS_T: [Units; 4] = [
     ("deg/h", "deg/h", "rad/s"),
     ("deg/h/K", "deg/h/K", "rad/s/K"),

@@ -5,7 +5,7 @@ use std::fmt::Write as _;
 use sagnac_compiler::expr::parse_unit;
 use sagnac_compiler::ir::{AmbientProfile, Quantity, RateProfile, Scene};
 
-use super::{eng, row, temp, time};
+use super::format::{eng, row, temp, time};
 use crate::number::{si5, sig6};
 
 fn list(qs: &[Quantity], f: impl Fn(f64) -> f64, unit: &str) -> String {
