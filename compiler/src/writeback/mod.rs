@@ -17,6 +17,9 @@ use std::path::Path;
 
 use crate::front::syntax::{self, Kind, Node};
 
+#[cfg(feature = "analysis")]
+pub mod from_analysis;
+
 /// A value to write: one line of spec text, or a mapping of them.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Val {
@@ -300,9 +303,17 @@ fn render(out: &mut String, indent: usize, key: &str, v: &Val, note: Option<&str
 
 /// `si` expressed in `unit`, through the unit table (the same table that reads it back).
 fn in_unit(si: f64, unit: &str) -> f64 {
-    crate::front::expr::parse_unit(unit)
-        .expect("write-back units are in the unit table")
-        .from_si(si)
+    table_unit(unit).from_si(si)
+}
+
+/// `value` given in `unit`, in SI, through the same unit table.
+#[cfg(feature = "analysis")]
+fn si_of(value: f64, unit: &str) -> f64 {
+    table_unit(unit).to_si(value)
+}
+
+fn table_unit(unit: &str) -> crate::front::units::Unit {
+    crate::front::expr::parse_unit(unit).expect("write-back units are in the unit table")
 }
 
 /// A number as the spec language reads it, shortest round-trip digits.

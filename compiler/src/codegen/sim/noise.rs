@@ -3,8 +3,8 @@
 use proc_macro2::{Ident, Literal, TokenStream};
 use quote::{format_ident, quote};
 use sagnac_runtime::gm::GmSection;
-use sagnac_runtime::model::Noise;
 use sagnac_runtime::kernel::noise_gains::{arw_gain, quantization_gain, rrw_gains};
+use sagnac_runtime::model::Noise;
 use sagnac_runtime::model::{bi_correlation_times, bi_section_sigma};
 
 use crate::codegen::docs::value;

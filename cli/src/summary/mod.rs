@@ -1,0 +1,218 @@
+//! The human summary of a checked spec (`sagnac check`, and the header of a `sagnac gen`
+//! crate): engineering units with the SI value beside each.
+
+mod format;
+mod scene;
+
+use std::fmt::Write as _;
+
+use sagnac_compiler::ir::{Datasheet, Ir, Output, Thermal};
+
+use crate::number::{si5, sig6};
+use format::{Units, eng, interval_temp, opt, poly_rows, rate, rel, row, temp, time};
+
+/// The human summary printed by `sagnac check`.
+pub fn summary(ir: &Ir) -> String {
+    let mut o = String::new();
+    let _ = writeln!(
+        o,
+        "{}: gyro {} (spec format {}) is valid",
+        ir.file, ir.gyro, ir.format_version
+    );
+    if let Some(d) = &ir.description {
+        let _ = writeln!(o, "  {d}");
+    }
+    datasheet(&mut o, &ir.datasheet);
+    model(&mut o, ir);
+    if ir.scenes.is_empty() {
+        let _ = writeln!(o, "scenes                     — (none)");
+    } else {
+        let _ = writeln!(o, "scenes");
+    }
+    for s in &ir.scenes {
+        scene::scene(&mut o, s);
+    }
+    o
+}
+
+fn datasheet(o: &mut String, d: &Datasheet) {
+    let _ = writeln!(o, "datasheet");
+    row(
+        o,
+        2,
+        "range",
+        &format!("±{}", eng(d.range.si, "deg/s", "deg/s", "rad/s")),
+    );
+    row(
+        o,
+        2,
+        "scale factor S0",
+        &eng(d.scale_factor.si, "mV/(deg/s)", "mV/(deg/s)", "V/(rad/s)"),
+    );
+    row(
+        o,
+        2,
+        "bandwidth",
+        &opt(&d.bandwidth, |x| format!("{} Hz", sig6(x))),
+    );
+    row(
+        o,
+        2,
+        "ARW",
+        &opt(&d.arw, |x| eng(x, "deg/sqrt(h)", "deg/√h", "rad/√s")),
+    );
+    row(o, 2, "bias drift (1σ)", &opt(&d.bias_drift, rate));
+    row(o, 2, "SF stability (1σ)", &opt(&d.sf_stability, rel));
+    row(
+        o,
+        2,
+        "operating temperature",
+        &d.operating_temperature
+            .as_ref()
+            .map_or("—".into(), interval_temp),
+    );
+}
+
+fn model(o: &mut String, ir: &Ir) {
+    let m = &ir.model;
+    let n = &m.noise;
+    let _ = writeln!(o, "model");
+    let _ = writeln!(o, "  noise (IEEE 952)");
+    let noise_row = |o: &mut String, label: &str, q: &Option<_>, (u, shown, si): Units| {
+        row(o, 4, label, &opt(q, |x| eng(x, u, shown, si)));
+    };
+    noise_row(
+        o,
+        "quantization Q",
+        &n.quantization,
+        ("arcsec", "arcsec", "rad"),
+    );
+    noise_row(o, "ARW N", &n.arw, ("deg/sqrt(h)", "deg/√h", "rad/√s"));
+    match &n.bias_instability {
+        Some(b) => {
+            row(o, 4, "bias instability B", &rate(b.value.si));
+            let flat = format!(
+                "{} .. {} s, {} GM sections/decade",
+                sig6(b.window.lo),
+                sig6(b.window.hi),
+                sig6(b.sections_per_decade.si)
+            );
+            row(o, 6, "flat over τ", &flat);
+        }
+        None => row(o, 4, "bias instability B", "—"),
+    }
+    noise_row(
+        o,
+        "RRW K",
+        &n.rrw,
+        ("deg/h/sqrt(h)", "deg/h/√h", "rad/s/√s"),
+    );
+    noise_row(
+        o,
+        "rate ramp R",
+        &n.rate_ramp,
+        ("deg/h^2", "deg/h²", "rad/s²"),
+    );
+    for (i, g) in n.gauss_markov.iter().enumerate() {
+        row(
+            o,
+            4,
+            &format!("Gauss-Markov [{i}]"),
+            &format!(
+                "σ {}, Tc {} ({} s)",
+                rate(g.sigma.si),
+                time(g.correlation_time.si),
+                si5(g.correlation_time.si)
+            ),
+        );
+    }
+    let _ = writeln!(o, "  turn-on (1σ per run)");
+    row(o, 4, "bias", &opt(&m.turn_on.bias, rate));
+    row(o, 4, "scale factor", &opt(&m.turn_on.scale_factor, rel));
+    match &m.thermal {
+        Some(t) => thermal(o, t),
+        None => {
+            let _ = writeln!(
+                o,
+                "  thermal                  — (no temperature dependence)"
+            );
+        }
+    }
+    output(
+        o,
+        &m.output,
+        ir.datasheet.range.si * ir.datasheet.scale_factor.si,
+    );
+}
+
+const BIAS_T: [Units; 4] = [
+    ("deg/h", "deg/h", "rad/s"),
+    ("deg/h/K", "deg/h/K", "rad/s/K"),
+    ("deg/h/K^2", "deg/h/K²", "rad/s/K²"),
+    ("deg/h/K^3", "deg/h/K³", "rad/s/K³"),
+];
+const BIAS_TDOT: [Units; 2] = [
+    ("deg/h", "deg/h", "rad/s"),
+    ("deg/h/(K/min)", "deg/h/(K/min)", "rad/s/(K/s)"),
+];
+const SF_T: [Units; 4] = [
+    ("ppm", "ppm", ""),
+    ("ppm/K", "ppm/K", "1/K"),
+    ("ppm/K^2", "ppm/K²", "1/K²"),
+    ("ppm/K^3", "ppm/K³", "1/K³"),
+];
+const SF_TDOT: [Units; 2] = [
+    ("ppm", "ppm", ""),
+    ("ppm/(K/min)", "ppm/(K/min)", "1/(K/s)"),
+];
+
+fn thermal(o: &mut String, t: &Thermal) {
+    let _ = writeln!(o, "  thermal (eq. 7-8; dT = T − T_ref in K, Tdot in K/s)");
+    row(
+        o,
+        4,
+        "warm-up time constant",
+        &format!(
+            "{} ({} s)",
+            time(t.warmup_time_constant.si),
+            si5(t.warmup_time_constant.si)
+        ),
+    );
+    row(o, 4, "reference T_ref", &temp(t.reference.si));
+    row(
+        o,
+        4,
+        "calibrated range",
+        &interval_temp(&t.calibrated_range),
+    );
+    poly_rows(o, "bias b_T(dT)", "dT", &t.bias_t, &BIAS_T);
+    poly_rows(o, "bias b_Ṫ(Tdot)", "Tdot", &t.bias_tdot, &BIAS_TDOT);
+    poly_rows(o, "SF ΔS_T(dT)", "dT", &t.sf_t, &SF_T);
+    poly_rows(o, "SF ΔS_Ṫ(Tdot)", "Tdot", &t.sf_tdot, &SF_TDOT);
+}
+
+fn output(o: &mut String, out: &Output, clamp: f64) {
+    let _ = writeln!(o, "  output (u = S·ω + S0·(b + n), volts)");
+    row(
+        o,
+        4,
+        "saturation",
+        &if out.saturation {
+            format!("at ±{} V", sig6(clamp))
+        } else {
+            "off".into()
+        },
+    );
+    row(
+        o,
+        4,
+        "ADC resolution",
+        &opt(&out.adc_resolution, |x| eng(x, "mV", "mV", "V")),
+    );
+    row(
+        o,
+        4,
+        "bandwidth filter",
+        &opt(&out.filter, |x| format!("first order, {} Hz", sig6(x))),
+    );
+}
