@@ -479,10 +479,12 @@ fn dependencies(manifest: &str) -> Vec<String> {
         let line = line.trim();
         if line.starts_with('[') {
             in_deps = line == "[dependencies]";
-        } else if in_deps && let Some((name, _)) = line.split_once(['=', '.']) {
-            if !name.trim().is_empty() && !name.starts_with('#') {
-                out.push(name.trim().to_string());
-            }
+        } else if in_deps
+            && let Some((name, _)) = line.split_once(['=', '.'])
+            && !name.trim().is_empty()
+            && !name.starts_with('#')
+        {
+            out.push(name.trim().to_string());
         }
     }
     out
