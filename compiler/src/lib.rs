@@ -19,6 +19,7 @@ pub mod codegen;
 pub mod diag;
 pub mod ir;
 pub mod plan;
+#[cfg(feature = "format")]
 pub mod standalone;
 pub mod writeback;
 

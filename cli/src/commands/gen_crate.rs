@@ -13,8 +13,8 @@ use crate::io::atomic;
 #[command(
     after_help = "Examples:\n  sagnac gen spec/vg910q.yaml --out generated/vg910q\n  \
 sagnac gen spec/vg910q.yaml --out /tmp/vg_static --scene static_day\n\n\
-The crate depends on sagnac-runtime by path when this sagnac was built from its repository \
-(the path is made relative to --out), otherwise by version; --runtime-path overrides.\n\
+The crate depends on sagnac-runtime by version, or by a path relative to --out when --out lies \
+inside the sagnac workspace this sagnac was built from; --runtime-path overrides.\n\
 Files are rewritten only when their contents change. An existing --out folder is only written \
 into if it is empty or was written by `sagnac gen` before."
 )]
@@ -36,7 +36,8 @@ pub struct Args {
     /// With --scene: generate the scene's pruned model (see `sagnac plan`).
     #[arg(long, requires = "scene")]
     pub plan: bool,
-    /// Path dependency on sagnac-runtime, relative to --out.
+    /// Path dependency on sagnac-runtime, relative to --out (written to Cargo.toml as a TOML
+    /// string).
     #[arg(long)]
     pub runtime_path: Option<String>,
 }
@@ -57,6 +58,18 @@ pub fn run(args: Args) -> Result<()> {
         eprint!("{}", d.render_plain());
         Error::Diagnosed { unreadable: false }
     };
+    // Names reach identifiers, file names and the manifest: refuse what cargo or rustc would.
+    if let Some(name) = &args.name {
+        sagnac_compiler::codegen::check_ident(name)
+            .map_err(|m| Error::Input(format!("--name: {m}")))?;
+    }
+    if args
+        .runtime_path
+        .as_deref()
+        .is_some_and(|p| p.trim().is_empty())
+    {
+        return Err(Error::Input("--runtime-path is empty".into()));
+    }
     let checked = sagnac_compiler::compile_file(&args.spec).map_err(|d| diagnosed(&d))?;
     if !checked.warnings.is_empty() {
         eprint!("{}", checked.warnings.render_plain());
@@ -107,15 +120,21 @@ fn display_spec(spec: &Path) -> String {
     s.strip_prefix("./").unwrap_or(&s).to_string()
 }
 
-/// A path dependency on this repository's runtime when it still exists, else the version.
+/// The runtime by version, or by a path relative to `out` when `out` lies inside the sagnac
+/// workspace this binary was built from (so the crate keeps working when moved elsewhere).
 fn default_runtime_dep(out: &Path) -> RuntimeDep {
-    let runtime = Path::new(env!("CARGO_MANIFEST_DIR")).join("../runtime");
-    match (runtime.canonicalize(), absolute(out)) {
-        (Ok(rt), Some(out)) => match relative_path(&out, &rt) {
-            Some(rel) => RuntimeDep::Path(rel),
-            None => RuntimeDep::Path(rt.to_string_lossy().into_owned()),
-        },
-        _ => RuntimeDep::Version(env!("CARGO_PKG_VERSION").to_string()),
+    let workspace = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let version = || RuntimeDep::Version(env!("CARGO_PKG_VERSION").to_string());
+    let (Ok(ws), Some(out)) = (workspace.canonicalize(), absolute(out)) else {
+        return version();
+    };
+    let runtime = ws.join("runtime");
+    if !out.starts_with(&ws) || !runtime.join("Cargo.toml").is_file() {
+        return version();
+    }
+    match relative_path(&out, &runtime) {
+        Some(rel) => RuntimeDep::Path(rel),
+        None => version(),
     }
 }
 

@@ -153,22 +153,27 @@ impl Builder {
         let root = std::env::var_os("CARGO_MANIFEST_DIR")
             .map(PathBuf::from)
             .unwrap_or_default();
-        let runtime: proc_macro2::TokenStream =
-            self.runtime_path.parse().map_err(|_| Error::Spec {
+        // A path such as `::sagnac::runtime`, nothing more: the string reaches generated code.
+        let runtime = syn::parse_str::<syn::Path>(&self.runtime_path)
+            .map(|p| quote::ToTokens::to_token_stream(&p))
+            .map_err(|_| Error::Spec {
                 spec: PathBuf::new(),
-                rendered: format!("invalid runtime path `{}`", self.runtime_path),
+                rendered: format!(
+                    "invalid runtime path `{}` (expected a Rust path such as `::sagnac::runtime`)",
+                    self.runtime_path.escape_debug()
+                ),
             })?;
         let mut written = Vec::new();
         for job in &self.jobs {
             let path = root.join(&job.spec);
             // Print rerun-if-changed for the spec itself first, so a broken spec still reruns.
-            println!("cargo::rerun-if-changed={}", path.display());
+            rerun_if_changed(&path)?;
             let checked = sagnac_compiler::compile_file(&path).map_err(|d| Error::Spec {
                 spec: job.spec.clone(),
                 rendered: d.render_plain(),
             })?;
             for file in &checked.ir.files_read {
-                println!("cargo::rerun-if-changed={}", file.display());
+                rerun_if_changed(file)?;
             }
             let opts = codegen::Options {
                 runtime: runtime.clone(),
@@ -203,6 +208,23 @@ impl Builder {
             }
         }
     }
+}
+
+/// `cargo::rerun-if-changed=PATH`. Cargo reads build-script output line by line: a path with a
+/// newline (a CSV `file:` named in a spec) would add directives of its own, so it is refused.
+fn rerun_if_changed(path: &Path) -> Result<(), Error> {
+    let shown = path.display().to_string();
+    if shown.contains(['\n', '\r']) {
+        return Err(Error::Spec {
+            spec: path.to_path_buf(),
+            rendered: format!(
+                "the path {:?} contains a line break, which cargo's build-script protocol cannot carry",
+                shown
+            ),
+        });
+    }
+    println!("cargo::rerun-if-changed={shown}");
+    Ok(())
 }
 
 fn first_line(e: &Error) -> String {

@@ -249,9 +249,11 @@ fn wrap(line: &str) -> Vec<String> {
 
 /// Doc attributes, one per line (prettyplease prints each as a `///` comment).
 pub fn attrs<S: AsRef<str>>(lines: &[S]) -> Vec<TokenStream> {
+    // Control characters (a newline in a gyro or scene name) are escaped: one doc line stays
+    // one line, whatever prints the attribute.
     lines
         .iter()
-        .flat_map(|l| wrap(l.as_ref()))
+        .flat_map(|l| wrap(&super::names::comment_safe(l.as_ref())))
         .map(|l| {
             let text = if l.is_empty() {
                 String::new()
@@ -259,6 +261,22 @@ pub fn attrs<S: AsRef<str>>(lines: &[S]) -> Vec<TokenStream> {
                 format!(" {l}")
             };
             quote!(#[doc = #text])
+        })
+        .collect()
+}
+
+/// Inner doc attributes (`#![doc = "…"]`), one per line, for a file's own docs.
+pub fn attrs_inner<S: AsRef<str>>(lines: &[S]) -> Vec<TokenStream> {
+    lines
+        .iter()
+        .flat_map(|l| wrap(&super::names::comment_safe(l.as_ref())))
+        .map(|l| {
+            let text = if l.is_empty() {
+                String::new()
+            } else {
+                format!(" {l}")
+            };
+            quote!(#![doc = #text])
         })
         .collect()
 }
@@ -298,6 +316,14 @@ pub fn module_doc(
             s.name,
             scene_line(s, docs.scene.as_ref())
         ));
+        if opts.plan {
+            lines.push(String::new());
+            lines.push(
+                "The simulator is the scene's planned model (`sagnac plan`); the compensator \
+                 keeps the model the spec states, thermal terms included."
+                    .to_owned(),
+            );
+        }
     }
     lines.push(String::new());
     lines.push("Units are SI throughout: rad, s, K, V.".to_owned());
@@ -328,4 +354,45 @@ pub fn scene_line(s: &Scene, d: Option<&SceneDocs>) -> String {
     }
     out.push_str(&format!(", seed {}", s.seed));
     out
+}
+
+/// Every `#[doc = "…"]` / `#![doc = "…"]` in `tokens` made one line (control characters
+/// escaped): the last pass over generated code, so no name or text from a spec can end a doc
+/// comment and start code, whichever printer (prettyplease or rustc) lays it out.
+pub(crate) fn one_line_docs(tokens: TokenStream) -> TokenStream {
+    use proc_macro2::{Delimiter, Group, Literal, TokenTree};
+    tokens
+        .into_iter()
+        .map(|tt| match tt {
+            TokenTree::Group(g) => {
+                let inner: Vec<TokenTree> = g.stream().into_iter().collect();
+                let stream = match inner.as_slice() {
+                    [
+                        TokenTree::Ident(id),
+                        TokenTree::Punct(eq),
+                        TokenTree::Literal(lit),
+                    ] if g.delimiter() == Delimiter::Bracket
+                        && id == "doc"
+                        && eq.as_char() == '=' =>
+                    {
+                        match syn::parse2::<syn::LitStr>(TokenTree::Literal(lit.clone()).into()) {
+                            Ok(text) => {
+                                let mut safe =
+                                    Literal::string(&super::names::comment_safe(&text.value()));
+                                safe.set_span(lit.span());
+                                let (id, eq) = (id.clone(), eq.clone());
+                                quote!(#id #eq #safe)
+                            }
+                            Err(_) => g.stream(),
+                        }
+                    }
+                    _ => one_line_docs(g.stream()),
+                };
+                let mut out = Group::new(g.delimiter(), stream);
+                out.set_span(g.span());
+                TokenTree::Group(out)
+            }
+            other => other,
+        })
+        .collect()
 }

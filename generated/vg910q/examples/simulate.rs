@@ -1,6 +1,6 @@
-//! Simulates the VG910Q at rest and compensates its output with the matching compensator.
+//! Simulates the gyro at rest and compensates its output with the matching compensator.
 
-use vg910q::vg910q::{Compensator, Simulator};
+use vg910q::{Compensator, GYRO, Simulator};
 
 fn main() {
     let mut sim = Simulator::new(42, 1e-3);
@@ -13,5 +13,5 @@ fn main() {
         sum += comp.compensate(u_v, temp_k).rate_rad_s;
     }
     let mean_dph = sum / n as f64 * 180.0 / core::f64::consts::PI * 3600.0;
-    println!("VG910Q: mean compensated rate over {n} samples: {mean_dph:.3} deg/h");
+    println!("{GYRO}: mean compensated rate over {n} samples: {mean_dph:.3} deg/h");
 }

@@ -57,8 +57,10 @@ pub(super) fn simulator(
         ),
         None => (vec![], vec![], vec![], vec![]),
     };
-    let needs_dtk = !bias_t.is_empty() || !sf_t.is_empty();
-    let tdot_in_model = !bias_tdot.is_empty() || !sf_tdot.is_empty();
+    // A polynomial of degree 0 (a plan folds the thermal terms of a constant-temperature
+    // scene to their value there) is a constant: it reads neither dT nor Ṫ (issue 15).
+    let needs_dtk = bias_t.len() > 1 || sf_t.len() > 1;
+    let tdot_in_model = bias_tdot.len() > 1 || sf_tdot.len() > 1;
     // The scene-less `Output` reports Ṫ; a scene's `Sample` does not.
     let needs_tdot = tdot_in_model || scene.is_none();
 
