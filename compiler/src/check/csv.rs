@@ -215,13 +215,16 @@ fn parse_table(
     let (ti, vi) = (ti?, vi?);
     let mut t = Vec::new();
     let mut v = Vec::new();
+    // Line numbers are counted forward from the previous row (linear in the file's size).
+    let (mut counted_to, mut line_no) = (0usize, 1usize);
     for Row {
         at,
         line,
         fields: row,
     } in lines
     {
-        let line_no = text[..at].matches('\n').count() + 1;
+        line_no += text[counted_to..at].matches('\n').count();
+        counted_to = at;
         let mut get = |i: usize, what: &str| -> Option<f64> {
             let Some((span, s)) = row.get(i) else {
                 errs.push((

@@ -7,6 +7,7 @@
 mod csv;
 mod reader;
 mod rules;
+mod runs;
 mod scenes;
 mod value;
 
@@ -107,6 +108,9 @@ fn check_root(ctx: &mut Ctx, root: &Node, base_dir: &Path) -> Option<Ir> {
         scenes,
     };
     rules::cross_check(ctx, &ir);
+    if !ctx.diags.has_errors() {
+        runs::check_runs(ctx, &ir, top.key_span("model"));
+    }
     Some(ir)
 }
 
@@ -442,6 +446,19 @@ fn check_gm(ctx: &mut Ctx, node: &Node) -> Option<Vec<GaussMarkov>> {
         );
         return None;
     };
+    let max = sagnac_runtime::model::MAX_GAUSS_MARKOV_TERMS;
+    if items.len() > max {
+        ctx.error(
+            node.span.clone(),
+            format!(
+                "`model.noise.gauss_markov` has {} terms; a model may have at most {max}",
+                items.len()
+            ),
+        )
+        .help
+        .push("a sum of many GM terms with spread correlation times is `bias_instability` (with its `window`)".into());
+        return None;
+    }
     let mut out = Vec::new();
     let mut ok = true;
     for (i, item) in items.iter().enumerate() {

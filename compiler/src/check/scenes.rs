@@ -157,7 +157,8 @@ fn default_ambient(model: &Model) -> AmbientProfile {
 }
 
 fn check_samples(ctx: &mut Ctx, fs: &Quantity, d: &Quantity, path: &str) -> bool {
-    let n = (fs.si * d.si).floor();
+    // Rounded, as the runtime counts a run's samples (`validate_scene`).
+    let n = (fs.si * d.si).round();
     if n < 2.0 {
         ctx.error(
             fs.span.clone(),

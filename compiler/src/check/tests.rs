@@ -411,7 +411,7 @@ fn sampling_below_twice_the_filter_bandwidth_warns() {
 
 #[test]
 fn too_few_samples() {
-    let (m, under, _) = one_error(&with("duration: 1 h", "duration: 1.5 ms"));
+    let (m, under, _) = one_error(&with("duration: 1 h", "duration: 1.4 ms"));
     assert!(
         m.contains("gives 1 sample(s); a scene needs at least 2"),
         "{m}"

@@ -236,10 +236,10 @@ pub struct Budget {
 }
 
 impl Scene {
-    /// Number of samples the scene produces: floor(duration · rate).
+    /// Number of samples the scene produces: round(duration · rate), as the runtime counts.
     pub fn samples(&self) -> u64 {
         // Both are checked finite and positive; the product is checked ≥ 2 and < 2^63.
-        (self.duration.si * self.sample_rate.si).floor() as u64
+        (self.duration.si * self.sample_rate.si).round() as u64
     }
 }
 

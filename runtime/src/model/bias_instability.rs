@@ -32,13 +32,14 @@ pub fn bi_correlation_times(
     let tc_max = 6.3 * tau_hi;
     let decades = libm::log10(tc_max / tc_min);
     // Guard against 14.000000000000002 → 15 from rounding of log10.
-    let count = libm::ceil(per_decade * decades - 1e-9) as usize + 1;
-    if count > 10_000 {
+    let count = libm::ceil(per_decade * decades - 1e-9) + 1.0;
+    // `!(count <= …)` also catches a window so wide that its ratio is infinite.
+    if !(count <= 10_000.0) {
         return Err(KernelError::OutOfRange(
             "bias-instability window needs more than 10000 sections",
         ));
     }
-    Ok((0..count)
+    Ok((0..count as usize)
         .map(|j| tc_min * libm::pow(10.0, j as f64 / per_decade))
         .collect())
 }

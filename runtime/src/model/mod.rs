@@ -17,4 +17,6 @@ pub use types::{
     AmbientProfile, BiGenerator, GaussMarkov, GyroModel, Noise, OutputChain, RateProfile, Scene,
     SineComponent, Thermal, TurnOn,
 };
-pub use validate::{SceneTiming, SimError, validate_scene, validate_simulator};
+pub use validate::{
+    MAX_AMBIENT_K, MAX_GAUSS_MARKOV_TERMS, SceneTiming, SimError, validate_scene, validate_simulator,
+};

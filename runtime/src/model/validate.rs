@@ -61,6 +61,17 @@ fn check_intensity(x: f64, what: &str) -> Result<(), SimError> {
     }
 }
 
+/// Most additional Gauss–Markov terms a model may have: each costs a state and a random draw
+/// per sample, and more than this is a mistake, not a model.
+pub const MAX_GAUSS_MARKOV_TERMS: usize = 1000;
+
+/// Most ADC steps over the output range `|S|·range`: 2^53, where f64 stops resolving them.
+const MAX_ADC_STEPS: f64 = 9_007_199_254_740_992.0;
+
+/// Ambient temperatures the thermal model is evaluated at must lie in (0, this] K; beyond,
+/// the polynomials in dT and the warm-up lag overflow or mean nothing.
+pub const MAX_AMBIENT_K: f64 = 10_000.0;
+
 /// The errors of `Simulator::new(model, seed, dt)` (any seed), in the same order.
 pub fn validate_simulator(model: &GyroModel, dt: f64) -> Result<(), SimError> {
     if !positive(dt) {
@@ -111,6 +122,12 @@ pub fn validate_simulator(model: &GyroModel, dt: f64) -> Result<(), SimError> {
             GmSection::new(sigma, tc, dt)?;
         }
     }
+    if nz.gauss_markov.len() > MAX_GAUSS_MARKOV_TERMS {
+        return Err(SimError::Invalid(format!(
+            "{} Gauss-Markov terms is more than the {MAX_GAUSS_MARKOV_TERMS} a model may have",
+            nz.gauss_markov.len()
+        )));
+    }
     for g in &nz.gauss_markov {
         check_intensity(g.sigma_rad_s, "Gauss-Markov sigma")?;
         if g.sigma_rad_s > 0.0 {
@@ -126,6 +143,16 @@ pub fn validate_simulator(model: &GyroModel, dt: f64) -> Result<(), SimError> {
     {
         return Err(SimError::Invalid(format!(
             "ADC LSB must be positive and finite, got {lsb}"
+        )));
+    }
+    // u/LSB is rounded: finer than 2^-53 of the output range it is below f64 resolution, and
+    // for tiny LSBs it overflows to ±inf.
+    if let Some(lsb) = out.adc_lsb_v
+        && !(model.scale_factor_v_per_rad_s.abs() * model.range_rad_s / lsb <= MAX_ADC_STEPS)
+    {
+        return Err(SimError::Invalid(format!(
+            "ADC LSB {lsb:e} V is finer than 2^-53 of the output range {} V (u/LSB would exceed f64 resolution or overflow)",
+            model.scale_factor_v_per_rad_s.abs() * model.range_rad_s
         )));
     }
     Ok(())
@@ -154,10 +181,25 @@ pub fn validate_scene(
     if n >= 2f64.powi(53) {
         return Err(SimError::Invalid(format!("{n} samples is too many")));
     }
+    if n < 2.0 {
+        return Err(SimError::Invalid(format!(
+            "{duration} s at {fs} Hz gives {n} sample(s); a run needs at least 2"
+        )));
+    }
     if scene.ambient.t_s.is_empty() || scene.ambient.t_s.len() != scene.ambient.temp_k.len() {
         return Err(SimError::Invalid(
             "ambient profile needs matching, non-empty time and temperature lists".into(),
         ));
+    }
+    if let Some(t) = scene
+        .ambient
+        .temp_k
+        .iter()
+        .find(|t| !(**t > 0.0 && **t <= MAX_AMBIENT_K))
+    {
+        return Err(SimError::Invalid(format!(
+            "ambient temperature {t:e} K is outside (0 K, {MAX_AMBIENT_K} K]"
+        )));
     }
     let dt = 1.0 / fs;
     validate_simulator(model, dt)?;

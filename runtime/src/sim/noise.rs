@@ -8,7 +8,7 @@ use std::vec::Vec;
 use crate::kernel::KernelError;
 use crate::kernel::gm::GmSection;
 use crate::kernel::noise_gains::{arw_gain, quantization_gain, rrw_gains};
-use crate::sim::stream::{Stream, TermId};
+use crate::sim::stream::{Stream, StreamSeq, TermId};
 
 // The placement rule is pure math (the compiler uses it without rand); kept at this path.
 pub use crate::model::{bi_correlation_times, bi_section_sigma};
@@ -120,8 +120,17 @@ pub struct GmTerm {
 impl GmTerm {
     /// Section `id` with stationary σ `sigma` and correlation time `tc`, sampled every `dt`.
     pub fn new(seed: u64, id: TermId, sigma: f64, tc: f64, dt: f64) -> Result<Self, KernelError> {
+        Self::with_stream(Stream::new(seed, id), sigma, tc, dt)
+    }
+
+    /// [`GmTerm::new`] on a stream already derived (e.g. by [`StreamSeq`], for many terms).
+    pub fn with_stream(
+        mut stream: Stream,
+        sigma: f64,
+        tc: f64,
+        dt: f64,
+    ) -> Result<Self, KernelError> {
         let mut section = GmSection::new(sigma, tc, dt)?;
-        let mut stream = Stream::new(seed, id);
         section.start_stationary(sigma, stream.normal());
         Ok(Self { stream, section })
     }
@@ -164,10 +173,11 @@ pub fn bias_instability(
     dt: f64,
 ) -> Result<GmSum, KernelError> {
     let sigma = bi_section_sigma(b, per_decade);
+    let mut seq = StreamSeq::new(seed, TermId::BiSection(0));
     let terms = bi_correlation_times(tau_lo, tau_hi, per_decade)?
         .into_iter()
         .enumerate()
-        .map(|(j, tc)| GmTerm::new(seed, TermId::BiSection(j as u32), sigma, tc, dt))
+        .map(|(j, tc)| GmTerm::with_stream(seq.at(TermId::BiSection(j as u32)), sigma, tc, dt))
         .collect::<Result<Vec<_>, _>>()?;
     Ok(GmSum { terms })
 }

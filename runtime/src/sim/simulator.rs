@@ -43,7 +43,7 @@ use crate::kernel::output::{Bandwidth, adc, saturate};
 use crate::kernel::thermal::{ThermalCoeffs, add};
 use crate::model::{GyroModel, validate_simulator};
 use crate::sim::noise::{Arw, GmSum, GmTerm, Quantization, Rrw, bias_instability};
-use crate::sim::stream::{Stream, TermId};
+use crate::sim::stream::{Stream, StreamSeq, TermId};
 
 // The error type lives with the validation (no rand); kept at this path.
 pub use crate::model::SimError;
@@ -256,11 +256,11 @@ impl Simulator {
             None
         };
         let mut gm_terms = Vec::new();
+        let mut gm_streams = StreamSeq::new(seed, TermId::GaussMarkov(0));
         for (i, g) in nz.gauss_markov.iter().enumerate() {
             if g.sigma_rad_s > 0.0 {
-                gm_terms.push(GmTerm::new(
-                    seed,
-                    TermId::GaussMarkov(i as u32),
+                gm_terms.push(GmTerm::with_stream(
+                    gm_streams.at(TermId::GaussMarkov(i as u32)),
                     g.sigma_rad_s,
                     g.tau_s,
                     dt,

@@ -83,6 +83,46 @@ impl Stream {
     }
 }
 
+/// The streams of one group's terms in increasing index order, each derived from the
+/// previous by one `jump()`: the same streams as [`Stream::new`], but building `n` of them
+/// costs `n` jumps instead of `n²/2`.
+#[derive(Debug, Clone)]
+pub struct StreamSeq {
+    group: u32,
+    index: u32,
+    rng: Xoshiro256PlusPlus,
+}
+
+impl StreamSeq {
+    /// Positioned at `first`; [`StreamSeq::at`] then moves forward within its group.
+    pub fn new(seed: u64, first: TermId) -> Self {
+        let (group, index) = first.group_index();
+        Self {
+            group,
+            index,
+            rng: Stream::new(seed, first).rng,
+        }
+    }
+
+    /// The stream of `id`, equal to `Stream::new(seed, id)`. `id` must be in this sequence's
+    /// group at or after the previous index (panics otherwise: a caller bug).
+    pub fn at(&mut self, id: TermId) -> Stream {
+        let (group, index) = id.group_index();
+        assert!(
+            group == self.group && index >= self.index,
+            "StreamSeq::at: {id:?} is not ahead in group {}",
+            self.group
+        );
+        for _ in self.index..index {
+            self.rng.jump();
+        }
+        self.index = index;
+        Stream {
+            rng: self.rng.clone(),
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -106,5 +146,15 @@ mod tests {
         assert_eq!(a, b);
         assert_ne!(a[0], c);
         assert_ne!(c, d);
+    }
+
+    #[test]
+    fn stream_seq_matches_stream_new() {
+        let mut seq = StreamSeq::new(11, TermId::GaussMarkov(0));
+        for i in [0, 1, 2, 5, 9] {
+            let mut a = seq.at(TermId::GaussMarkov(i));
+            let mut b = Stream::new(11, TermId::GaussMarkov(i));
+            assert_eq!(a.normal().to_bits(), b.normal().to_bits(), "index {i}");
+        }
     }
 }

@@ -171,6 +171,12 @@ pub(super) fn eval_primary(p: Pair<'_, Rule>, src: &str, depth: usize) -> Result
                     if !v.is_finite() {
                         return Err(not_finite(span));
                     }
+                    if v == 0.0 && x != 0.0 {
+                        return Err(err(
+                            span,
+                            "value is too small (it underflows to 0 in SI units)",
+                        ));
+                    }
                     Ok(Ev::constant(v, unit.dim(), span))
                 }
             }

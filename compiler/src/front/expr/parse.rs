@@ -193,5 +193,9 @@ pub(super) fn parse_number(p: &Pair<'_, Rule>) -> Result<f64, ExprError> {
     if !x.is_finite() {
         return Err(err(span, "number is too large (not finite in f64)"));
     }
+    let mantissa = p.as_str().split(['e', 'E']).next().unwrap_or("");
+    if x == 0.0 && mantissa.bytes().any(|b| matches!(b, b'1'..=b'9')) {
+        return Err(err(span, "number is too small (it underflows to 0 in f64)"));
+    }
     Ok(x)
 }
