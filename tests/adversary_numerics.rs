@@ -16,7 +16,8 @@ fn spec(noise: &str, adc: &str, scene: &str) -> String {
     )
 }
 
-const SCENE: &str = "    sample_rate: 1 kHz\n    duration: 0.01 s\n    rate: static\n    ambient: 25 degC";
+const SCENE: &str =
+    "    sample_rate: 1 kHz\n    duration: 0.01 s\n    rate: static\n    ambient: 25 degC";
 const ARW: &str = "    arw: 0.02 deg/sqrt(h)";
 
 /// The rendered errors of a spec that must not check.
@@ -47,7 +48,10 @@ fn csv_profile_check_is_linear_in_rows() {
     );
     let e = errors(&src, dir.path());
     // The line number of the last row is still right (header is line 1).
-    assert!(e.contains(&format!("line {}: value `oops`", rows + 1)), "{e}");
+    assert!(
+        e.contains(&format!("line {}: value `oops`", rows + 1)),
+        "{e}"
+    );
 }
 
 // --- 10: gauss_markov setup linear, term count capped
@@ -68,12 +72,19 @@ fn gauss_markov_term_count_is_capped() {
     };
     let e = errors(&spec(&terms(max + 1), "0.1 mV", SCENE), Path::new("."));
     assert!(
-        e.contains(&format!("has {} terms; a model may have at most {max}", max + 1)),
+        e.contains(&format!(
+            "has {} terms; a model may have at most {max}",
+            max + 1
+        )),
         "{e}"
     );
     assert!(e.contains("t.yaml:7:7"), "{e}");
     // At the cap the model checks and simulates.
-    let ok = compile_str("t.yaml", &spec(&terms(max), "0.1 mV", SCENE), Path::new("."));
+    let ok = compile_str(
+        "t.yaml",
+        &spec(&terms(max), "0.1 mV", SCENE),
+        Path::new("."),
+    );
     assert!(ok.is_ok(), "{}", ok.err().unwrap());
 }
 
@@ -147,7 +158,18 @@ fn nonzero_literal_that_underflows_is_an_error() {
     );
     assert!(e.contains("underflows to 0 in SI units"), "{e}");
     // An honest zero is still a zero.
-    assert!(compile_str("t.yaml", &spec("    arw: 0.0e-400 deg/sqrt(h)\n    rrw: 1 deg/h/sqrt(h)", "0.1 mV", SCENE), Path::new(".")).is_ok());
+    assert!(
+        compile_str(
+            "t.yaml",
+            &spec(
+                "    arw: 0.0e-400 deg/sqrt(h)\n    rrw: 1 deg/h/sqrt(h)",
+                "0.1 mV",
+                SCENE
+            ),
+            Path::new(".")
+        )
+        .is_ok()
+    );
 }
 
 // --- 14: check refuses everything later stages refuse
@@ -212,7 +234,44 @@ fn check_and_sim_agree_on_the_sample_count() {
         .arg(&out_csv)
         .output()
         .unwrap();
-    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let rows = std::fs::read_to_string(&out_csv).unwrap().lines().count() - 1;
     assert_eq!(rows, 2);
+}
+
+// --- 17: YAML 1.2 core schema
+
+#[test]
+fn yaml_yes_and_no_are_strings_not_booleans() {
+    // A scene named `no` stays `no` (YAML 1.1 made it `false`).
+    let src = spec(ARW, "0.1 mV", SCENE).replace("\n  s:\n", "\n  no:\n");
+    let ir = compile_str("t.yaml", &src, Path::new(".")).unwrap().ir;
+    assert_eq!(ir.scenes[0].name, "no");
+}
+
+#[test]
+fn yaml_cr_only_line_endings_give_the_right_line() {
+    let src = spec("    arw: 0.02 deg/sqrt(hh)", "0.1 mV", SCENE).replace('\n', "\r");
+    let e = errors(&src, Path::new("."));
+    assert!(e.contains("t.yaml:6:"), "{e}");
+}
+
+#[test]
+fn yaml_tags_are_refused() {
+    for tagged in [
+        "!!binary MC4wMiBkZWcvc3FydChoKQ==",
+        "!unit 0.02 deg/sqrt(h)",
+    ] {
+        let src = spec(&format!("    arw: {tagged}"), "0.1 mV", SCENE);
+        let e = errors(&src, Path::new("."));
+        assert!(
+            e.contains("is not allowed in a spec") && e.contains("t.yaml:6:"),
+            "{e}"
+        );
+    }
 }

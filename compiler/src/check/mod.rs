@@ -30,6 +30,9 @@ pub const FORMAT_VERSION: u32 = 1;
 /// Check a spec's text. `file` names it in messages; CSV paths are relative to `base_dir`.
 /// Returns the IR (if there were no errors) and all diagnostics, sorted.
 pub fn check(file: &str, src: &str, base_dir: &Path) -> (Option<Ir>, Diagnostics) {
+    // A lone CR is a line break in YAML 1.2; as LF (same length, so every byte span holds)
+    // the diagnostics count lines as the parser does. CRLF is left as it is.
+    let src = &lone_cr_as_lf(src);
     let mut ctx = Ctx::new(file, src);
     let ir = match syntax::parse(file, src) {
         Ok(root) => check_root(&mut ctx, &root, base_dir),
@@ -45,6 +48,20 @@ pub fn check(file: &str, src: &str, base_dir: &Path) -> (Option<Ir>, Diagnostics
     } else {
         (ir, diags)
     }
+}
+
+/// `src` with every CR that is not followed by LF replaced by LF.
+fn lone_cr_as_lf(src: &str) -> std::borrow::Cow<'_, str> {
+    let b = src.as_bytes();
+    let lone = |i: usize| b[i] == b'\r' && b.get(i + 1) != Some(&b'\n');
+    if !(0..b.len()).any(lone) {
+        return src.into();
+    }
+    let out: Vec<u8> = (0..b.len())
+        .map(|i| if lone(i) { b'\n' } else { b[i] })
+        .collect();
+    // Only an ASCII byte changed, so the text is still UTF-8.
+    String::from_utf8(out).expect("UTF-8 kept").into()
 }
 
 const TOP_KEYS: &[&str] = &[

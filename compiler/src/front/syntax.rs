@@ -137,8 +137,10 @@ impl<'de> Visitor<'de> for RawVisitor {
     fn visit_string<E: de::Error>(self, v: String) -> Result<Raw, E> {
         Ok(Raw::Str(v))
     }
-    fn visit_bytes<E: de::Error>(self, v: &[u8]) -> Result<Raw, E> {
-        Ok(Raw::Str(String::from_utf8_lossy(v).into_owned()))
+    fn visit_bytes<E: de::Error>(self, _: &[u8]) -> Result<Raw, E> {
+        Err(E::custom(
+            "binary values (`!!binary`) have no meaning in a spec; write the value as text",
+        ))
     }
     fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Raw, A::Error> {
         let mut out = Vec::new();
@@ -232,8 +234,13 @@ pub fn parse(file: &str, src: &str) -> Result<Node, Box<Diagnostic>> {
         ));
     }
     // Duplicate keys reach the checker, which reports them with both positions.
+    reject_tags(file, src)?;
+    // YAML 1.2 core schema: only true/false are booleans (`yes`, `no`, `on`, `off` are strings);
+    // tags the core schema does not define are refused, and so is `!!binary` (visit_bytes).
     let options = serde_saphyr::options! {
         duplicate_keys: serde_saphyr::DuplicateKeyPolicy::PassThrough,
+        strict_booleans: true,
+        reject_unsupported_tags: true,
     };
     let raw: Spanned<Raw> = match serde_saphyr::from_str_with_options(src, options) {
         Ok(r) => r,
@@ -248,6 +255,34 @@ pub fn parse(file: &str, src: &str) -> Result<Node, Box<Diagnostic>> {
         }
     };
     Ok(resolve(src, raw))
+}
+
+/// A spec has no use for YAML tags, and serde would decode (`!!binary`) or drop (`!foo`)
+/// them silently: the first tagged node is an error. serde-saphyr's parser gives the events;
+/// a syntax error is left to the main parse, which reports it.
+fn reject_tags(file: &str, src: &str) -> Result<(), Box<Diagnostic>> {
+    use granit_parser::{Event, Parser};
+    for ev in Parser::new_from_str(src) {
+        let Ok((ev, span)) = ev else { return Ok(()) };
+        let tag = match &ev {
+            Event::Scalar(_, _, _, t)
+            | Event::SequenceStart(_, _, t)
+            | Event::MappingStart(_, _, t) => t,
+            _ => continue,
+        };
+        if let Some(tag) = tag {
+            let at = span.start.byte_offset().unwrap_or(0).min(src.len());
+            return Err(Box::new(
+                Diagnostic::error(
+                    file,
+                    at..at,
+                    format!("YAML tag `{tag}` is not allowed in a spec"),
+                )
+                .with_note("a spec is plain YAML 1.2: write the value without a tag"),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// serde-saphyr's message without its own snippet and location suffix (we render those).
@@ -301,5 +336,34 @@ mod tests {
         let _ = parse("t.yaml", "\u{0}\u{1}\u{2}:::\t- [");
         let _ = parse("t.yaml", "- a\n- b\n");
         let _ = parse("t.yaml", "&a [*a]");
+    }
+
+    #[test]
+    fn yes_and_no_are_strings_as_in_yaml_1_2() {
+        let n = p("a: yes\nno: off\nc: true\n");
+        let m = n.as_map().unwrap();
+        assert_eq!(m[0].1.kind, Kind::Str("yes".into()));
+        assert_eq!(m[1].0.kind, Kind::Str("no".into()));
+        assert_eq!(m[1].1.kind, Kind::Str("off".into()));
+        assert_eq!(m[2].1.kind, Kind::Bool(true));
+    }
+
+    #[test]
+    fn binary_and_unknown_tags_are_refused() {
+        for src in [
+            "a: !!binary aGVsbG8=\n",
+            "a: !mytag 3\n",
+            "a: !!python/object x\n",
+        ] {
+            let d = parse("t.yaml", src).expect_err(src);
+            assert!(
+                d.message.contains("is not allowed in a spec"),
+                "{src}: {d:?}"
+            );
+            assert!(
+                d.span.start >= 3 && d.span.start < src.len(),
+                "{src}: {d:?}"
+            );
+        }
     }
 }
