@@ -18,5 +18,6 @@ pub use types::{
     SineComponent, Thermal, TurnOn,
 };
 pub use validate::{
-    MAX_AMBIENT_K, MAX_GAUSS_MARKOV_TERMS, SceneTiming, SimError, validate_scene, validate_simulator,
+    MAX_AMBIENT_K, MAX_GAUSS_MARKOV_TERMS, SceneTiming, SimError, validate_scene,
+    validate_simulator,
 };
