@@ -275,3 +275,61 @@ fn yaml_tags_are_refused() {
         );
     }
 }
+
+// --- 16: compare refuses what cannot be compared; unresolvable CI levels are errors
+
+/// Run `sagnac compare` on a recording with `u_v` samples `u` at 1 kHz; (exit code, stderr).
+fn compare(u: &[f64], extra: &[&str]) -> (Option<i32>, String) {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("s.yaml");
+    std::fs::write(&p, spec(ARW, "0.1 mV", SCENE)).unwrap();
+    let mut csv = String::from("t_s,u_v\n");
+    for (i, x) in u.iter().enumerate() {
+        csv.push_str(&format!("{},{x}\n", i as f64 * 1e-3));
+    }
+    let r = dir.path().join("r.csv");
+    std::fs::write(&r, csv).unwrap();
+    let out = sagnac()
+        .arg("compare")
+        .arg(&p)
+        .arg(&r)
+        .args(["--scene", "s"])
+        .args(extra)
+        .output()
+        .unwrap();
+    (
+        out.status.code(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn compare_refuses_a_recording_too_short_to_compare() {
+    let (code, err) = compare(&[0.1, 0.2, 0.3], &[]);
+    assert_eq!(code, Some(1), "{err}");
+    assert!(err.contains("at least 8"), "{err}");
+}
+
+#[test]
+fn compare_refuses_a_constant_recording() {
+    let (code, err) = compare(&[0.5; 1000], &[]);
+    assert_eq!(code, Some(1), "{err}");
+    assert!(err.contains("nothing to compare"), "{err}");
+}
+
+#[test]
+fn ci_levels_the_chi2_inverse_cannot_resolve_are_errors() {
+    let noise: Vec<f64> = (0..1000)
+        .map(|i| ((i * 7919) % 1000) as f64 * 1e-7)
+        .collect();
+    let (code, err) = compare(&noise, &["--ci", "0.9999999999999999"]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("cannot resolve"), "{err}");
+    let out = sagnac()
+        .args(["allan", "r.csv", "--ci", "0.9999999999999999"])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("cannot resolve"), "{err}");
+}

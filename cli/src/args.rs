@@ -129,10 +129,27 @@ pub fn parse_taus(s: &str) -> Result<TauSet, String> {
     }
 }
 
-/// `--ci`: a probability in (0, 1).
+/// `--ci`: a probability in (0, 1) whose interval the χ² inverse resolves: both tail
+/// probabilities `p/2` and `1 − p/2` (p = 1 − level) distinct from 0 and 1 in f64, and
+/// finite, positive interval factors from 1 to 10⁹ degrees of freedom.
 pub fn parse_level(s: &str) -> Result<f64, String> {
     match s.parse::<f64>() {
-        Ok(v) if v > 0.0 && v < 1.0 => Ok(v),
+        Ok(v) if v > 0.0 && v < 1.0 => {
+            let p = 1.0 - v;
+            let resolved = p / 2.0 > 0.0
+                && 1.0 - p / 2.0 < 1.0
+                && [1.0, 2.0, 10.0, 1e3, 1e6, 1e9].iter().all(|&nu| {
+                    let (lo, hi) = sagnac_runtime::analysis::ci_factors(nu, p);
+                    lo.is_finite() && hi.is_finite() && lo > 0.0 && hi >= lo
+                });
+            if resolved {
+                Ok(v)
+            } else {
+                Err(format!(
+                    "`{s}` is too close to 1: the χ² inverse cannot resolve its interval (use at most 0.999999)"
+                ))
+            }
+        }
         _ => Err(format!("`{s}` must be a probability in (0, 1), e.g. 0.95")),
     }
 }
@@ -159,6 +176,9 @@ mod tests {
         assert!(parse_taus("1,-2").unwrap_err().starts_with("`-2`"));
         assert_eq!(parse_level("0.95").unwrap(), 0.95);
         assert!(parse_level("1").is_err());
+        assert!(parse_level("0.999999").is_ok());
+        let e = parse_level("0.9999999999999999").unwrap_err();
+        assert!(e.contains("cannot resolve"), "{e}");
     }
 
     #[test]

@@ -47,7 +47,7 @@ pub struct Args {
     #[command(flatten)]
     columns: OutputColumns,
     /// Two-sided level of the intervals and the verdict.
-    #[arg(long, default_value_t = 0.95)]
+    #[arg(long, default_value_t = 0.95, value_parser = crate::args::parse_level)]
     ci: f64,
 }
 

@@ -154,6 +154,14 @@ pub fn compare_rates(
     level: f64,
     windows_s: &[f64],
 ) -> Result<RateComparison, AnalysisError> {
+    // Two octaves (m = 1, 2 with 4·m ≤ N) at least.
+    const MIN_SAMPLES: usize = 8;
+    if a.len().min(b.len()) < MIN_SAMPLES {
+        return Err(AnalysisError::TooShort {
+            n: a.len().min(b.len()),
+            needed: MIN_SAMPLES,
+        });
+    }
     let windows = windows_s
         .iter()
         .map(|&w_s| {
@@ -181,7 +189,12 @@ pub fn compare_rates(
                 inside: lr.abs() <= bound,
             }
         })
-        .collect();
+        .collect::<Vec<_>>();
+    if verdicts.is_empty() {
+        return Err(AnalysisError::BadOption(
+            "nothing to compare: no octave τ has a positive deviation in both records (is one of them constant?)".into(),
+        ));
+    }
     Ok(RateComparison {
         windows,
         a: pa,
