@@ -12,6 +12,8 @@ pub enum Error {
     Usage(String),
     /// Reading, writing or an internal failure (exit 3).
     Io(String),
+    /// The reader of stdout closed the pipe (`sagnac … | head`): stop quietly (exit 0).
+    StdoutClosed,
     /// The compiler's diagnostics are already printed (exit 1; 3 when the spec could not be
     /// read at all).
     Diagnosed {
@@ -25,6 +27,7 @@ impl Error {
     pub fn exit_code(&self) -> u8 {
         match self {
             Error::Input(_) | Error::Diagnosed { unreadable: false } => 1,
+            Error::StdoutClosed => 0,
             Error::Usage(_) => 2,
             Error::Io(_) | Error::Diagnosed { unreadable: true } => 3,
         }
@@ -34,7 +37,7 @@ impl Error {
     pub fn message(&self) -> Option<&str> {
         match self {
             Error::Input(m) | Error::Usage(m) | Error::Io(m) => Some(m),
-            Error::Diagnosed { .. } => None,
+            Error::Diagnosed { .. } | Error::StdoutClosed => None,
         }
     }
 }
@@ -61,7 +64,9 @@ pub fn exit(result: Result<()>) -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             if let Some(m) = e.message() {
-                eprintln!("error: {m}");
+                // Not eprintln!: it panics when stderr is closed too.
+                use std::io::Write as _;
+                let _ = writeln!(std::io::stderr(), "error: {m}");
             }
             ExitCode::from(e.exit_code())
         }
@@ -80,5 +85,7 @@ mod tests {
         assert_eq!(Error::Diagnosed { unreadable: false }.exit_code(), 1);
         assert_eq!(Error::Diagnosed { unreadable: true }.exit_code(), 3);
         assert_eq!(Error::Diagnosed { unreadable: true }.message(), None);
+        assert_eq!(Error::StdoutClosed.exit_code(), 0);
+        assert_eq!(Error::StdoutClosed.message(), None);
     }
 }

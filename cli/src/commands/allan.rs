@@ -2,7 +2,6 @@
 //! optional noise fit (Q, N, B, K, R) and an SVG plot.
 
 use std::fmt::Write as _;
-use std::io::Write as _;
 use std::path::PathBuf;
 
 use sagnac_runtime::analysis::{self, AllanPoint, Kind, NoiseFit, NoiseSpec, ONE_SIGMA, TauSet};
@@ -11,7 +10,7 @@ use serde::Serialize;
 use crate::args::{SampledColumn, parse_level, parse_taus};
 use crate::error::{Error, Result, writing};
 use crate::io::recording::{Loaded, ReadOptions, load_theta};
-use crate::io::{atomic, plot};
+use crate::io::{atomic, plot, stdout};
 use crate::spec::file_name;
 use crate::steps::noise::{self, fit_table};
 
@@ -223,11 +222,7 @@ pub fn run(args: Args) -> Result<()> {
         .map_err(Error::Io)?;
         atomic::write(path, svg.as_bytes()).map_err(|e| writing(path, e))?;
     }
-    let mut stdout = std::io::stdout().lock();
-    stdout
-        .write_all(out.as_bytes())
-        .and_then(|_| stdout.flush())
-        .map_err(|e| Error::Io(format!("writing stdout: {e}")))
+    stdout::print(&out)
 }
 
 fn noise_name(alpha: i32) -> &'static str {

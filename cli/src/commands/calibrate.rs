@@ -10,8 +10,8 @@ use sagnac_runtime::calibrate::{self, CalibError, Options, Recording};
 
 use crate::args::{ColumnSel, OutputColumns, RateUnit, TemperatureColumn};
 use crate::error::{Error, Result, writing};
-use crate::io::atomic;
 use crate::io::columns::load_columns;
+use crate::io::{atomic, stdout};
 use crate::spec::{file_name, load_spec, not_an_input};
 use crate::steps::thermal::report;
 
@@ -118,7 +118,7 @@ pub fn run(args: Args) -> Result<()> {
         CalibError::Input(m) => Error::Input(format!("{shown}: {m}")),
         CalibError::Inseparable { message, .. } => Error::Input(format!("{shown}: {message}")),
     })?;
-    print!("{}", report(&shown, &cal));
+    stdout::print(&report(&shown, &cal))?;
     if let Some(out) = &args.out {
         let fit = thermal_fit(&cal, tau_warmup);
         let note = format!(
@@ -130,7 +130,7 @@ pub fn run(args: Args) -> Result<()> {
         let text =
             emit::apply(&args.spec.display().to_string(), &src, base, &edits).map_err(Error::Io)?;
         atomic::write(out, text.as_bytes()).map_err(|e| writing(out, e))?;
-        println!("wrote {}", out.display());
+        stdout::print(&format!("wrote {}\n", out.display()))?;
     }
     Ok(())
 }

@@ -4,6 +4,7 @@
 use std::path::PathBuf;
 
 use crate::error::Result;
+use crate::io::stdout;
 use crate::spec;
 use crate::summary::summary;
 
@@ -69,11 +70,12 @@ pub struct Args {
 pub fn run(args: Args) -> Result<()> {
     let checked = spec::compile(&args.spec, args.color.enabled())?;
     if args.ir {
-        print!("{}", checked.ir);
+        stdout::print(&checked.ir.to_string())
     } else if !args.quiet {
-        print!("{}", summary(&checked.ir));
+        stdout::print(&summary(&checked.ir))
+    } else {
+        Ok(())
     }
-    Ok(())
 }
 
 #[cfg(test)]

@@ -15,6 +15,7 @@ use std::path::PathBuf;
 use crate::args::{DEG_H, OutputColumns};
 use crate::error::{Error, Result};
 use crate::io::columns::load_columns;
+use crate::io::stdout;
 use crate::number::fmt4;
 use crate::spec::{load_spec, not_an_input};
 use crate::steps::comparison::{compare_rates, simulate_output};
@@ -112,12 +113,12 @@ pub fn run(args: Args) -> Result<()> {
     let to_rate = |u: &f64| u / s0 * DEG_H;
     let rec: Vec<f64> = data.cols[0].iter().map(to_rate).collect();
     let sim: Vec<f64> = sim.iter().map(to_rate).collect();
-    println!(
-        "# {} vs {} scene `{name}` (seed {seed}), {n} samples at {} Hz",
+    stdout::print(&format!(
+        "# {} vs {} scene `{name}` (seed {seed}), {n} samples at {} Hz\n",
         args.recording.display(),
         args.spec.display(),
         fmt4(fs)
-    );
+    ))?;
     let c = compare_rates(
         &rec,
         &sim,
@@ -127,8 +128,7 @@ pub fn run(args: Args) -> Result<()> {
         args.plot.as_deref(),
         args.series_plot.as_deref(),
     )?;
-    print!("{}", c.text);
-    Ok(())
+    stdout::print(&c.text)
 }
 
 #[cfg(test)]

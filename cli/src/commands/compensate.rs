@@ -11,8 +11,8 @@ use sagnac_runtime::model::GyroModel;
 
 use crate::args::{ColumnSel, DEG, DEG_H, OutputColumns, TemperatureColumn};
 use crate::error::{Error, Result, writing};
-use crate::io::atomic;
 use crate::io::columns::{Columns, load_columns};
+use crate::io::{atomic, stdout};
 use crate::number::fmt4;
 use crate::spec::{load_spec, not_an_input};
 use crate::steps::compensation::{compensate_all, compensator, error_vs_truth};
@@ -98,9 +98,9 @@ pub fn run(args: Args) -> Result<()> {
         csv_bytes(&data.t, &rate, &flags)
     };
     atomic::write(&args.out, &bytes).map_err(|e| writing(&args.out, e))?;
-    print!("{}", summary(&model, &data, &rate, &flags));
-    println!("wrote {}", args.out.display());
-    Ok(())
+    let mut text = summary(&model, &data, &rate, &flags);
+    let _ = writeln!(text, "wrote {}", args.out.display());
+    stdout::print(&text)
 }
 
 fn npy_bytes(t: &[f64], rate: &[f64], flags: &[Flags]) -> std::io::Result<Vec<u8>> {

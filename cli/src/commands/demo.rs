@@ -128,7 +128,8 @@ struct Demo {
 
 impl Demo {
     fn say(&mut self, line: String) {
-        println!("{line}");
+        // The demo's product is its folder: a closed stdout only silences the log.
+        let _ = crate::io::stdout::print(&format!("{line}\n"));
         self.summary.push_str(&line);
         self.summary.push('\n');
     }

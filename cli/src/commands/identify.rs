@@ -11,8 +11,8 @@ use sagnac_runtime::analysis::NoiseFit;
 
 use crate::args::{DEG, SampledColumn};
 use crate::error::{Error, Result, writing};
-use crate::io::atomic;
 use crate::io::recording::{ReadOptions, load_theta};
+use crate::io::{atomic, stdout};
 use crate::number::fmt4;
 use crate::spec::{file_name, load_spec, not_an_input};
 use crate::steps::noise::{identify_theta, report};
@@ -99,10 +99,10 @@ pub fn run(args: Args) -> Result<()> {
         rec.samples,
         fmt4(1.0 / rec.dt)
     );
-    print!("{}", report(&header, &fit));
+    stdout::print(&report(&header, &fit))?;
     if let (Some(out), Some((_, src)), Some(spec_path)) = (&args.out, &spec, &args.spec) {
         write_spec(spec_path, src, &fit, out, &file_name(&args.recording))?;
-        println!("wrote {}", out.display());
+        stdout::print(&format!("wrote {}\n", out.display()))?;
     }
     Ok(())
 }

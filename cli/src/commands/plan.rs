@@ -38,10 +38,7 @@ pub fn run(args: Args) -> Result<()> {
             "cannot plan scene `{}`: {e}",
             args.scene
         ))),
-        Some(Ok(plan)) => {
-            print!("{plan}");
-            Ok(())
-        }
+        Some(Ok(plan)) => crate::io::stdout::print(&plan.to_string()),
     }
 }
 

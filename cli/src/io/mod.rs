@@ -1,7 +1,9 @@
 //! Files in and out: recordings (CSV and `.npy`), the checked columns the loop commands take
-//! from them, atomic writes, and the SVG plots.
+//! from them, atomic writes, the SVG plots
+//! and stdout (quiet on a closed pipe).
 
 pub mod atomic;
 pub mod columns;
 pub mod plot;
 pub mod recording;
+pub mod stdout;

@@ -135,7 +135,8 @@ impl Compensator {
             temp = self.last_temp_k;
         }
         let tdot = est.push(temp);
-        if !est.ready() {
+        // A model without Ṫ terms does not use Ṫ: no warm-up to flag (as generated code).
+        if !est.ready() && th.uses_tdot() {
             flags.insert(Flags::TDOT_WARMUP);
         }
         if temp < *lo || temp > *hi {

@@ -71,6 +71,11 @@ impl ThermalCoeffs {
         }
     }
 
+    /// The model has a Ṫ term (b_Ṫ or ΔS_Ṫ not identically zero), so Ṫ must be estimated.
+    pub fn uses_tdot(&self) -> bool {
+        self.bias_tdot.len > 0 || self.sf_tdot.len > 0
+    }
+
     /// `s · (1 + ΔS_T(dT)) · (1 + ΔS_Ṫ(Ṫ))`, absent factors skipped.
     #[inline(always)]
     pub fn scale(&self, mut s: f64, dt_k: f64, tdot: f64) -> f64 {
