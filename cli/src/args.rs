@@ -19,7 +19,7 @@ pub struct SampledColumn {
     #[arg(long)]
     pub column: Option<ColumnSel>,
     /// Sample rate in Hz (default: from the t_s column).
-    #[arg(long)]
+    #[arg(long, value_parser = parse_rate)]
     pub rate: Option<f64>,
     /// Multiply every sample by X first (a number or a fraction such as 1/0.007).
     #[arg(long, default_value = "1", value_parser = parse_scale)]
@@ -107,6 +107,18 @@ pub fn parse_scale(s: &str) -> Result<f64, String> {
     }
 }
 
+/// `--rate`: a sample rate in Hz, finite and > 0. A value parser like `--scale`'s, so the
+/// same mistake (`--rate 0`, `--scale 0`) is the same usage error (exit 2).
+pub fn parse_rate(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+        Ok(_) => Err(format!(
+            "the sample rate must be finite and > 0 Hz, got {s}"
+        )),
+        Err(_) => Err(format!("`{s}` is not a sample rate in Hz")),
+    }
+}
+
 /// `--taus`: octave, decade, all, or a comma-separated list of positive τ in seconds.
 pub fn parse_taus(s: &str) -> Result<TauSet, String> {
     match s.trim() {
@@ -147,6 +159,10 @@ mod tests {
         assert_eq!(parse_scale("1/4").unwrap(), 0.25);
         assert!(parse_scale("0").is_err());
         assert!(parse_scale("a/b").unwrap_err().contains("not a number"));
+        assert_eq!(parse_rate("100").unwrap(), 100.0);
+        for bad in ["0", "-1", "inf", "nan", "x"] {
+            assert!(parse_rate(bad).is_err(), "{bad}");
+        }
     }
 
     #[test]

@@ -13,6 +13,38 @@ pub fn auto_color() -> bool {
     std::io::stderr().is_terminal() && std::env::var_os("NO_COLOR").is_none()
 }
 
+/// "no scene `NAME` in SPEC": with "did you mean" when a scene's name is a plausible typo of
+/// it, and the list of the scenes.
+pub fn no_scene(name: &str, spec: &Path, ir: &sagnac_compiler::Ir) -> Error {
+    let names: Vec<&str> = ir.scene_names().collect();
+    let mut m = format!("no scene `{name}` in {}", spec.display());
+    if let Some(s) = closest(name, &names) {
+        m.push_str(&format!("; did you mean `{s}`?"));
+    }
+    if names.is_empty() {
+        m.push_str(" (the spec has no scenes)");
+    } else {
+        m.push_str(&format!(" (scenes: {})", names.join(", ")));
+    }
+    Error::Input(m)
+}
+
+/// The name of `names` closest to `name` if it is a plausible typo: equal ignoring case, or
+/// at most 1 edit away (2 for names of 6 characters or more).
+pub fn closest<'a>(name: &str, names: &[&'a str]) -> Option<&'a str> {
+    let lower = name.to_lowercase();
+    if let Some(n) = names.iter().find(|n| n.to_lowercase() == lower) {
+        return Some(n);
+    }
+    let limit = if name.chars().count() >= 6 { 2 } else { 1 };
+    names
+        .iter()
+        .map(|n| (strsim::levenshtein(&lower, &n.to_lowercase()), *n))
+        .filter(|(d, _)| *d <= limit)
+        .min_by_key(|(d, _)| *d)
+        .map(|(_, n)| n)
+}
+
 /// The failure for diagnostics already printed: exit 3 when the spec could not be read.
 pub fn diagnosed(d: &Diagnostics) -> Error {
     let unreadable = d.len() == 1

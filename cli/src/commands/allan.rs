@@ -101,6 +101,9 @@ pub struct Args {
     /// Worker threads (0 = all cores); the results do not depend on it.
     #[arg(long, default_value_t = 0)]
     threads: usize,
+    /// Run a τ set even when it is estimated to take more than a minute (refused otherwise).
+    #[arg(long)]
+    force: bool,
 }
 
 /// What the analysis found: the displayed points and the fit (with `--fit`).
@@ -109,14 +112,38 @@ struct Analysis {
     fit: Option<NoiseFit>,
 }
 
+/// `--taus` as averaging factors, with the time estimate and its refusal for every τ set
+/// (`--force` skips it; `all` under `--force` is every m up to the estimator's limit).
+fn resolve(
+    args: &Args,
+    n_rate: usize,
+    dt: f64,
+    kind: Kind,
+) -> Result<Vec<usize>, analysis::AnalysisError> {
+    let set = match (&args.taus, args.force) {
+        (TauSet::All, true) => TauSet::Factors((1..=analysis::max_m(kind, n_rate)).collect()),
+        (s, _) => s.clone(),
+    };
+    let ms = analysis::resolve_taus(&set, n_rate, dt, kind)?;
+    if !args.force {
+        analysis::check_time(kind, n_rate, &ms)?;
+    }
+    Ok(ms)
+}
+
 /// The deviations at `--taus` with intervals; with `--fit`, the two-round fit on octave τ and
 /// the intervals from the fitted model's noise types.
 fn analyse(args: &Args, rec: &Loaded) -> Result<Analysis> {
     let shown = args.file.display().to_string();
-    let input = |e: analysis::AnalysisError| Error::Input(format!("{shown}: {e}"));
+    let input = |e: analysis::AnalysisError| match e {
+        analysis::AnalysisError::TooSlow { .. } => {
+            Error::Input(format!("{shown}: {e}, or --force to run it anyway"))
+        }
+        e => Error::Input(format!("{shown}: {e}")),
+    };
     let kind: Kind = args.kind.into();
     let n_rate = rec.theta.len_rate();
-    let ms = analysis::resolve_taus(&args.taus, n_rate, rec.dt, kind).map_err(input)?;
+    let ms = resolve(args, n_rate, rec.dt, kind).map_err(input)?;
     let compute = |ms: &[usize]| match args.stride {
         Some(s) => analysis::deviations_strided(&rec.theta, kind, ms, args.threads, s),
         None => analysis::deviations(&rec.theta, kind, ms, args.threads),

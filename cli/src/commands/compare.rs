@@ -14,7 +14,7 @@ use std::path::PathBuf;
 
 use crate::args::{DEG_H, OutputColumns};
 use crate::error::{Error, Result};
-use crate::io::columns::load_columns;
+use crate::io::columns::{load_columns, load_columns_at_rate};
 use crate::io::stdout;
 use crate::number::fmt4;
 use crate::spec::{load_spec, not_an_input};
@@ -23,8 +23,8 @@ use crate::steps::comparison::{compare_rates, simulate_output};
 /// `sagnac compare`'s arguments.
 #[derive(clap::Args, Debug)]
 #[command(after_help = "\
-Recording: CSV or .npy with a time column and the gyro output in volts (as `sagnac sim` \
-writes; --output picks the column). Both outputs are compared as rate, u/S0 in deg/h.
+Recording: CSV or .npy with a time column (or --rate HZ) and the gyro output in volts (as \
+`sagnac sim` writes; --output picks the column). Both outputs are compared as rate, u/S0 in deg/h.
 
 Exit codes: 0 ok, 1 bad input, 2 usage, 3 I/O failure.")]
 pub struct Args {
@@ -47,6 +47,9 @@ pub struct Args {
     seed: Option<u64>,
     #[command(flatten)]
     columns: OutputColumns,
+    /// Sample rate in Hz, for a recording without a time column (--time is then not read).
+    #[arg(long, value_parser = crate::args::parse_rate)]
+    rate: Option<f64>,
     /// Two-sided level of the intervals and the verdict.
     #[arg(long, default_value_t = 0.95)]
     ci: f64,
@@ -82,16 +85,16 @@ pub fn run(args: Args) -> Result<()> {
     let ir = &checked.ir;
     let model = ir.model();
     let name = scene_name(&args, ir)?;
-    let data = load_columns(
-        &args.recording,
-        &args.columns.time,
-        &[("output", &args.columns.output)],
-    )?;
+    let wanted = [("output", &args.columns.output)];
+    let data = match args.rate {
+        Some(hz) => load_columns_at_rate(&args.recording, hz, &wanted)?,
+        None => load_columns(&args.recording, &args.columns.time, &wanted)?,
+    };
     let n = data.t.len();
     let duration = n as f64 * data.dt;
     let scene = ir
         .scene_with_duration(&name, duration)
-        .ok_or_else(|| Error::Input(format!("no scene `{name}` in {}", args.spec.display())))?
+        .ok_or_else(|| crate::spec::no_scene(&name, &args.spec, ir))?
         .map_err(Error::Input)?;
     let fs = 1.0 / data.dt;
     if ((scene.sample_rate_hz - fs) / fs).abs() > 1e-6 {

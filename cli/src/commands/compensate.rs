@@ -80,16 +80,23 @@ pub fn run(args: Args) -> Result<()> {
     let npy = is_npy(&args.out)?;
     let (checked, _) = load_spec(&args.spec)?;
     let model = checked.ir.model();
-    let mut wanted: Vec<(&str, &ColumnSel)> = vec![
-        ("output", &args.columns.output),
-        ("temperature", &args.temperature.temperature),
-    ];
+    // Without a thermal model the temperature is not used, so it is not read (any column
+    // name is accepted and none is needed).
+    let thermal = model.thermal.is_some();
+    let mut wanted: Vec<(&str, &ColumnSel)> = vec![("output", &args.columns.output)];
+    if thermal {
+        wanted.push(("temperature", &args.temperature.temperature));
+    }
     if let Some(r) = &args.rate_column {
         wanted.push(("rate", r));
     }
-    let data = load_columns(&args.recording, &args.columns.time, &wanted)?;
+    let mut data = load_columns(&args.recording, &args.columns.time, &wanted)?;
     let unit = args.temperature.temp_unit;
-    let temp: Vec<f64> = data.cols[1].iter().map(|v| unit.to_k(*v)).collect();
+    let temp: Vec<f64> = if thermal {
+        data.cols.remove(1).iter().map(|v| unit.to_k(*v)).collect()
+    } else {
+        vec![f64::NAN; data.t.len()]
+    };
     let mut comp = compensator(&model, data.dt, args.tdot_window).map_err(Error::Input)?;
     let (rate, flags) = compensate_all(&mut comp, &data.cols[0], &temp);
     let bytes = if npy {
@@ -136,7 +143,8 @@ fn summary(model: &GyroModel, data: &Columns, rate: &[f64], flags: &[Flags]) -> 
     if model.thermal.is_none() {
         s.push_str("the spec has no thermal model: rate = u/S0\n");
     }
-    if let Some(truth) = data.cols.get(2) {
+    // cols: output, then the truth with --rate-column (the temperature is taken out).
+    if let Some(truth) = data.cols.get(1) {
         let s0 = model.scale_factor_v_per_rad_s;
         let truth: Vec<f64> = truth.iter().map(|w| w / DEG).collect();
         let (raw, comp) = error_vs_truth(&data.cols[0], rate, flags, &truth, s0, data.dt);
@@ -170,10 +178,10 @@ mod tests {
         let data = Columns {
             t: (0..n).map(|i| i as f64).collect(),
             // Output of a perfect gyro at 1 deg/s, temperature at the reference.
-            cols: vec![vec![s0 / DEG; n], vec![25.0; n], truth_dps],
+            cols: vec![vec![s0 / DEG; n], truth_dps],
             dt: 1.0,
         };
-        let temp: Vec<f64> = data.cols[1].iter().map(|t| t + crate::args::C0).collect();
+        let temp = vec![25.0 + crate::args::C0; n];
         let mut comp = compensator(&model, data.dt, 120).unwrap();
         let (rate, flags) = compensate_all(&mut comp, &data.cols[0], &temp);
         let s = summary(&model, &data, &rate, &flags);

@@ -22,18 +22,7 @@ pub struct Args {
 pub fn run(args: Args) -> Result<()> {
     let checked = spec::compile(&args.spec, spec::auto_color())?;
     match sagnac_compiler::plan::plan_scene(&checked.ir, &args.scene) {
-        None => {
-            let names: Vec<&str> = checked.ir.scene_names().collect();
-            Err(Error::Input(format!(
-                "the spec has no scene `{}`; its scenes: {}",
-                args.scene,
-                if names.is_empty() {
-                    "none".to_owned()
-                } else {
-                    names.join(", ")
-                }
-            )))
-        }
+        None => Err(spec::no_scene(&args.scene, &args.spec, &checked.ir)),
         Some(Err(e)) => Err(Error::Input(format!(
             "cannot plan scene `{}`: {e}",
             args.scene
@@ -55,10 +44,7 @@ mod tests {
         let e = run(a).unwrap_err();
         assert_eq!(e.exit_code(), 1);
         let m = e.message().unwrap();
-        assert!(
-            m.starts_with("the spec has no scene `nowhere`; its scenes: "),
-            "{m}"
-        );
-        assert!(m.contains("static_day"), "{m}");
+        assert!(m.starts_with("no scene `nowhere` in "), "{m}");
+        assert!(m.contains("(scenes: static_day, "), "{m}");
     }
 }

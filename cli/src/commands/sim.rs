@@ -182,17 +182,7 @@ fn model_and_scene(args: &Args) -> Result<(GyroModel, Scene)> {
     }
     let ir = &checked.ir;
     let Some(scene) = ir.scene(&args.scene) else {
-        let names: Vec<&str> = ir.scene_names().collect();
-        let list = if names.is_empty() {
-            "the spec has no scenes".to_string()
-        } else {
-            format!("scenes: {}", names.join(", "))
-        };
-        return Err(Error::Input(format!(
-            "no scene `{}` in {} ({list})",
-            args.scene,
-            args.spec.display()
-        )));
+        return Err(crate::spec::no_scene(&args.scene, &args.spec, ir));
     };
     Ok((ir.model(), scene))
 }

@@ -71,6 +71,43 @@ pub fn columns_of(
     Ok(Columns { t, cols, dt })
 }
 
+/// [`load_columns`] for a recording without a time column, sampled at `rate_hz`
+/// (`compare --rate`): row i is at t = i / rate_hz.
+pub fn load_columns_at_rate(
+    path: &Path,
+    rate_hz: f64,
+    wanted: &[(&str, &ColumnSel)],
+) -> Result<Columns, Error> {
+    let shown = path.display().to_string();
+    let table = read_table(path)?;
+    if !(rate_hz.is_finite() && rate_hz > 0.0) {
+        return Err(Error::Usage(format!(
+            "the sample rate must be finite and > 0 Hz, got {rate_hz}"
+        )));
+    }
+    if table.rows() < 2 {
+        return Err(Error::Input(format!("{shown}: fewer than 2 data rows")));
+    }
+    let mut cols = Vec::new();
+    for (what, sel) in wanted {
+        let c = table
+            .find(sel)
+            .map_err(|e| Error::Input(format!("{shown}: {what} column: {e}")))?;
+        if let Some(i) = table.columns[c].iter().position(|v| !v.is_finite()) {
+            return Err(Error::Input(format!(
+                "{}: {what} (`{}`) is {}; NaN and infinite values are not allowed",
+                at(&shown, &table, i),
+                table.names[c],
+                table.columns[c][i]
+            )));
+        }
+        cols.push(table.columns[c].clone());
+    }
+    let dt = 1.0 / rate_hz;
+    let t = (0..table.rows()).map(|i| i as f64 * dt).collect();
+    Ok(Columns { t, cols, dt })
+}
+
 /// The mean period of a strictly increasing time column whose steps stay within 1 %.
 fn uniform_period(shown: &str, table: &Table, t: &[f64]) -> Result<f64, Error> {
     for i in 1..t.len() {

@@ -27,18 +27,53 @@ pub enum TauSet {
     Factors(Vec<usize>),
 }
 
+/// Terms the estimator sums at averaging factor `m` on N rate samples (estimators.rs:
+/// OADEV N − 2m, OHDEV N − 3m, ADEV N/m, MDEV two passes over N − 3m, TOTDEV N with the
+/// reflections).
+fn terms_at(kind: Kind, n: f64, m: f64) -> f64 {
+    let t = match kind {
+        Kind::Oadev => n - 2.0 * m,
+        Kind::Ohdev => n - 3.0 * m,
+        Kind::Adev => n / m,
+        Kind::Mdev => 2.0 * (n - 3.0 * m),
+        Kind::Totdev => n,
+    };
+    t.max(0.0)
+}
+
+/// Σ over m = 1..=L of [`terms_at`], in closed form (so `--taus all` is estimated before the
+/// list 1..=L is allocated) — the same cost model as an explicit list of every m.
+fn terms_up_to(kind: Kind, n: f64, l: f64) -> f64 {
+    let s1 = l * (l + 1.0) / 2.0; // Σ m
+    let t = match kind {
+        Kind::Oadev => n * l - 2.0 * s1,
+        Kind::Ohdev => n * l - 3.0 * s1,
+        // Σ 1/m ≤ ln L + 1: an upper bound, so the estimate never undercounts.
+        Kind::Adev => n * (l.ln() + 1.0),
+        Kind::Mdev => 2.0 * (n * l - 3.0 * s1),
+        Kind::Totdev => n * l,
+    };
+    t.max(0.0)
+}
+
 /// Estimated seconds to evaluate `ms` on N samples (Σ terms × 1.6 ns).
 pub fn estimated_seconds(kind: Kind, n_rate: usize, ms: &[usize]) -> f64 {
     let n = n_rate as f64;
-    let terms: f64 = ms
-        .iter()
-        .map(|&m| match kind {
-            Kind::Adev => n / m as f64,
-            Kind::Mdev => 2.0 * n,
-            _ => n,
-        })
-        .sum();
+    let terms: f64 = ms.iter().map(|&m| terms_at(kind, n, m as f64)).sum();
     terms * NS_PER_TERM * 1e-9
+}
+
+/// Refuse evaluating `ms` when it is estimated to take more than [`ALL_TAUS_LIMIT_S`]: every
+/// τ set gets the guard `--taus all` has (the CLI's `--force` skips this check).
+pub fn check_time(kind: Kind, n_rate: usize, ms: &[usize]) -> Result<(), AnalysisError> {
+    let est = estimated_seconds(kind, n_rate, ms);
+    if est > ALL_TAUS_LIMIT_S {
+        return Err(AnalysisError::TooSlow {
+            estimated_s: est,
+            limit_s: ALL_TAUS_LIMIT_S,
+        });
+    }
+    Ok(())
 }
 
 fn powers_of_two(limit: usize) -> Vec<usize> {
@@ -93,17 +128,9 @@ pub fn resolve_taus(
         TauSet::Octave => powers_of_two(limit),
         TauSet::Decade => decade(limit),
         TauSet::All => {
-            // Estimate before allocating 1..limit (which could itself be huge).
-            let n = n_rate as f64;
-            let l = limit as f64;
-            // Σ_{m=1}^{L} (N − 2m) = N L − L(L+1); ADEV sums N/m terms, MDEV does ~2 passes.
-            let overlapping = n * l - l * (l + 1.0);
-            let terms = match kind {
-                Kind::Adev => n * (l.ln() + 0.577),
-                Kind::Mdev => 2.0 * overlapping,
-                _ => overlapping,
-            };
-            let est = terms * NS_PER_TERM * 1e-9;
+            // Estimate before allocating 1..limit (which could itself be huge), with the
+            // cost model of every other τ set ([`estimated_seconds`]).
+            let est = terms_up_to(kind, n_rate as f64, limit as f64) * NS_PER_TERM * 1e-9;
             if est > ALL_TAUS_LIMIT_S {
                 return Err(AnalysisError::TooSlow {
                     estimated_s: est,
@@ -152,4 +179,56 @@ pub fn resolve_taus(
     ms.sort_unstable();
     ms.dedup();
     Ok(ms)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `--taus all` is estimated (in closed form) no lower than the explicit list of every m,
+    /// so it stays under the limit it states; for every estimator.
+    #[test]
+    fn all_taus_estimate_is_the_list_estimate() {
+        for kind in [
+            Kind::Oadev,
+            Kind::Adev,
+            Kind::Mdev,
+            Kind::Ohdev,
+            Kind::Totdev,
+        ] {
+            for n in [10usize, 101, 1000, 54_321] {
+                let l = max_m(kind, n);
+                let ms: Vec<usize> = (1..=l).collect();
+                let list = estimated_seconds(kind, n, &ms);
+                let all = terms_up_to(kind, n as f64, l as f64) * NS_PER_TERM * 1e-9;
+                assert!(
+                    all >= list * (1.0 - 1e-12),
+                    "{kind:?} N={n}: {all} < {list}"
+                );
+                if kind != Kind::Adev {
+                    assert!(
+                        (all - list).abs() <= 1e-9 * list,
+                        "{kind:?} N={n}: {all} vs {list}"
+                    );
+                } else {
+                    assert!(all <= 1.5 * list + 1e-12, "{kind:?} N={n}: {all} vs {list}");
+                }
+            }
+        }
+    }
+
+    /// An explicit list gets the same refusal as `all`: 20,000 τ on 8.64 M samples (issue 15
+    /// item 8) is estimated at hours and refused.
+    #[test]
+    fn every_tau_set_gets_the_time_estimate() {
+        let n = 8_640_000;
+        let ms: Vec<usize> = (1..=20_000).map(|i| i * 100).collect();
+        match check_time(Kind::Oadev, n, &ms) {
+            Err(AnalysisError::TooSlow { estimated_s, .. }) => {
+                assert!(estimated_s > 3600.0, "{estimated_s}");
+            }
+            other => panic!("{other:?}"),
+        }
+        assert!(check_time(Kind::Oadev, n, &[1, 2, 4, 8]).is_ok());
+    }
 }
