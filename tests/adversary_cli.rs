@@ -754,3 +754,101 @@ fn a_misspelled_scene_gets_did_you_mean() {
     ));
     assert!(!err.contains("did you mean"), "{err}");
 }
+
+// ---------------------------------------------------------------------------------------
+// 21: messages in the user's words
+
+/// `sagnac check` on `src` written as `name` in a fresh folder: (exit code, stderr).
+fn check_text(name: &str, src: &str) -> (i32, String) {
+    let d = tmp();
+    std::fs::write(d.path().join(name), src).unwrap();
+    let (code, _, err) = parts(&run_in(d.path(), &["check", name]));
+    (code, err)
+}
+
+fn minimal_with(from: &str, to: &str) -> String {
+    let src = std::fs::read_to_string(root().join("spec/minimal.yaml")).unwrap();
+    assert!(src.contains(from));
+    src.replace(from, to)
+}
+
+#[test]
+fn a_too_large_integer_exponent_is_called_too_large() {
+    let (code, err) = check_text(
+        "s.yaml",
+        &minimal_with("deg/sqrt(h)", "deg/h^99999999999999999999"),
+    );
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("exponent too large"), "{err}");
+    assert!(!err.contains("integer or a ratio"), "{err}");
+}
+
+#[test]
+fn an_empty_file_name_is_called_an_empty_string() {
+    let (code, err) = check_text(
+        "s.yaml",
+        &minimal_with(
+            "    duration: 1 h\n",
+            "    duration: 1 h\n    rate:\n      csv: {file: \"\", time: t_s, value: r, unit: deg/s}\n",
+        ),
+    );
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains("must be a non-empty string, found an empty string"),
+        "{err}"
+    );
+    assert!(!err.contains("found a string"), "{err}");
+}
+
+#[test]
+fn yaml_errors_carry_no_rust_api_or_debug_text() {
+    let (code, err) = check_text("two.yaml", "sagnac: 1\n---\ngyro: x\n");
+    assert_eq!(code, 1, "{err}");
+    assert!(!err.contains("from_str"), "{err}");
+    assert!(err.contains("single YAML document"), "{err}");
+    let big = format!("sagnac: 1\nl: [{}]\n", vec!["1"; 250_005].join(","));
+    let (code, err) = check_text("big.yaml", &big);
+    assert_eq!(code, 1, "{err}");
+    assert!(!err.contains("Nodes {"), "{err}");
+    assert!(err.contains("too large for a spec"), "{err}");
+}
+
+#[test]
+fn a_duration_range_is_found_a_range_not_a_a_range() {
+    let d = tmp();
+    let (code, _, err) = parts(&run_in(
+        d.path(),
+        &[
+            "sim",
+            &spec("minimal.yaml"),
+            "--scene",
+            "rest",
+            "--duration",
+            "1 s .. 2 s",
+            "--out",
+            "x.csv",
+        ],
+    ));
+    assert_ne!(code, 0, "{err}");
+    assert!(err.contains("found a range"), "{err}");
+    assert!(!err.contains("a a "), "{err}");
+}
+
+#[test]
+fn the_caret_of_an_out_of_range_ambient_is_on_the_bound_that_is_out() {
+    let src = std::fs::read_to_string(root().join("spec/vg910q.yaml")).unwrap();
+    // The chamber's soak cycle with `high` beyond the calibrated range (-40 … 60 degC).
+    let src = src.replace("        high: 60 degC\n", "        high: 90 degC\n");
+    let line = src
+        .lines()
+        .position(|l| l.contains("high: 90 degC"))
+        .unwrap()
+        + 1;
+    let (code, err) = check_text("s.yaml", &src);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("leaves the calibrated range"), "{err}");
+    assert!(
+        err.contains(&format!("s.yaml:{line}:15")),
+        "line {line}: {err}"
+    );
+}

@@ -135,7 +135,7 @@ fn parse_duration(src: &str) -> Result<f64, String> {
         sagnac_compiler::expr::parse_value(src).map_err(|e| format!("--duration `{src}`: {e}"))?;
     let q = value.as_quantity().ok_or_else(|| {
         format!(
-            "--duration `{src}`: expected a time such as `2 h`, found a {}",
+            "--duration `{src}`: expected a time such as `2 h`, found {}",
             value.kind()
         )
     })?;

@@ -122,6 +122,13 @@ fn read_bounded(path: &Path) -> std::io::Result<Vec<u8>> {
 fn text(ctx: &mut Ctx, n: &Node, path: &str) -> Option<String> {
     match &n.kind {
         Kind::Str(s) if !s.is_empty() => Some(s.clone()),
+        Kind::Str(_) => {
+            ctx.error(
+                n.span.clone(),
+                format!("`{path}` must be a non-empty string, found an empty string"),
+            );
+            None
+        }
         _ => {
             ctx.wrong_type(n, path, "a non-empty string");
             None

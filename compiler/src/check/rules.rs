@@ -221,8 +221,10 @@ fn scenes(ctx: &mut Ctx, ir: &Ir) {
             }
         }
         if let Some(th) = &ir.model.thermal {
-            let (lo, hi, span, text) = ambient_extremes(&s.ambient);
+            let ((lo, lo_span), (hi, hi_span), text) = ambient_extremes(&s.ambient);
             let r = &th.calibrated_range;
+            // Point at the bound that is out (the low one when both are).
+            let span = if lo < r.lo { lo_span } else { hi_span };
             if lo < r.lo || hi > r.hi {
                 ctx.warning(
                     span,
@@ -241,26 +243,40 @@ fn scenes(ctx: &mut Ctx, ir: &Ir) {
     }
 }
 
-/// Lowest and highest ambient temperature of a profile (K), where to point, and what to say.
-fn ambient_extremes(a: &AmbientProfile) -> (f64, f64, std::ops::Range<usize>, String) {
+/// A temperature (K) and where it is written.
+type At = (f64, std::ops::Range<usize>);
+
+/// Lowest and highest ambient temperature of a profile (K), each with where to point, and
+/// what to say.
+fn ambient_extremes(a: &AmbientProfile) -> (At, At, String) {
     match a {
-        AmbientProfile::Constant(q) => (q.si, q.si, q.span.clone(), format!("`{}`", q.text)),
-        AmbientProfile::Ramp { from, to, .. } => (
-            from.si.min(to.si),
-            from.si.max(to.si),
-            from.span.clone(),
-            format!("`{}` → `{}`", from.text, to.text),
+        AmbientProfile::Constant(q) => (
+            (q.si, q.span.clone()),
+            (q.si, q.span.clone()),
+            format!("`{}`", q.text),
         ),
+        AmbientProfile::Ramp { from, to, .. } => {
+            let (f, t) = ((from.si, from.span.clone()), (to.si, to.span.clone()));
+            let text = format!("`{}` → `{}`", from.text, to.text);
+            if from.si <= to.si {
+                (f, t, text)
+            } else {
+                (t, f, text)
+            }
+        }
         AmbientProfile::SoakCycle { low, high, .. } => (
-            low.si,
-            high.si,
-            low.span.clone(),
+            (low.si, low.span.clone()),
+            (high.si, high.span.clone()),
             format!("`{}` .. `{}`", low.text, high.text),
         ),
         AmbientProfile::Table(t) => {
             let lo = t.values.iter().copied().fold(f64::INFINITY, f64::min);
             let hi = t.values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-            (lo, hi, t.span.clone(), format!("CSV `{}`", t.file))
+            (
+                (lo, t.span.clone()),
+                (hi, t.span.clone()),
+                format!("CSV `{}`", t.file),
+            )
         }
     }
 }

@@ -250,13 +250,50 @@ pub fn parse(file: &str, src: &str) -> Result<Node, Box<Diagnostic>> {
     Ok(resolve(src, raw))
 }
 
-/// serde-saphyr's message without its own snippet and location suffix (we render those).
+/// serde-saphyr's message without its own snippet and location suffix (we render those),
+/// and in the spec's words where serde-saphyr speaks to a Rust caller (its API names, the
+/// Debug form of its budget limits).
 fn yaml_error_message(e: &serde_saphyr::Error) -> String {
     let text = e.without_snippet().to_string();
     let first = text.lines().next().unwrap_or("").trim();
     // Drop a trailing " at line X, column Y" if present: our renderer shows the position.
     let cut = first.find(" at line ").map_or(first, |i| &first[..i]);
-    cut.to_owned()
+    user_words(cut)
+}
+
+/// A serde-saphyr message for a Rust caller rewritten for the author of a spec.
+fn user_words(msg: &str) -> String {
+    if msg.starts_with("multiple YAML documents detected") {
+        return "a spec is a single YAML document; this file has another after a `---` line"
+            .to_owned();
+    }
+    if let Some(debug) = msg.strip_prefix("budget breached: ") {
+        // `Nodes { nodes: 250001 }` → "nodes (250001)".
+        let name = debug
+            .split([' ', '{', '('])
+            .next()
+            .unwrap_or("")
+            .to_lowercase();
+        let count: String = debug
+            .chars()
+            .skip_while(|c| !c.is_ascii_digit())
+            .take_while(char::is_ascii_digit)
+            .collect();
+        let what = match name.as_str() {
+            "" => "size".to_owned(),
+            n => n.replace('_', " "),
+        };
+        return if count.is_empty() {
+            format!(
+                "the file is too large for a spec: it exceeds the YAML reader's limit on {what}"
+            )
+        } else {
+            format!(
+                "the file is too large for a spec: {count} {what} exceed the YAML reader's limit"
+            )
+        };
+    }
+    msg.to_owned()
 }
 
 #[cfg(test)]
@@ -291,6 +328,17 @@ mod tests {
         let d = parse("t.yaml", src).unwrap_err();
         assert!(d.message.starts_with("invalid YAML"), "{d:?}");
         assert!(d.span.start > 0 && d.span.start <= src.len(), "{d:?}");
+    }
+
+    #[test]
+    fn yaml_errors_carry_no_rust_api_or_debug_text() {
+        let d = parse("t.yaml", "sagnac: 1\n---\ngyro: x\n").unwrap_err();
+        assert!(!d.message.contains("from_str"), "{}", d.message);
+        assert!(d.message.contains("single YAML document"), "{}", d.message);
+        let big = format!("l: [{}]\n", vec!["1"; 250_005].join(","));
+        let d = parse("t.yaml", &big).unwrap_err();
+        assert!(!d.message.contains('{'), "{}", d.message);
+        assert!(d.message.contains("250001 nodes exceed"), "{}", d.message);
     }
 
     #[test]

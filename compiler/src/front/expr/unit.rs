@@ -66,6 +66,15 @@ pub(super) fn parse_exponent(
         if x.fract() == 0.0 && x.abs() <= 2f64.powi(53) {
             return Ok(Exp::Int(x as i64));
         }
+        // A whole number too large for an integer is an integer exponent that is too large,
+        // not "not an integer".
+        if x.fract() == 0.0 || !x.is_finite() {
+            return Err(err_hint(
+                span_of(n),
+                "exponent too large",
+                format!("exponents are limited to ±{MAX_EXPONENT}"),
+            ));
+        }
         return Ok(Exp::Real(x));
     }
     let int = |q: &Pair<'_, Rule>| -> Result<i64, ExprError> {
