@@ -852,3 +852,77 @@ fn the_caret_of_an_out_of_range_ambient_is_on_the_bound_that_is_out() {
         "line {line}: {err}"
     );
 }
+
+// ---------------------------------------------------------------------------------------
+// 20: a unit mistake in calibrate
+
+/// vg910q's 12 h thermal chamber, every 10th sample (1 Hz), with `edit` applied to the
+/// value of column `col` of every row, written as `name` in `dir`.
+fn chamber_edited(dir: &Path, name: &str, col: &str, edit: fn(f64) -> f64) {
+    static FULL: OnceLock<tempfile::TempDir> = OnceLock::new();
+    let full = FULL.get_or_init(|| {
+        let d = tmp();
+        let o = run_in(
+            d.path(),
+            &[
+                "sim",
+                &spec("vg910q.yaml"),
+                "--scene",
+                "thermal_chamber",
+                "--out",
+                "c.csv",
+            ],
+        );
+        assert!(o.status.success(), "{}", text(&o.stderr));
+        d
+    });
+    let src = std::fs::read_to_string(full.path().join("c.csv")).unwrap();
+    let mut lines = src.lines();
+    let header = lines.next().unwrap();
+    let i = header.split(',').position(|h| h == col).unwrap();
+    let mut out = format!("{header}\n");
+    for l in lines.step_by(10) {
+        let mut f: Vec<String> = l.split(',').map(str::to_string).collect();
+        f[i] = format!("{:?}", edit(f[i].parse().unwrap()));
+        out.push_str(&f.join(","));
+        out.push('\n');
+    }
+    std::fs::write(dir.join(name), out).unwrap();
+}
+
+#[test]
+fn calibrate_with_a_unit_mistake_is_an_input_error_that_names_the_unit_flags() {
+    let d = tmp();
+    chamber_edited(d.path(), "rad.csv", "rate_true_dps", f64::to_radians);
+    chamber_edited(d.path(), "kelvin.csv", "temp_gyro_c", |c| c + 273.15);
+    chamber_edited(d.path(), "flipped.csv", "u_v", |u| -u);
+    let vg = spec("vg910q.yaml");
+    for (rec, flag) in [
+        ("rad.csv", "--rate-unit rad/s"),
+        ("kelvin.csv", "--temp-unit k"),
+        ("flipped.csv", "opposite sign"),
+    ] {
+        let (code, _, err) = parts(&run_in(
+            d.path(),
+            &["calibrate", &vg, rec, "--out", "o.yaml"],
+        ));
+        assert_eq!(code, 1, "{rec}: {err}");
+        assert!(!err.contains("internal error"), "{rec}: {err}");
+        assert!(err.contains(flag), "{rec}: {err}");
+        assert!(!d.path().join("o.yaml").exists(), "{rec}: wrote o.yaml");
+    }
+    // With the right flag the same rad/s recording calibrates.
+    let (code, _, err) = parts(&run_in(
+        d.path(),
+        &[
+            "calibrate",
+            &vg,
+            "rad.csv",
+            "--rate-unit",
+            "rad/s",
+            "--out",
+            "o.yaml",
+        ],
+    ));
+    assert_eq!(code, 0, "{err}");
+}

@@ -72,6 +72,42 @@ fn half_width(window: Option<usize>) -> Result<Option<usize>> {
     }
 }
 
+/// The fit gave a model the checker refuses (issue 15 item 20): almost always a unit or a
+/// sign of the recording, so say which flags change them — the input is wrong (exit 1), not
+/// the tool.
+fn implausible(
+    shown: &str,
+    args: &Args,
+    cal: &calibrate::Calibration,
+    s0_datasheet: f64,
+    why: &str,
+) -> Error {
+    let first = why
+        .lines()
+        .map(str::trim)
+        .find(|l| l.starts_with("error"))
+        .unwrap_or("")
+        .trim_start_matches("error: ");
+    let ratio = cal.scale_factor.value / s0_datasheet;
+    let mut hints = Vec::new();
+    if args.rate_unit == RateUnit::DegS {
+        hints.push("is the table rate in rad/s? add --rate-unit rad/s");
+    }
+    if args.temperature.temp_unit == crate::args::TempUnit::DegC {
+        hints.push("is the temperature in K? add --temp-unit k");
+    }
+    if ratio < 0.0 {
+        hints.push("the fitted scale factor has the opposite sign of the datasheet's: is the output inverted?");
+    }
+    Error::Input(format!(
+        "{shown}: the fitted thermal model is implausible (fitted S0 = {:.4} × the datasheet's; \
+         the calibrated spec would not check: {first}). Usually a unit or a sign of the \
+         recording is wrong: {}",
+        ratio,
+        hints.join("; ")
+    ))
+}
+
 /// Fit the thermal model; print the report, write the calibrated spec with `--out`.
 pub fn run(args: Args) -> Result<()> {
     if let Some(out) = &args.out {
@@ -127,8 +163,8 @@ pub fn run(args: Args) -> Result<()> {
         );
         let edits = emit::thermal_edits(&fit, has_thermal, &note);
         let base = args.spec.parent().unwrap_or(Path::new(""));
-        let text =
-            emit::apply(&args.spec.display().to_string(), &src, base, &edits).map_err(Error::Io)?;
+        let text = emit::apply(&args.spec.display().to_string(), &src, base, &edits)
+            .map_err(|e| implausible(&shown, &args, &cal, s0, &e))?;
         atomic::write(out, text.as_bytes()).map_err(|e| writing(out, e))?;
         stdout::print(&format!("wrote {}\n", out.display()))?;
     }

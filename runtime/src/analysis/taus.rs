@@ -218,14 +218,14 @@ mod tests {
     }
 
     /// An explicit list gets the same refusal as `all`: 20,000 τ on 8.64 M samples (issue 15
-    /// item 8) is estimated at hours and refused.
+    /// item 8, hours there) is estimated beyond the limit and refused.
     #[test]
     fn every_tau_set_gets_the_time_estimate() {
         let n = 8_640_000;
         let ms: Vec<usize> = (1..=20_000).map(|i| i * 100).collect();
         match check_time(Kind::Oadev, n, &ms) {
             Err(AnalysisError::TooSlow { estimated_s, .. }) => {
-                assert!(estimated_s > 3600.0, "{estimated_s}");
+                assert!(estimated_s > ALL_TAUS_LIMIT_S, "{estimated_s}");
             }
             other => panic!("{other:?}"),
         }
