@@ -10,8 +10,8 @@ use sagnac_runtime::calibrate::{self, CalibError, Options, Recording};
 
 use crate::args::{ColumnSel, OutputColumns, RateUnit, TemperatureColumn};
 use crate::error::{Error, Result, writing};
-use crate::io::atomic;
 use crate::io::columns::load_columns;
+use crate::io::{atomic, stdout};
 use crate::spec::{file_name, load_spec, not_an_input};
 use crate::steps::thermal::report;
 
@@ -72,6 +72,42 @@ fn half_width(window: Option<usize>) -> Result<Option<usize>> {
     }
 }
 
+/// The fit gave a model the checker refuses (issue 15 item 20): almost always a unit or a
+/// sign of the recording, so say which flags change them — the input is wrong (exit 1), not
+/// the tool.
+fn implausible(
+    shown: &str,
+    args: &Args,
+    cal: &calibrate::Calibration,
+    s0_datasheet: f64,
+    why: &str,
+) -> Error {
+    let first = why
+        .lines()
+        .map(str::trim)
+        .find(|l| l.starts_with("error"))
+        .unwrap_or("")
+        .trim_start_matches("error: ");
+    let ratio = cal.scale_factor.value / s0_datasheet;
+    let mut hints = Vec::new();
+    if args.rate_unit == RateUnit::DegS {
+        hints.push("is the table rate in rad/s? add --rate-unit rad/s");
+    }
+    if args.temperature.temp_unit == crate::args::TempUnit::DegC {
+        hints.push("is the temperature in K? add --temp-unit k");
+    }
+    if ratio < 0.0 {
+        hints.push("the fitted scale factor has the opposite sign of the datasheet's: is the output inverted?");
+    }
+    Error::Input(format!(
+        "{shown}: the fitted thermal model is implausible (fitted S0 = {:.4} × the datasheet's; \
+         the calibrated spec would not check: {first}). Usually a unit or a sign of the \
+         recording is wrong: {}",
+        ratio,
+        hints.join("; ")
+    ))
+}
+
 /// Fit the thermal model; print the report, write the calibrated spec with `--out`.
 pub fn run(args: Args) -> Result<()> {
     if let Some(out) = &args.out {
@@ -118,7 +154,7 @@ pub fn run(args: Args) -> Result<()> {
         CalibError::Input(m) => Error::Input(format!("{shown}: {m}")),
         CalibError::Inseparable { message, .. } => Error::Input(format!("{shown}: {message}")),
     })?;
-    print!("{}", report(&shown, &cal));
+    stdout::print(&report(&shown, &cal))?;
     if let Some(out) = &args.out {
         let fit = thermal_fit(&cal, tau_warmup);
         let note = format!(
@@ -127,10 +163,10 @@ pub fn run(args: Args) -> Result<()> {
         );
         let edits = emit::thermal_edits(&fit, has_thermal, &note);
         let base = args.spec.parent().unwrap_or(Path::new(""));
-        let text =
-            emit::apply(&args.spec.display().to_string(), &src, base, &edits).map_err(Error::Io)?;
+        let text = emit::apply(&args.spec.display().to_string(), &src, base, &edits)
+            .map_err(|e| implausible(&shown, &args, &cal, s0, &e))?;
         atomic::write(out, text.as_bytes()).map_err(|e| writing(out, e))?;
-        println!("wrote {}", out.display());
+        stdout::print(&format!("wrote {}\n", out.display()))?;
     }
     Ok(())
 }
