@@ -50,8 +50,15 @@ impl std::error::Error for Error {}
 /// What the commands return.
 pub type Result<T, E = Error> = std::result::Result<T, E>;
 
-/// An I/O failure while writing `path`.
-pub fn writing(path: &std::path::Path, e: impl std::fmt::Display) -> Error {
+/// A failure while writing `path`: exit 1 when the output names an input or another output
+/// ([`crate::io::guard`]), else an I/O failure (exit 3).
+pub fn writing(path: &std::path::Path, e: std::io::Error) -> Error {
+    if let Some(r) = e
+        .get_ref()
+        .and_then(|r| r.downcast_ref::<crate::io::guard::Refused>())
+    {
+        return Error::Input(r.0.clone());
+    }
     Error::Io(format!("writing {}: {e}", path.display()))
 }
 

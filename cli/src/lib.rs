@@ -42,6 +42,10 @@ pub struct Cli {
     /// The subcommand.
     #[command(subcommand)]
     pub command: Command,
+    /// Let a spec's CSV profiles be read from outside the spec's folder (by default a spec
+    /// reads only files inside its own folder).
+    #[arg(long, global = true)]
+    pub allow_outside_spec_dir: bool,
 }
 
 /// The subcommands.
@@ -87,6 +91,8 @@ pub fn run(command: Command) -> error::Result<()> {
 
 /// The whole program: run the parsed command, report its error, return the exit code.
 pub fn main_with(cli: Cli) -> ExitCode {
+    io::signals::install();
+    io::guard::begin(cli.allow_outside_spec_dir);
     error::exit(run(cli.command))
 }
 

@@ -21,9 +21,27 @@ pub fn diagnosed(d: &Diagnostics) -> Error {
     Error::Diagnosed { unreadable }
 }
 
+/// Read and check a spec as every command does: its CSV profiles inside its folder unless
+/// `--allow-outside-spec-dir`, and the spec and every file it read recorded as inputs (no
+/// output may name them, [`crate::io::guard`]).
+pub fn compile_file(path: &Path) -> Result<Checked, Diagnostics> {
+    use sagnac_compiler::files::Scope;
+    let scope = if crate::io::guard::outside_spec_dir() {
+        Scope::Anywhere
+    } else {
+        Scope::SpecDir
+    };
+    crate::io::guard::input(path, "the spec");
+    let checked = sagnac_compiler::compile_file_scoped(path, &path.display().to_string(), &scope)?;
+    for f in &checked.ir.files_read {
+        crate::io::guard::input(f, "a file the spec reads");
+    }
+    Ok(checked)
+}
+
 /// Check a spec, printing its errors or warnings (coloured when `color`).
 pub fn compile(path: &Path, color: bool) -> Result<Checked, Error> {
-    let checked = sagnac_compiler::compile_file(path).map_err(|d| {
+    let checked = compile_file(path).map_err(|d| {
         eprint!("{}", d.render(color));
         diagnosed(&d)
     })?;
@@ -38,7 +56,8 @@ pub fn compile(path: &Path, color: bool) -> Result<Checked, Error> {
 pub fn load_spec(path: &Path) -> Result<(Checked, String), Error> {
     let checked = compile(path, std::io::stderr().is_terminal())
         .map_err(|_| Error::Diagnosed { unreadable: false })?;
-    let src = std::fs::read_to_string(path)
+    let src = sagnac_compiler::files::read_regular(path, sagnac_compiler::files::MAX_SPEC_BYTES)
+        .map(|b| String::from_utf8_lossy(&b).into_owned())
         .map_err(|e| Error::Io(format!("reading {}: {e}", path.display())))?;
     Ok((checked, src))
 }

@@ -23,7 +23,7 @@ pub mod standalone;
 pub mod writeback;
 
 // Stable paths for the CLI, the tests and the benches (`sagnac_compiler::expr::parse_unit`, ...).
-pub use front::{convert, expr, syntax, units};
+pub use front::{convert, expr, files, syntax, units};
 /// Spec write-back under its older name; the CLI's `calibrate`, `identify` and `demo` use it.
 pub use writeback as emit;
 
@@ -50,8 +50,19 @@ pub fn compile_file(path: &Path) -> Result<Checked, Diagnostics> {
 /// Like [`compile_file`], but messages name the file `name` (the proc macro shows the path as
 /// the user wrote it, relative to their crate, not the absolute path it read).
 pub fn compile_file_named(path: &Path, name: &str) -> Result<Checked, Diagnostics> {
+    compile_file_scoped(path, name, &files::Scope::SpecDir)
+}
+
+/// Like [`compile_file_named`], with the folder the spec's CSV profiles must stay inside
+/// (`scope`; [`files::Scope::SpecDir`] everywhere by default). Only a regular file of at most
+/// [`files::MAX_SPEC_BYTES`] is read.
+pub fn compile_file_scoped(
+    path: &Path,
+    name: &str,
+    scope: &files::Scope,
+) -> Result<Checked, Diagnostics> {
     let name = name.to_string();
-    let bytes = match std::fs::read(path) {
+    let bytes = match files::read_regular(path, files::MAX_SPEC_BYTES) {
         Ok(b) => b,
         Err(e) => {
             let mut d = Diagnostics::new();
@@ -65,7 +76,7 @@ pub fn compile_file_named(path: &Path, name: &str) -> Result<Checked, Diagnostic
     };
     let base = path.parent().unwrap_or(Path::new(""));
     match String::from_utf8(bytes) {
-        Ok(src) => compile_str(&name, &src, base),
+        Ok(src) => compile_str_scoped(&name, &src, base, scope),
         Err(e) => {
             let at = e.utf8_error().valid_up_to();
             let lossy = String::from_utf8_lossy(e.as_bytes()).into_owned();
@@ -83,7 +94,17 @@ pub fn compile_file_named(path: &Path, name: &str) -> Result<Checked, Diagnostic
 /// Check a spec given as text. `file_name` names it in messages; CSV paths are relative to
 /// `base_dir`.
 pub fn compile_str(file_name: &str, src: &str, base_dir: &Path) -> Result<Checked, Diagnostics> {
-    match check::check(file_name, src, base_dir) {
+    compile_str_scoped(file_name, src, base_dir, &files::Scope::SpecDir)
+}
+
+/// Like [`compile_str`], with the folder the CSV profiles must stay inside.
+pub fn compile_str_scoped(
+    file_name: &str,
+    src: &str,
+    base_dir: &Path,
+    scope: &files::Scope,
+) -> Result<Checked, Diagnostics> {
+    match check::check(file_name, src, base_dir, scope) {
         (Some(ir), warnings) => Ok(Checked { ir, warnings }),
         (None, diags) => Err(diags),
     }

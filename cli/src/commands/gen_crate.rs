@@ -57,7 +57,7 @@ pub fn run(args: Args) -> Result<()> {
         eprint!("{}", d.render_plain());
         Error::Diagnosed { unreadable: false }
     };
-    let checked = sagnac_compiler::compile_file(&args.spec).map_err(|d| diagnosed(&d))?;
+    let checked = crate::spec::compile_file(&args.spec).map_err(|d| diagnosed(&d))?;
     if !checked.warnings.is_empty() {
         eprint!("{}", checked.warnings.render_plain());
     }
@@ -85,7 +85,7 @@ pub fn run(args: Args) -> Result<()> {
     for f in &files {
         let path = args.out.join(&f.path);
         let wrote = atomic::write_if_changed(&path, f.contents.as_bytes())
-            .map_err(|e| Error::Io(format!("cannot write {}: {e}", path.display())))?;
+            .map_err(|e| crate::error::writing(&path, e))?;
         changed += usize::from(wrote);
     }
     eprintln!(

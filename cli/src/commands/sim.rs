@@ -170,7 +170,7 @@ fn out_format(out: &Path) -> Result<Format> {
 
 /// The model and scene the arguments ask for.
 fn model_and_scene(args: &Args) -> Result<(GyroModel, Scene)> {
-    let checked = sagnac_compiler::compile_file(&args.spec).map_err(|d| {
+    let checked = crate::spec::compile_file(&args.spec).map_err(|d| {
         eprint!("{}", d.render(std::io::stderr().is_terminal()));
         Error::Diagnosed { unreadable: false }
     })?;

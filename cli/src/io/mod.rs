@@ -3,5 +3,7 @@
 
 pub mod atomic;
 pub mod columns;
+pub mod guard;
 pub mod plot;
 pub mod recording;
+pub mod signals;

@@ -32,6 +32,7 @@ pub struct Builder {
     float: Float,
     runtime_path: String,
     simulator: bool,
+    outside_spec_dir: bool,
 }
 
 impl Default for Builder {
@@ -78,7 +79,15 @@ impl Builder {
             float: Float::F64,
             runtime_path: "::sagnac::runtime".into(),
             simulator: true,
+            outside_spec_dir: false,
         }
+    }
+
+    /// Lets the specs' CSV profiles be read from anywhere, not only from inside each spec's
+    /// folder (off by default: a spec cannot make the build read other files).
+    pub fn allow_outside_spec_dir(mut self, allow: bool) -> Self {
+        self.outside_spec_dir = allow;
+        self
     }
 
     /// Adds a spec; the path is relative to the package root (`CARGO_MANIFEST_DIR`).
@@ -163,7 +172,13 @@ impl Builder {
             let path = root.join(&job.spec);
             // Print rerun-if-changed for the spec itself first, so a broken spec still reruns.
             println!("cargo::rerun-if-changed={}", path.display());
-            let checked = sagnac_compiler::compile_file(&path).map_err(|d| Error::Spec {
+            let scope = if self.outside_spec_dir {
+                sagnac_compiler::files::Scope::Anywhere
+            } else {
+                sagnac_compiler::files::Scope::SpecDir
+            };
+            let name = path.display().to_string();
+            let checked = sagnac_compiler::compile_file_scoped(&path, &name, &scope).map_err(|d| Error::Spec {
                 spec: job.spec.clone(),
                 rendered: d.render_plain(),
             })?;
@@ -220,7 +235,9 @@ fn first_line(e: &Error) -> String {
 /// reader never sees half a file.
 pub fn write_if_changed(path: &Path, text: &str) -> Result<bool, Error> {
     use std::io::Write as _;
-    if std::fs::read_to_string(path).is_ok_and(|old| old == text) {
+    if sagnac_compiler::files::read_regular(path, text.len() as u64)
+        .is_ok_and(|old| old == text.as_bytes())
+    {
         return Ok(false);
     }
     let io = |source| Error::Io {

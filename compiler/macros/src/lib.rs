@@ -131,7 +131,18 @@ fn expand(krate: TokenStream, simulator: bool, args: Args) -> TokenStream {
         simulator,
         plan: args.plan,
     };
-    let result = sagnac_compiler::compile_file_named(&path, &rel)
+    // The macro reads only inside the crate's folder: the spec and every CSV it names.
+    let scope = sagnac_compiler::files::Scope::Within(root.clone());
+    if let Err(why) = scope.admits(&root, &path) {
+        let msg = format!("refusing to read the spec `{rel}`: {why} (the crate's folder)");
+        let err = syn::Error::new(span, msg).to_compile_error();
+        let stub = codegen::stub_module(&stub_name.to_string(), &opts);
+        return quote! {
+            #err
+            #stub
+        };
+    }
+    let result = sagnac_compiler::compile_file_scoped(&path, &rel, &scope)
         .and_then(|checked| codegen::generate(&checked, &opts).map(|g| (checked, g)));
     match result {
         Ok((checked, generated)) => {

@@ -13,8 +13,7 @@ use crate::ir::Table;
 
 pub(crate) const CSV_KEYS: &[&str] = &["file", "time", "value", "time_unit", "unit"];
 
-/// Largest CSV we read (bytes); a profile table is small, this only guards memory.
-const MAX_CSV_BYTES: u64 = 256 << 20;
+use crate::front::files::{self, MAX_CSV_BYTES};
 
 /// Read `{file, time, value, time_unit, unit}`: a table of t (s) and values in `value_ex.unit`.
 /// `read` collects the path of every file opened.
@@ -48,7 +47,23 @@ pub(crate) fn read_table(
 
     let full = base_dir.join(&rel);
     let shown = full.display().to_string();
-    let bytes = match read_bounded(&full) {
+    if let Err(why) = ctx.scope.admits(base_dir, &full) {
+        let d = ctx.error(
+            file_node.span.clone(),
+            format!("refusing to read CSV file `{shown}`: {why}"),
+        );
+        d.notes.push(format!(
+            "CSV profiles must stay inside the spec's folder ({})",
+            base_dir.display()
+        ));
+        d.help.push(
+            "move the profile next to the spec, or allow more with `--allow-outside-spec-dir` \
+             (CLI) or `Builder::allow_outside_spec_dir` (build.rs)"
+                .into(),
+        );
+        return None;
+    }
+    let bytes = match files::read_regular(&full, MAX_CSV_BYTES) {
         Ok(b) => b,
         Err(e) => {
             ctx.error(
@@ -68,22 +83,26 @@ pub(crate) fn read_table(
         Ok(t) => t,
         Err(e) => {
             let at = e.utf8_error().valid_up_to();
-            let lossy = String::from_utf8_lossy(e.as_bytes()).into_owned();
-            ctx.diags.add_source(shown.clone(), lossy);
+            let place = place(&String::from_utf8_lossy(&e.as_bytes()[..at]), &shown, at);
             ctx.diags.push(Diagnostic::error(
-                shown,
-                at..at,
+                place,
+                0..0,
                 "the CSV file is not valid UTF-8",
             ));
             return None;
         }
     };
+    // A UTF-8 byte-order mark (spreadsheet exports) is not part of the first column's name.
+    let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
     let mut errs = Vec::new();
-    let table = parse_table(&text, time_col.as_deref(), value_col.as_deref(), &mut errs);
+    let table = parse_table(text, time_col.as_deref(), value_col.as_deref(), &mut errs);
     if !errs.is_empty() {
-        ctx.diags.add_source(shown.clone(), text);
+        // The file's text is not shown (it may be anything the spec pointed at): each error
+        // names `file:line:col` and quotes at most the header's column names.
         for (span, msg) in errs {
-            ctx.diags.push(Diagnostic::error(shown.clone(), span, msg));
+            let at = span.start.min(text.len());
+            ctx.diags
+                .push(Diagnostic::error(place(text, &shown, at), 0..0, msg));
         }
         // Also point at the spec, so the user sees which profile uses the file.
         ctx.error(
@@ -103,20 +122,16 @@ pub(crate) fn read_table(
     })
 }
 
-/// Read at most `MAX_CSV_BYTES`. The bound is applied while reading, not from the file's
-/// metadata, which says 0 bytes for devices such as `/dev/zero`.
-fn read_bounded(path: &Path) -> std::io::Result<Vec<u8>> {
-    use std::io::Read as _;
-    let mut bytes = Vec::new();
-    std::fs::File::open(path)?
-        .take(MAX_CSV_BYTES + 1)
-        .read_to_end(&mut bytes)?;
-    if bytes.len() as u64 > MAX_CSV_BYTES {
-        return Err(std::io::Error::other(format!(
-            "larger than {MAX_CSV_BYTES} bytes"
-        )));
+/// `file:line:col` of byte `at` in `text` (column in characters).
+fn place(text: &str, file: &str, at: usize) -> String {
+    let mut at = at.min(text.len());
+    while !text.is_char_boundary(at) {
+        at -= 1;
     }
-    Ok(bytes)
+    let before = &text[..at];
+    let line = before.matches('\n').count() + 1;
+    let start = before.rfind('\n').map_or(0, |i| i + 1);
+    format!("{file}:{line}:{}", before[start..].chars().count() + 1)
 }
 
 fn text(ctx: &mut Ctx, n: &Node, path: &str) -> Option<String> {
@@ -197,12 +212,11 @@ fn parse_table(
                 Some(w) => match names.iter().position(|(_, n)| *n == w) {
                     Some(i) => Some(i),
                     None => {
-                        let list: Vec<&str> = names.iter().map(|(_, n)| n.as_str()).collect();
                         errs.push((
                             hdr_at..hdr_at + header.len(),
                             format!(
-                                "no column named `{w}` in the CSV header (columns: {})",
-                                list.join(", ")
+                                "no column named `{w}` in the CSV header{}",
+                                column_list(&names)
                             ),
                         ));
                         None
@@ -210,6 +224,15 @@ fn parse_table(
                 },
             }
         };
+    for (i, (span, n)) in names.iter().enumerate() {
+        if names[..i].iter().any(|(_, m)| m == n) {
+            errs.push((
+                span.clone(),
+                format!("column {} repeats an earlier column's name", i + 1),
+            ));
+            return None;
+        }
+    }
     let ti = find(time_col, 0, "time", errs);
     let vi = find(value_col, 1, "value", errs);
     let (ti, vi) = (ti?, vi?);
@@ -239,7 +262,7 @@ fn parse_table(
                 _ => {
                     errs.push((
                         span.clone(),
-                        format!("line {line_no}: {what} `{s}` is not a finite number"),
+                        format!("line {line_no}: the {what} field is not a finite number"),
                     ));
                     None
                 }
@@ -271,6 +294,20 @@ fn parse_table(
         ));
     }
     errs.is_empty().then_some((t, v))
+}
+
+/// ` (columns: a, b)` when the header looks like a CSV header (at least two short, printable
+/// names), else nothing: a file that is not a table is never quoted.
+fn column_list(names: &[(Range<usize>, String)]) -> String {
+    let table_like = names.len() >= 2
+        && names
+            .iter()
+            .all(|(_, n)| n.len() <= 64 && !n.chars().any(char::is_control));
+    if !table_like {
+        return format!(" (its first line has {} field(s))", names.len());
+    }
+    let list: Vec<&str> = names.iter().map(|(_, n)| n.as_str()).collect();
+    format!(" (columns: {})", list.join(", "))
 }
 
 /// One CSV record: where its line starts, the line (without the line break) and its fields,

@@ -28,8 +28,14 @@ pub const FORMAT_VERSION: u32 = 1;
 
 /// Check a spec's text. `file` names it in messages; CSV paths are relative to `base_dir`.
 /// Returns the IR (if there were no errors) and all diagnostics, sorted.
-pub fn check(file: &str, src: &str, base_dir: &Path) -> (Option<Ir>, Diagnostics) {
+pub fn check(
+    file: &str,
+    src: &str,
+    base_dir: &Path,
+    scope: &crate::front::files::Scope,
+) -> (Option<Ir>, Diagnostics) {
     let mut ctx = Ctx::new(file, src);
+    ctx.scope = scope.clone();
     let ir = match syntax::parse(file, src) {
         Ok(root) => check_root(&mut ctx, &root, base_dir),
         Err(d) => {

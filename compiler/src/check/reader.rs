@@ -12,6 +12,8 @@ pub(crate) struct Ctx<'s> {
     pub file: String,
     pub src: &'s str,
     pub diags: Diagnostics,
+    /// Where CSV profiles may be read from.
+    pub scope: crate::front::files::Scope,
 }
 
 impl<'s> Ctx<'s> {
@@ -22,6 +24,7 @@ impl<'s> Ctx<'s> {
             file: file.to_owned(),
             src,
             diags,
+            scope: Default::default(),
         }
     }
 

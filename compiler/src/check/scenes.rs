@@ -7,7 +7,9 @@ use super::csv::read_table;
 use super::reader::{Ctx, Fields};
 use super::value::{Expect, Sign, quantity};
 use crate::front::syntax::{Kind, Node};
-use crate::ir::{AmbientProfile, Budget, Model, Quantity, RateProfile, Scene, SineComponent};
+use crate::ir::{
+    AmbientProfile, Budget, Model, Quantity, RateProfile, Scene, SineComponent, Table,
+};
 
 const SCENE_KEYS: &[&str] = &[
     "sample_rate",
@@ -277,11 +279,34 @@ fn rate_profile(
                 components: comps?,
             })
         }
-        "csv" => {
-            read_table(ctx, v, &sub, k.span.clone(), base_dir, &RATE, read).map(RateProfile::Table)
-        }
+        "csv" => read_table(ctx, v, &sub, k.span.clone(), base_dir, &RATE, read)
+            .and_then(|t| inside_scene(ctx, t, duration))
+            .map(RateProfile::Table),
         _ => None,
     }
+}
+
+/// A CSV profile whose times all lie outside the scene `[0, duration]` is an error: the scene
+/// would only ever see its first or last value.
+fn inside_scene(ctx: &mut Ctx, table: Table, duration: Option<&Quantity>) -> Option<Table> {
+    let (Some(&first), Some(&last)) = (table.t_s.first(), table.t_s.last()) else {
+        return Some(table);
+    };
+    let end = duration.map_or(f64::INFINITY, |d| d.si);
+    if last < 0.0 || first > end {
+        ctx.error(
+            table.span.clone(),
+            format!(
+                "the profile `{}` covers {first} s to {last} s, entirely outside the scene \
+                 (0 s to {end} s)",
+                table.file
+            ),
+        )
+        .help
+        .push("check the CSV's time column and `time_unit`".into());
+        return None;
+    }
+    Some(table)
 }
 
 fn quantity_list(ctx: &mut Ctx, node: &Node, path: &str, ex: &Expect) -> Option<Vec<Quantity>> {
@@ -365,6 +390,7 @@ fn ambient_profile(
         "ramp" => ramp(ctx, v, &sub, k.span.clone()),
         "soak_cycle" => soak_cycle(ctx, v, &sub, k.span.clone(), duration),
         "csv" => read_table(ctx, v, &sub, k.span.clone(), base_dir, &TEMP, read)
+            .and_then(|t| inside_scene(ctx, t, duration))
             .map(AmbientProfile::Table),
         _ => None,
     }

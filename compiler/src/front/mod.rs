@@ -3,5 +3,6 @@
 
 pub mod convert;
 pub mod expr;
+pub mod files;
 pub mod syntax;
 pub mod units;
