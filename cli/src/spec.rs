@@ -70,8 +70,18 @@ pub fn same_file(a: &Path, b: &Path) -> bool {
     }
 }
 
-/// Refuse an output path that is one of the inputs.
+/// Refuse outputs that name the same file as each other or as an input read so far (checked
+/// up front; every write checks again, [`crate::io::guard`]).
+pub fn distinct_outputs(outs: &[&Path]) -> Result<(), Error> {
+    crate::io::guard::check_outputs(outs).map_err(|r| Error::Input(r.0))
+}
+
+/// Refuse an output path that is one of the inputs (which are recorded as inputs for every
+/// later write, too).
 pub fn not_an_input(out: &Path, inputs: &[&Path]) -> Result<(), Error> {
+    for i in inputs {
+        crate::io::guard::input(i, "an input");
+    }
     match inputs.iter().find(|i| same_file(out, i)) {
         Some(_) => Err(Error::Input(format!(
             "{} is an input of this command; refusing to overwrite it",

@@ -104,7 +104,7 @@ pub fn compile_str_scoped(
     base_dir: &Path,
     scope: &files::Scope,
 ) -> Result<Checked, Diagnostics> {
-    match check::check(file_name, src, base_dir, scope) {
+    match check::check_scoped(file_name, src, base_dir, scope) {
         (Some(ir), warnings) => Ok(Checked { ir, warnings }),
         (None, diags) => Err(diags),
     }

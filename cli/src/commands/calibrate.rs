@@ -61,6 +61,9 @@ pub struct Args {
     white_se: bool,
 }
 
+/// Peak memory of `calibrate` per recording sample (measured ≈ 365 B on a 12 h / 1 kHz run).
+const CALIBRATE_BYTES_PER_SAMPLE: u64 = 400;
+
 /// `--window` as a half width (None: the MSE rule).
 fn half_width(window: Option<usize>) -> Result<Option<usize>> {
     match window {
@@ -79,6 +82,14 @@ pub fn run(args: Args) -> Result<()> {
     }
     let (checked, src) = load_spec(&args.spec)?;
     let model = checked.ir.model();
+    // The fit holds its design matrix and work arrays in memory: refuse before starting when
+    // they cannot fit (issue 15: 12 h at 1 kHz aborted after 28 s).
+    crate::io::memory::ensure(
+        &args.recording.display().to_string(),
+        "calibrating",
+        crate::io::memory::rows_at_most(&args.recording)?,
+        CALIBRATE_BYTES_PER_SAMPLE,
+    )?;
     let data = load_columns(
         &args.recording,
         &args.columns.time,

@@ -71,9 +71,15 @@ fn scene_name(args: &Args, ir: &sagnac_compiler::Ir) -> Result<String> {
 
 /// Simulate the spec like the recording and print the comparison; write the plots.
 pub fn run(args: Args) -> Result<()> {
-    for p in [&args.plot, &args.series_plot].into_iter().flatten() {
+    let outs: Vec<&std::path::Path> = [&args.plot, &args.series_plot]
+        .into_iter()
+        .flatten()
+        .map(|p| p.as_path())
+        .collect();
+    for p in &outs {
         not_an_input(p, &[&args.spec, &args.recording])?;
     }
+    crate::spec::distinct_outputs(&outs)?;
     if !(args.ci > 0.0 && args.ci < 1.0) {
         return Err(Error::Usage(format!("--ci {} must lie in (0, 1)", args.ci)));
     }

@@ -181,7 +181,12 @@ mod tests {
             let link = dir.path().join("l.txt");
             std::os::unix::fs::symlink(&target, &link).unwrap();
             assert!(write(&link, b"x").is_err());
-            assert!(std::fs::symlink_metadata(&link).unwrap().file_type().is_symlink());
+            assert!(
+                std::fs::symlink_metadata(&link)
+                    .unwrap()
+                    .file_type()
+                    .is_symlink()
+            );
         }
         assert_eq!(std::fs::read(&target).unwrap(), b"keep");
     }
@@ -194,7 +199,9 @@ mod tests {
         // pid 2^22 + 1 is above Linux's pid_max default: never a live process.
         let stale = dir.path().join(".rec.csv.tmp-4194305-abcdef");
         let other = dir.path().join(".other.csv.tmp-4194305-abcdef");
-        let live = dir.path().join(format!(".rec.csv.tmp-{}-abcdef", std::process::id()));
+        let live = dir
+            .path()
+            .join(format!(".rec.csv.tmp-{}-abcdef", std::process::id()));
         for p in [&stale, &other, &live] {
             std::fs::write(p, "x").unwrap();
         }

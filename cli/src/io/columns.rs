@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use crate::error::Error;
-use crate::io::recording::{ColumnSel, Table, read_table};
+use crate::io::recording::{ColumnSel, Table, irregular, read_table, regular_step};
 
 /// Selected columns of a recording, checked.
 #[derive(Debug, Clone, PartialEq)]
@@ -98,12 +98,8 @@ fn uniform_period(shown: &str, table: &Table, t: &[f64]) -> Result<f64, Error> {
     let dt = (t[t.len() - 1] - t[0]) / (t.len() - 1) as f64;
     for i in 1..t.len() {
         let step = t[i] - t[i - 1];
-        if (step - dt).abs() > 0.01 * dt {
-            return Err(Error::Input(format!(
-                "{}: time step {step} s, the mean period is {dt} s: gaps and jitter over 1 % \
-                 are not supported (split the recording at the gap)",
-                at(shown, table, i)
-            )));
+        if !regular_step(step, dt) {
+            return Err(irregular(&at(shown, table, i), step, dt));
         }
     }
     Ok(dt)

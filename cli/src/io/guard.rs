@@ -4,7 +4,9 @@
 //! ([`claim_output`]). Paths are compared after canonicalisation, and by device and inode, so
 //! `./x`, symbolic links and hard links are all caught.
 //!
-//! The state is per thread and reset by [`begin`] at the start of every command.
+//! The state is per thread, started by [`begin`] at the start of every command
+//! ([`crate::main_with`]); without it (a command's `run` called as a library function) nothing
+//! is recorded or refused here.
 
 use std::cell::RefCell;
 use std::path::{Path, PathBuf};
@@ -23,6 +25,7 @@ impl Key {
 
 #[derive(Default)]
 struct State {
+    active: bool,
     inputs: Vec<(Key, String)>,
     outputs: Vec<Key>,
     outside_spec_dir: bool,
@@ -37,6 +40,7 @@ thread_local! {
 pub fn begin(allow_outside_spec_dir: bool) {
     STATE.with(|s| {
         *s.borrow_mut() = State {
+            active: true,
             outside_spec_dir: allow_outside_spec_dir,
             ..State::default()
         }
@@ -78,6 +82,9 @@ fn key(path: &Path) -> Option<Key> {
 
 /// Record that the command reads `path` (`what`: "the spec", "the recording", …).
 pub fn input(path: &Path, what: &str) {
+    if !STATE.with(|s| s.borrow().active) {
+        return;
+    }
     if let Some(k) = key(path) {
         STATE.with(|s| s.borrow_mut().inputs.push((k, what.to_owned())));
     }
@@ -98,6 +105,9 @@ impl std::error::Error for Refused {}
 /// Whether `path` may be written now: not an input, not already written by this command.
 /// Claims it on success.
 pub fn check_output(path: &Path) -> Result<(), Refused> {
+    if !STATE.with(|s| s.borrow().active) {
+        return Ok(());
+    }
     let Some(k) = key(path) else {
         return Ok(());
     };

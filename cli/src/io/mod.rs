@@ -4,6 +4,7 @@
 pub mod atomic;
 pub mod columns;
 pub mod guard;
+pub mod memory;
 pub mod plot;
 pub mod recording;
 pub mod signals;

@@ -85,8 +85,93 @@ fn is_npy(path: &Path) -> bool {
         .is_some_and(|e| e.eq_ignore_ascii_case("npy"))
 }
 
+/// Open a recording: a regular file only (a FIFO would block, `/dev/zero` never ends),
+/// recorded as an input (no output of the command may name it).
 fn open(path: &Path) -> Result<File, Error> {
-    File::open(path).map_err(|e| Error::Io(format!("{}: {e}", path.display())))
+    crate::io::guard::input(path, "the recording");
+    sagnac_compiler::files::open_regular(path)
+        .map_err(|e| Error::Io(format!("{}: {e}", path.display())))
+}
+
+/// Longest CSV line read (bytes): a bound on what one line may cost.
+const MAX_LINE_BYTES: u64 = 1 << 20;
+
+/// Steps of a time column may differ from the mean period by at most this fraction, in every
+/// command (`allan`, `identify`, `calibrate`, `compensate`, `compare`).
+pub const MAX_JITTER: f64 = 0.01;
+
+/// Whether a time step `step` is regular sampling at period `dt` ([`MAX_JITTER`]).
+pub fn regular_step(step: f64, dt: f64) -> bool {
+    (step - dt).abs() <= MAX_JITTER * dt
+}
+
+/// The message for the first irregular step (`at` names the file and line).
+pub fn irregular(at: &str, step: f64, dt: f64) -> Error {
+    Error::Input(format!(
+        "{at}: time step {step} s, the mean period is {dt} s: gaps and jitter over 1 % are not \
+         supported (split the recording at the gap, or resample it)"
+    ))
+}
+
+/// Stream the data lines of a CSV: `f(line, fields)` for each line that is not blank or a `#`
+/// comment, fields split at commas and trimmed (no quoting: recordings are numbers). A UTF-8
+/// byte-order mark is dropped; lines are bounded by [`MAX_LINE_BYTES`].
+fn csv_lines(
+    path: &Path,
+    mut f: impl FnMut(usize, &[&str]) -> Result<(), Error>,
+) -> Result<(), Error> {
+    use std::io::{BufRead as _, Read as _};
+    let shown = path.display();
+    let mut reader = BufReader::with_capacity(1 << 16, open(path)?);
+    let mut buf = Vec::new();
+    let mut lineno = 0usize;
+    loop {
+        buf.clear();
+        let n = (&mut reader)
+            .take(MAX_LINE_BYTES + 1)
+            .read_until(b'\n', &mut buf)
+            .map_err(|e| Error::Io(format!("{shown}:{}: {e}", lineno + 1)))?;
+        if n == 0 {
+            return Ok(());
+        }
+        lineno += 1;
+        if buf.last() == Some(&b'\n') {
+            buf.pop();
+        } else if n as u64 > MAX_LINE_BYTES {
+            return Err(Error::Input(format!(
+                "{shown}:{lineno}: line longer than {MAX_LINE_BYTES} bytes"
+            )));
+        }
+        if buf.last() == Some(&b'\r') {
+            buf.pop();
+        }
+        let mut bytes = buf.as_slice();
+        if lineno == 1 {
+            bytes = bytes.strip_prefix(b"\xef\xbb\xbf").unwrap_or(bytes);
+        }
+        let text = std::str::from_utf8(bytes)
+            .map_err(|_| Error::Input(format!("{shown}:{lineno}: not UTF-8 text")))?;
+        let fields: Vec<&str> = text.split(',').map(str::trim).collect();
+        let skip = match fields.as_slice() {
+            [] | [""] => true,
+            [first, ..] => first.starts_with('#'),
+        };
+        if !skip {
+            f(lineno, &fields)?;
+        }
+    }
+}
+
+/// Push onto a growing column, failing cleanly (not aborting) when memory runs out.
+fn push_checked(v: &mut Vec<f64>, x: f64, shown: &impl std::fmt::Display) -> Result<(), Error> {
+    v.try_reserve(1).map_err(|_| {
+        Error::Io(format!(
+            "{shown}: out of memory after {} rows; the recording is too large to load",
+            v.len()
+        ))
+    })?;
+    v.push(x);
+    Ok(())
 }
 
 /// Read a CSV or `.npy` file completely.
@@ -98,100 +183,29 @@ pub fn read_table(path: &Path) -> Result<Table, Error> {
     }
 }
 
-/// A CSV reader as the recordings are written: numbers, no quoting, fields trimmed, rows of
-/// any length (checked here, naming the line). `#` comments are skipped by [`fields_of`]: the
-/// csv crate's own comment handling does not count comment lines in its positions.
-fn csv_reader(bytes: &[u8]) -> csv::Reader<&[u8]> {
-    csv::ReaderBuilder::new()
-        .has_headers(false)
-        .flexible(true)
-        .trim(csv::Trim::All)
-        .quoting(false)
-        .from_reader(bytes)
-}
-
-/// 1-based file lines of the csv crate's records. Its own line numbers leave out blank lines,
-/// and a record's byte offset is where the blank lines before it begin, so the line is counted
-/// from the first byte after them.
-struct LineIndex<'a> {
-    bytes: &'a [u8],
-    newlines: Vec<usize>,
-}
-
-impl LineIndex<'_> {
-    fn new(bytes: &[u8]) -> LineIndex<'_> {
-        let newlines = bytes
-            .iter()
-            .enumerate()
-            .filter(|(_, b)| **b == b'\n')
-            .map(|(i, _)| i)
-            .collect();
-        LineIndex { bytes, newlines }
-    }
-
-    fn line(&self, pos: &csv::Position) -> usize {
-        let start = usize::try_from(pos.byte()).unwrap_or(usize::MAX);
-        let skip = self.bytes.get(start..).map_or(0, |rest| {
-            rest.iter()
-                .take_while(|b| matches!(b, b'\n' | b'\r'))
-                .count()
-        });
-        self.newlines.partition_point(|&nl| nl < start + skip) + 1
-    }
-}
-
-/// The record's fields as text, or None for a blank or comment line.
-fn fields_of<'r>(
-    rec: &'r csv::ByteRecord,
-    shown: &impl std::fmt::Display,
-    lineno: u64,
-) -> Result<Option<Vec<&'r str>>, Error> {
-    let fields = rec
-        .iter()
-        .map(std::str::from_utf8)
-        .collect::<Result<Vec<&str>, _>>()
-        .map_err(|_| Error::Input(format!("{shown}:{lineno}: not UTF-8 text")))?;
-    let skip = match fields.as_slice() {
-        [] | [""] => true,
-        [first, ..] => first.starts_with('#'),
-    };
-    Ok((!skip).then_some(fields))
-}
-
 fn read_csv(path: &Path) -> Result<Table, Error> {
     let shown = path.display();
-    let bytes = std::fs::read(path).map_err(|e| Error::Io(format!("{shown}: {e}")))?;
-    let index = LineIndex::new(&bytes);
-    let mut reader = csv_reader(&bytes);
     let mut names: Option<Vec<String>> = None;
     let mut named = false;
     let mut columns: Vec<Vec<f64>> = Vec::new();
     let mut lines = Vec::new();
-    let mut rec = csv::ByteRecord::new();
-    loop {
-        let more = reader.read_byte_record(&mut rec).map_err(|e| {
-            let line = e.position().map_or(0, |p| index.line(p));
-            match e.kind() {
-                csv::ErrorKind::Io(io) if io.kind() == std::io::ErrorKind::InvalidData => {
-                    Error::Input(format!("{shown}:{line}: not UTF-8 text"))
-                }
-                csv::ErrorKind::Io(io) => Error::Io(format!("{shown}:{line}: {io}")),
-                _ => Error::Input(format!("{shown}:{line}: {e}")),
-            }
-        })?;
-        if !more {
-            break;
-        }
-        let lineno = rec.position().map_or(0, |p| index.line(p));
-        let Some(fields) = fields_of(&rec, &shown, lineno as u64)? else {
-            continue;
-        };
+    csv_lines(path, |lineno, fields| {
         if names.is_none() {
             if fields.iter().any(|f| f.parse::<f64>().is_err()) {
+                if let Some((i, n)) = fields
+                    .iter()
+                    .enumerate()
+                    .find(|(i, n)| fields[..*i].contains(n))
+                {
+                    return Err(Error::Input(format!(
+                        "{shown}:{lineno}: column {} repeats the name `{n}`",
+                        i + 1
+                    )));
+                }
                 names = Some(fields.iter().map(|s| s.to_string()).collect());
                 named = true;
                 columns = vec![Vec::new(); fields.len()];
-                continue;
+                return Ok(());
             }
             names = Some((0..fields.len()).map(|c| c.to_string()).collect());
             columns = vec![Vec::new(); fields.len()];
@@ -207,10 +221,16 @@ fn read_csv(path: &Path) -> Result<Table, Error> {
             let v: f64 = f
                 .parse()
                 .map_err(|_| Error::Input(format!("{shown}:{lineno}: `{f}` is not a number")))?;
-            columns[c].push(v);
+            push_checked(&mut columns[c], v, &shown)?;
         }
+        lines.try_reserve(1).map_err(|_| {
+            Error::Io(format!(
+                "{shown}: out of memory; the recording is too large to load"
+            ))
+        })?;
         lines.push(lineno);
-    }
+        Ok(())
+    })?;
     let names = names.ok_or_else(|| Error::Input(format!("{shown}: no data")))?;
     Ok(Table {
         names,
@@ -350,8 +370,19 @@ fn npy_scan(
     Ok(())
 }
 
+/// The number of rows of a `.npy` file, from its header.
+pub fn npy_rows(path: &Path) -> Result<u64, Error> {
+    Ok(npy_info(path)?.rows as u64)
+}
+
 fn read_npy_table(path: &Path) -> Result<Table, Error> {
     let info = npy_info(path)?;
+    crate::io::memory::ensure(
+        &path.display().to_string(),
+        "loading",
+        info.rows as u64,
+        8 * info.cols.max(1) as u64,
+    )?;
     let mut columns = vec![Vec::with_capacity(info.rows); info.cols];
     npy_scan(path, &info, &mut |_, c, v| {
         columns[c].push(v.f64());
@@ -421,35 +452,6 @@ fn rate_dt(rate: f64) -> Result<f64, Error> {
     }
 }
 
-/// Sample period from a time column; rejects non-increasing time and gaps (a step more than
-/// 1.5× or less than 0.5× the mean step), naming the sample.
-fn dt_from_time(t: &[f64], where_: impl Fn(usize) -> String) -> Result<f64, Error> {
-    if t.len() < 2 {
-        return Err(Error::Input(format!(
-            "{}: need at least 2 samples",
-            where_(0)
-        )));
-    }
-    let n = t.len();
-    let dt = (t[n - 1] - t[0]) / (n - 1) as f64;
-    if !(dt.is_finite() && dt > 0.0) {
-        return Err(Error::Input(format!(
-            "{}: time column does not increase",
-            where_(0)
-        )));
-    }
-    for i in 1..n {
-        let step = t[i] - t[i - 1];
-        if !(step > 0.5 * dt && step < 1.5 * dt) {
-            return Err(Error::Input(format!(
-                "{}: time step {step} s before sample {i}, expected {dt} s (gap or disorder; split the record)",
-                where_(i)
-            )));
-        }
-    }
-    Ok(dt)
-}
-
 /// Load one column of a recording into θ (mean removed; integer `.npy` exactly).
 pub fn load_theta(path: &Path, opts: &ReadOptions) -> Result<Loaded, Error> {
     if !(opts.scale.is_finite() && opts.scale != 0.0) {
@@ -465,47 +467,164 @@ pub fn load_theta(path: &Path, opts: &ReadOptions) -> Result<Loaded, Error> {
     }
 }
 
+/// The header of a CSV recording (None: bare numbers) and the number of its columns, from
+/// its first data line.
+fn csv_header(path: &Path) -> Result<(Option<Vec<String>>, usize), Error> {
+    let shown = path.display();
+    let mut first: Option<(Option<Vec<String>>, usize)> = None;
+    let stop = Error::Io(String::new());
+    let r = csv_lines(path, |lineno, fields| {
+        if fields.iter().any(|f| f.parse::<f64>().is_err()) {
+            if let Some((i, n)) = fields
+                .iter()
+                .enumerate()
+                .find(|(i, n)| fields[..*i].contains(n))
+            {
+                return Err(Error::Input(format!(
+                    "{shown}:{lineno}: column {} repeats the name `{n}`",
+                    i + 1
+                )));
+            }
+            first = Some((
+                Some(fields.iter().map(|s| s.to_string()).collect()),
+                fields.len(),
+            ));
+        } else {
+            first = Some((None, fields.len()));
+        }
+        Err(stop.clone())
+    });
+    match r {
+        Err(e) if e != stop => Err(e),
+        _ => first.ok_or_else(|| Error::Input(format!("{shown}: no data"))),
+    }
+}
+
+/// One column of a CSV recording into θ, streamed in two passes like a `.npy` (pass 1: the
+/// mean and the time span; pass 2: θ and the time-step check), so only θ is in memory and a
+/// CSV and a `.npy` of the same values give the same θ, bit for bit.
 fn load_csv(path: &Path, opts: &ReadOptions) -> Result<Loaded, Error> {
     let shown = path.display().to_string();
-    let table = read_csv(path)?;
+    let (header, ncols) = csv_header(path)?;
+    let names: Vec<String> = header
+        .clone()
+        .unwrap_or_else(|| (0..ncols).map(|c| c.to_string()).collect());
+    let table = Table {
+        names: names.clone(),
+        columns: vec![Vec::new(); ncols],
+        lines: Vec::new(),
+        named: header.is_some(),
+    };
     let time = table.time_column();
     let col = match &opts.column {
         Some(sel) => table.find(sel)?,
         None => {
-            let data: Vec<usize> = (0..table.names.len())
-                .filter(|&c| Some(c) != time)
-                .collect();
+            let data: Vec<usize> = (0..names.len()).filter(|&c| Some(c) != time).collect();
             match data.as_slice() {
                 [c] => *c,
                 _ => {
                     return Err(Error::Input(format!(
                         "{shown}: several data columns; choose one with --column (columns: {})",
-                        table.names.join(", ")
+                        names.join(", ")
                     )));
                 }
             }
         }
     };
-    let line_of = |i: usize| table.lines.get(i).copied();
-    let dt = match (opts.rate, time) {
-        (Some(r), _) => rate_dt(r)?,
-        (None, Some(tc)) => dt_from_time(&table.columns[tc], |i| {
-            format!("{shown}:{}", line_of(i).unwrap_or(0))
-        })?,
-        (None, None) => {
+    let time = if opts.rate.is_some() { None } else { time };
+    if opts.rate.is_none() && time.is_none() {
+        return Err(Error::Input(format!(
+            "{shown}: no time column (t_s); give the sample rate with --rate HZ"
+        )));
+    }
+    // Pass 1: values parse, the mean, the count, the time span.
+    let mut mean = RateMean::new();
+    let mut count = 0usize;
+    let (mut t0, mut t_last) = (f64::NAN, f64::NAN);
+    let mut seen_header = header.is_none();
+    let mut line_of_first = 0usize;
+    let parse = |lineno: usize, fields: &[&str], c: usize| -> Result<f64, Error> {
+        if fields.len() != ncols {
             return Err(Error::Input(format!(
-                "{shown}: no time column (t_s); give the sample rate with --rate HZ"
+                "{shown}:{lineno}: {} fields, expected {ncols}",
+                fields.len()
             )));
         }
+        fields[c]
+            .parse::<f64>()
+            .map_err(|_| Error::Input(format!("{shown}:{lineno}: `{}` is not a number", fields[c])))
     };
-    let y = &table.columns[col];
-    let theta =
-        Theta::from_rate_scaled(y, dt, opts.scale).map_err(|e| analysis_err(&shown, e, line_of))?;
+    csv_lines(path, |lineno, fields| {
+        if !seen_header {
+            seen_header = true;
+            return Ok(());
+        }
+        for c in 0..ncols {
+            parse(lineno, fields, c)?;
+        }
+        let y = parse(lineno, fields, col)?;
+        mean.push(y)
+            .map_err(|e| analysis_err(&shown, e, |_| Some(lineno)))?;
+        if let Some(tc) = time {
+            let t = parse(lineno, fields, tc)?;
+            if count == 0 {
+                t0 = t;
+                line_of_first = lineno;
+            }
+            t_last = t;
+        }
+        count += 1;
+        Ok(())
+    })?;
+    if count < 2 {
+        return Err(Error::Input(format!(
+            "{shown}: {count} samples; need at least 2"
+        )));
+    }
+    let dt = match opts.rate {
+        Some(r) => rate_dt(r)?,
+        None => {
+            let dt = (t_last - t0) / (count - 1) as f64;
+            if !(dt.is_finite() && dt > 0.0) {
+                return Err(Error::Input(format!(
+                    "{shown}:{line_of_first}: time column does not increase"
+                )));
+            }
+            dt
+        }
+    };
+    crate::io::memory::ensure(&shown, "analysing", count as u64, 16)?;
+    // Pass 2: θ, and every time step against the mean period.
+    let mut builder = ThetaBuilder::f64(mean.mean(), dt, opts.scale, count)
+        .map_err(|e| analysis_err(&shown, e, |_| None))?;
+    let mut t_prev = f64::NAN;
+    let mut seen_header = header.is_none();
+    csv_lines(path, |lineno, fields| {
+        if !seen_header {
+            seen_header = true;
+            return Ok(());
+        }
+        let y = parse(lineno, fields, col)?;
+        builder
+            .push(y)
+            .map_err(|e| analysis_err(&shown, e, |_| Some(lineno)))?;
+        if let Some(tc) = time {
+            let t = parse(lineno, fields, tc)?;
+            if !t_prev.is_nan() && !regular_step(t - t_prev, dt) {
+                return Err(irregular(&format!("{shown}:{lineno}"), t - t_prev, dt));
+            }
+            t_prev = t;
+        }
+        Ok(())
+    })?;
+    let theta = builder
+        .finish()
+        .map_err(|e| analysis_err(&shown, e, |_| None))?;
     Ok(Loaded {
         theta,
         dt,
-        column: table.names[col].clone(),
-        samples: y.len(),
+        column: names[col].clone(),
+        samples: count,
         path: path.to_path_buf(),
     })
 }
@@ -599,6 +718,7 @@ fn load_npy(path: &Path, opts: &ReadOptions) -> Result<Loaded, Error> {
             dt
         }
     };
+    crate::io::memory::ensure(&shown, "analysing", count as u64, 16)?;
     // Pass 2: θ, and the time-step check now that dt is known.
     let mut builder = if integer {
         let n = count as i128;
@@ -619,13 +739,8 @@ fn load_npy(path: &Path, opts: &ReadOptions) -> Result<Loaded, Error> {
         }
         if Some(c) == time {
             let t = v.f64();
-            if r > 0 {
-                let step = t - t_prev;
-                if !(step > 0.5 * dt && step < 1.5 * dt) {
-                    return Err(Error::Input(format!(
-                        "{shown}: time step {step} s before sample {r}, expected {dt} s (gap or disorder; split the record, or give --rate)"
-                    )));
-                }
+            if r > 0 && !regular_step(t - t_prev, dt) {
+                return Err(irregular(&format!("{shown}: row {r}"), t - t_prev, dt));
             }
             t_prev = t;
         }

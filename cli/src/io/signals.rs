@@ -11,7 +11,8 @@ mod imp {
     use std::sync::atomic::{AtomicPtr, Ordering};
 
     /// Temporary files being written now (a few: writes are sequential).
-    static SLOTS: [AtomicPtr<libc::c_char>; 4] = [const { AtomicPtr::new(std::ptr::null_mut()) }; 4];
+    static SLOTS: [AtomicPtr<libc::c_char>; 4] =
+        [const { AtomicPtr::new(std::ptr::null_mut()) }; 4];
 
     extern "C" fn on_signal(sig: libc::c_int) {
         for slot in &SLOTS {

@@ -178,10 +178,13 @@ impl Builder {
                 sagnac_compiler::files::Scope::SpecDir
             };
             let name = path.display().to_string();
-            let checked = sagnac_compiler::compile_file_scoped(&path, &name, &scope).map_err(|d| Error::Spec {
-                spec: job.spec.clone(),
-                rendered: d.render_plain(),
-            })?;
+            let checked =
+                sagnac_compiler::compile_file_scoped(&path, &name, &scope).map_err(|d| {
+                    Error::Spec {
+                        spec: job.spec.clone(),
+                        rendered: d.render_plain(),
+                    }
+                })?;
             for file in &checked.ir.files_read {
                 println!("cargo::rerun-if-changed={}", file.display());
             }

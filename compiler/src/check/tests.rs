@@ -474,13 +474,14 @@ fn csv_errors_carry_the_csv_line() {
     assert_eq!(e.len(), 2, "{}", d.render_plain());
     // Sorted: the spec file first (read first), then the CSV.
     assert_eq!(e[0].file, "t.yaml");
-    assert_eq!(e[1].file, csv_name);
+    // `file:line:col`, and the CSV's text is not quoted (issue 15, item 2).
+    assert_eq!(e[1].file, format!("{csv_name}:3:3"));
     assert!(
-        e[1].message.starts_with("line 3: value `x`"),
+        e[1].message.starts_with("line 3: the value field is not"),
         "{}",
         e[1].message
     );
-    assert_eq!(d.line_col(e[1]), Some((3, 3)));
+    assert!(!d.render_plain().contains(",x"), "{}", d.render_plain());
     let (m, under, _) = one_error(&with(
         "duration: 1 h",
         "duration: 1 h\n    rate: {csv: {file: nope.csv, unit: deg/s}}",

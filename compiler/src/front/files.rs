@@ -41,33 +41,20 @@ impl Scope {
         let canon_root = root_dir
             .canonicalize()
             .map_err(|e| format!("cannot resolve the folder {}: {e}", root_dir.display()))?;
-        // A missing file is reported by the read that follows; an existing one must resolve
-        // (through `..` and symbolic links) to a path inside the root.
-        match file.canonicalize() {
+        // An existing file must resolve (through `..` and symbolic links) to a path inside the
+        // root; a missing one by its folder (the read that follows reports it missing).
+        let resolved = file
+            .canonicalize()
+            .or_else(|e| match (file.parent(), file.file_name()) {
+                (Some(d), Some(n)) => d.canonicalize().map(|d| d.join(n)),
+                _ => Err(e),
+            });
+        match resolved {
             Ok(c) if c.starts_with(&canon_root) => Ok(()),
             Ok(_) => Err(format!("it is outside {}", root_dir.display())),
-            Err(_) if file.is_absolute() || escapes(file) => {
-                Err(format!("it is outside {}", root_dir.display()))
-            }
             Err(_) => Ok(()),
         }
     }
-}
-
-/// Whether a relative path climbs above its start with `..`.
-fn escapes(p: &Path) -> bool {
-    let mut depth = 0i64;
-    for c in p.components() {
-        match c {
-            std::path::Component::ParentDir => depth -= 1,
-            std::path::Component::Normal(_) => depth += 1,
-            _ => {}
-        }
-        if depth < 0 {
-            return true;
-        }
-    }
-    false
 }
 
 /// Refuse anything that is not a regular file (following symbolic links), before opening it.
@@ -150,12 +137,24 @@ mod tests {
         std::fs::write(sub.join("a.csv"), "t,x\n0,1\n").unwrap();
         let s = Scope::SpecDir;
         assert!(s.admits(&dir, &dir.join("profiles/a.csv")).is_ok());
-        assert!(s.admits(&dir, &dir.join("profiles/../profiles/a.csv")).is_ok());
+        assert!(
+            s.admits(&dir, &dir.join("profiles/../profiles/a.csv"))
+                .is_ok()
+        );
         assert!(s.admits(&sub, &sub.join("../profiles/a.csv")).is_ok());
         assert!(s.admits(&sub, Path::new("/etc/passwd")).is_err());
         assert!(s.admits(&sub, &sub.join("../../x.csv")).is_err());
-        assert!(Scope::Anywhere.admits(&sub, Path::new("/etc/passwd")).is_ok());
-        assert!(Scope::Within(dir.clone()).admits(&sub, &sub.join("../profiles/a.csv")).is_ok());
+        assert!(s.admits(&sub, &sub.join("../profiles/missing.csv")).is_ok());
+        assert!(
+            Scope::Anywhere
+                .admits(&sub, Path::new("/etc/passwd"))
+                .is_ok()
+        );
+        assert!(
+            Scope::Within(dir.clone())
+                .admits(&sub, &sub.join("../profiles/a.csv"))
+                .is_ok()
+        );
         std::fs::remove_dir_all(&dir).unwrap();
     }
 

@@ -1,0 +1,92 @@
+//! Memory estimates made before a command starts, so a recording too large for the machine is
+//! refused with a message (exit 3) instead of an allocation failure that aborts the process.
+//!
+//! The budget is the smallest of: `SAGNAC_MEMORY_LIMIT` (bytes, if set), the address-space
+//! limit (`ulimit -v`), and half the memory the system reports available (Linux
+//! `MemAvailable`), leaving room for everything else the machine runs.
+
+use std::path::Path;
+
+use crate::error::Error;
+
+/// Bytes this process may plan to use, if anything bounds it.
+pub fn budget() -> Option<u64> {
+    let mut b: Option<u64> = None;
+    let mut take = |x: u64| b = Some(b.map_or(x, |y| y.min(x)));
+    if let Some(v) = std::env::var("SAGNAC_MEMORY_LIMIT")
+        .ok()
+        .and_then(|v| v.trim().parse::<u64>().ok())
+    {
+        take(v);
+    }
+    #[cfg(unix)]
+    {
+        let mut r = libc::rlimit {
+            rlim_cur: 0,
+            rlim_max: 0,
+        };
+        // SAFETY: getrlimit writes into `r`.
+        if unsafe { libc::getrlimit(libc::RLIMIT_AS, &mut r) } == 0
+            && r.rlim_cur != libc::RLIM_INFINITY
+        {
+            take(r.rlim_cur as u64);
+        }
+    }
+    if let Some(kb) = std::fs::read_to_string("/proc/meminfo").ok().and_then(|m| {
+        m.lines()
+            .find_map(|l| l.strip_prefix("MemAvailable:"))
+            .and_then(|v| v.trim().trim_end_matches("kB").trim().parse::<u64>().ok())
+    }) {
+        take(kb.saturating_mul(1024) / 2);
+    }
+    b
+}
+
+fn human(bytes: f64) -> String {
+    if bytes >= 1e9 {
+        format!("{:.1} GB", bytes / 1e9)
+    } else {
+        format!("{:.0} MB", (bytes / 1e6).max(1.0))
+    }
+}
+
+/// Refuse `what` on `shown` when `samples` × `bytes_per_sample` exceeds the budget.
+pub fn ensure(shown: &str, what: &str, samples: u64, bytes_per_sample: u64) -> Result<(), Error> {
+    let need = samples as f64 * bytes_per_sample as f64;
+    match budget() {
+        Some(b) if need > b as f64 => Err(Error::Io(format!(
+            "{shown}: {what} {samples} samples needs about {} of memory ({bytes_per_sample} B \
+             per sample), more than the {} this run may use; shorten the recording (or raise \
+             SAGNAC_MEMORY_LIMIT / ulimit -v)",
+            human(need),
+            human(b as f64)
+        ))),
+        _ => Ok(()),
+    }
+}
+
+/// An upper bound on the number of data rows of a recording, without loading it: the header
+/// of a `.npy`, the line count of a CSV (streamed).
+pub fn rows_at_most(path: &Path) -> Result<u64, Error> {
+    use std::io::Read as _;
+    if path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("npy"))
+    {
+        return crate::io::recording::npy_rows(path);
+    }
+    crate::io::guard::input(path, "the recording");
+    let mut f = sagnac_compiler::files::open_regular(path)
+        .map_err(|e| Error::Io(format!("{}: {e}", path.display())))?;
+    let mut buf = vec![0u8; 1 << 16];
+    let mut lines = 1u64;
+    loop {
+        let n = f
+            .read(&mut buf)
+            .map_err(|e| Error::Io(format!("{}: {e}", path.display())))?;
+        if n == 0 {
+            return Ok(lines);
+        }
+        lines += buf[..n].iter().filter(|b| **b == b'\n').count() as u64;
+    }
+}
