@@ -83,10 +83,11 @@ pub(crate) fn read_table(
         Ok(t) => t,
         Err(e) => {
             let at = e.utf8_error().valid_up_to();
-            let place = place(&String::from_utf8_lossy(&e.as_bytes()[..at]), &shown, at);
+            let lossy = String::from_utf8_lossy(&e.as_bytes()[..at]).into_owned();
+            ctx.diags.add_source(shown.clone(), redacted(&lossy));
             ctx.diags.push(Diagnostic::error(
-                place,
-                0..0,
+                shown,
+                at..at,
                 "the CSV file is not valid UTF-8",
             ));
             return None;
@@ -98,11 +99,10 @@ pub(crate) fn read_table(
     let table = parse_table(text, time_col.as_deref(), value_col.as_deref(), &mut errs);
     if !errs.is_empty() {
         // The file's text is not shown (it may be anything the spec pointed at): each error
-        // names `file:line:col` and quotes at most the header's column names.
+        // points at `file:line:col` in a blanked copy and quotes at most the column names.
+        ctx.diags.add_source(shown.clone(), redacted(text));
         for (span, msg) in errs {
-            let at = span.start.min(text.len());
-            ctx.diags
-                .push(Diagnostic::error(place(text, &shown, at), 0..0, msg));
+            ctx.diags.push(Diagnostic::error(shown.clone(), span, msg));
         }
         // Also point at the spec, so the user sees which profile uses the file.
         ctx.error(
@@ -122,16 +122,18 @@ pub(crate) fn read_table(
     })
 }
 
-/// `file:line:col` of byte `at` in `text` (column in characters).
-fn place(text: &str, file: &str, at: usize) -> String {
-    let mut at = at.min(text.len());
-    while !text.is_char_boundary(at) {
-        at -= 1;
-    }
-    let before = &text[..at];
-    let line = before.matches('\n').count() + 1;
-    let start = before.rfind('\n').map_or(0, |i| i + 1);
-    format!("{file}:{line}:{}", before[start..].chars().count() + 1)
+/// `text` with every character but line breaks blanked (byte for byte, so spans, lines and
+/// carets stay where they were): diagnostics point into the file without showing it.
+fn redacted(text: &str) -> String {
+    text.bytes()
+        .map(|b| {
+            if b == b'\n' || b == b'\r' {
+                b as char
+            } else {
+                ' '
+            }
+        })
+        .collect()
 }
 
 fn text(ctx: &mut Ctx, n: &Node, path: &str) -> Option<String> {

@@ -475,7 +475,8 @@ fn csv_errors_carry_the_csv_line() {
     // Sorted: the spec file first (read first), then the CSV.
     assert_eq!(e[0].file, "t.yaml");
     // `file:line:col`, and the CSV's text is not quoted (issue 15, item 2).
-    assert_eq!(e[1].file, format!("{csv_name}:3:3"));
+    assert_eq!(e[1].file, csv_name);
+    assert_eq!(d.line_col(e[1]), Some((3, 3)));
     assert!(
         e[1].message.starts_with("line 3: the value field is not"),
         "{}",
