@@ -206,7 +206,7 @@ fn bad_csv_line_is_reported() {
         "{err}"
     );
 
-    // A time gap names the sample.
+    // A time gap names its line (issue 15 item 12: one jitter rule for every command).
     let f = tmp("gap.csv");
     std::fs::write(&f, "t_s,rate\n0,1\n1,2\n2,3\n4,4\n5,5\n6,6\n").unwrap();
     let out = sagnac()
@@ -214,7 +214,7 @@ fn bad_csv_line_is_reported() {
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(1));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("sample 3"));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("gap.csv:5: time step 2 s"));
 }
 
 #[test]
