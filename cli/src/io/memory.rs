@@ -29,6 +29,7 @@ pub fn budget() -> Option<u64> {
         if unsafe { libc::getrlimit(libc::RLIMIT_AS, &mut r) } == 0
             && r.rlim_cur != libc::RLIM_INFINITY
         {
+            #[allow(clippy::unnecessary_cast)] // rlim_t is not u64 everywhere
             take(r.rlim_cur as u64);
         }
     }

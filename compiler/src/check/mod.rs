@@ -28,6 +28,7 @@ pub const FORMAT_VERSION: u32 = 1;
 
 /// Check a spec's text. `file` names it in messages; CSV paths are relative to `base_dir`.
 /// Returns the IR (if there were no errors) and all diagnostics, sorted.
+#[cfg(test)]
 pub fn check(file: &str, src: &str, base_dir: &Path) -> (Option<Ir>, Diagnostics) {
     check_scoped(file, src, base_dir, &crate::front::files::Scope::SpecDir)
 }
