@@ -214,7 +214,10 @@ fn bad_csv_line_is_reported() {
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(1));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("gap.csv:3: time step 1 s, the mean period is 1.2 s"));
+    assert!(
+        String::from_utf8_lossy(&out.stderr)
+            .contains("gap.csv:3: time step 1 s, the mean period is 1.2 s")
+    );
 }
 
 #[test]
