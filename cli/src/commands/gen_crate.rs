@@ -70,7 +70,7 @@ pub fn run(args: Args) -> Result<()> {
     {
         return Err(Error::Input("--runtime-path is empty".into()));
     }
-    let checked = sagnac_compiler::compile_file(&args.spec).map_err(|d| diagnosed(&d))?;
+    let checked = crate::spec::compile_file(&args.spec).map_err(|d| diagnosed(&d))?;
     if !checked.warnings.is_empty() {
         eprint!("{}", checked.warnings.render_plain());
     }
@@ -98,7 +98,7 @@ pub fn run(args: Args) -> Result<()> {
     for f in &files {
         let path = args.out.join(&f.path);
         let wrote = atomic::write_if_changed(&path, f.contents.as_bytes())
-            .map_err(|e| Error::Io(format!("cannot write {}: {e}", path.display())))?;
+            .map_err(|e| crate::error::writing(&path, e))?;
         changed += usize::from(wrote);
     }
     eprintln!(

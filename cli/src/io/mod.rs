@@ -4,6 +4,9 @@
 
 pub mod atomic;
 pub mod columns;
+pub mod guard;
+pub mod memory;
 pub mod plot;
 pub mod recording;
+pub mod signals;
 pub mod stdout;

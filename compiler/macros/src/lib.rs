@@ -110,6 +110,20 @@ impl Parse for Args {
     }
 }
 
+/// The folder `gyro!` may read in: the crate's own, or the workspace's when the crate is a
+/// member (the nearest ancestor whose Cargo.toml has a `[workspace]` table), so a member can
+/// use the workspace's shared specs but nothing outside the user's project.
+fn readable_root(manifest_dir: &std::path::Path) -> PathBuf {
+    manifest_dir
+        .ancestors()
+        .find(|d| {
+            std::fs::read_to_string(d.join("Cargo.toml"))
+                .is_ok_and(|t| t.lines().any(|l| l.trim() == "[workspace]"))
+        })
+        .unwrap_or(manifest_dir)
+        .to_path_buf()
+}
+
 fn expand(krate: TokenStream, simulator: bool, args: Args) -> TokenStream {
     let span = args.path.span();
     let rel = args.path.value();
@@ -131,7 +145,21 @@ fn expand(krate: TokenStream, simulator: bool, args: Args) -> TokenStream {
         simulator,
         plan: args.plan,
     };
-    let result = sagnac_compiler::compile_file_named(&path, &rel)
+    // The macro reads only inside the crate's folder (its workspace's, for a workspace member):
+    // the spec and every CSV it names.
+    let scope = sagnac_compiler::files::Scope::Within(readable_root(&root));
+    if let Err(why) = scope.admits(&root, &path) {
+        let msg = format!(
+            "refusing to read the spec `{rel}`: {why} (the crate's folder or its workspace)"
+        );
+        let err = syn::Error::new(span, msg).to_compile_error();
+        let stub = codegen::stub_module(&stub_name.to_string(), &opts);
+        return quote! {
+            #err
+            #stub
+        };
+    }
+    let result = sagnac_compiler::compile_file_scoped(&path, &rel, &scope)
         .and_then(|checked| codegen::generate(&checked, &opts).map(|g| (checked, g)));
     match result {
         Ok((checked, generated)) => {

@@ -29,11 +29,23 @@ pub const FORMAT_VERSION: u32 = 1;
 
 /// Check a spec's text. `file` names it in messages; CSV paths are relative to `base_dir`.
 /// Returns the IR (if there were no errors) and all diagnostics, sorted.
+#[cfg(test)]
 pub fn check(file: &str, src: &str, base_dir: &Path) -> (Option<Ir>, Diagnostics) {
+    check_scoped(file, src, base_dir, &crate::front::files::Scope::SpecDir)
+}
+
+/// [`check`], with the folder CSV profiles must stay inside.
+pub fn check_scoped(
+    file: &str,
+    src: &str,
+    base_dir: &Path,
+    scope: &crate::front::files::Scope,
+) -> (Option<Ir>, Diagnostics) {
     // A lone CR is a line break in YAML 1.2; as LF (same length, so every byte span holds)
     // the diagnostics count lines as the parser does. CRLF is left as it is.
     let src = &lone_cr_as_lf(src);
     let mut ctx = Ctx::new(file, src);
+    ctx.scope = scope.clone();
     let ir = match syntax::parse(file, src) {
         Ok(root) => check_root(&mut ctx, &root, base_dir),
         Err(d) => {
