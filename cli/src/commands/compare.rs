@@ -143,7 +143,7 @@ pub fn run(args: Args) -> Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::testing::{parse, repo_spec};
+    use crate::testing::{parse, repo_spec, try_parse};
 
     #[test]
     fn the_default_scene_is_the_first_static_one() {
@@ -159,7 +159,8 @@ mod tests {
 
     #[test]
     fn levels_outside_0_1_are_usage_errors() {
-        let a = parse::<Args>(&["compare", "s.yaml", "r.csv", "--ci", "1.5"]);
-        assert_eq!(run(a).unwrap_err().exit_code(), 2);
+        // Refused while the arguments are parsed (clap's usage error, exit 2), as `allan --ci`.
+        let e = try_parse::<Args>(&["compare", "s.yaml", "r.csv", "--ci", "1.5"]).err();
+        assert_eq!(e.map(|e| e.exit_code()), Some(2));
     }
 }
