@@ -87,6 +87,12 @@ impl Diagnostic {
         self
     }
 
+    /// Adds a labelled range in the same file, in place (for a diagnostic already pushed).
+    pub fn label(&mut self, span: Range<usize>, text: impl Into<String>) -> &mut Self {
+        self.labels.push((span, text.into()));
+        self
+    }
+
     /// Label the primary span itself.
     #[must_use]
     pub fn with_primary_label(self, text: impl Into<String>) -> Self {

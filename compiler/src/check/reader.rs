@@ -113,8 +113,7 @@ impl<'n> Fields<'n> {
                     k.span.clone(),
                     format!("duplicate key `{name}`{}", in_path(path)),
                 )
-                .labels
-                .push((first, "first defined here".into()));
+                .label(first, "first defined here");
                 continue;
             }
             kept.push((k, v));

@@ -138,8 +138,7 @@ fn compare(
             ds.text
         ),
     )
-    .labels
-    .push((ds.span.clone(), "datasheet value".into()));
+    .label(ds.span.clone(), "datasheet value");
 }
 
 fn datasheet_vs_model(ctx: &mut Ctx, ir: &Ir) {

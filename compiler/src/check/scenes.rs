@@ -61,8 +61,7 @@ pub(crate) fn check_scenes(
         let name = k.key_text();
         if let Some((first, _)) = entries[..i].iter().find(|(k0, _)| k0.key_text() == name) {
             ctx.error(k.span.clone(), format!("duplicate scene `{name}`"))
-                .labels
-                .push((first.span.clone(), "first defined here".into()));
+                .label(first.span.clone(), "first defined here");
             ok = false;
             continue;
         }
@@ -169,8 +168,7 @@ fn check_samples(ctx: &mut Ctx, fs: &Quantity, d: &Quantity, path: &str) -> bool
                 fs.text, d.text
             ),
         )
-        .labels
-        .push((d.span.clone(), "duration".into()));
+        .label(d.span.clone(), "duration");
         return false;
     }
     if n >= MAX_SAMPLES {
@@ -512,8 +510,7 @@ fn soak_cycle(
                 high.text, low.text
             ),
         )
-        .labels
-        .push((low.span.clone(), "low".into()));
+        .label(low.span.clone(), "low");
         return None;
     }
     let mut ok = true;

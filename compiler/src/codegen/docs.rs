@@ -249,24 +249,18 @@ fn wrap(line: &str) -> Vec<String> {
 
 /// Doc attributes, one per line (prettyplease prints each as a `///` comment).
 pub fn attrs<S: AsRef<str>>(lines: &[S]) -> Vec<TokenStream> {
-    // Control characters (a newline in a gyro or scene name) are escaped: one doc line stays
-    // one line, whatever prints the attribute.
-    lines
-        .iter()
-        .flat_map(|l| wrap(&super::names::comment_safe(l.as_ref())))
-        .map(|l| {
-            let text = if l.is_empty() {
-                String::new()
-            } else {
-                format!(" {l}")
-            };
-            quote!(#[doc = #text])
-        })
-        .collect()
+    doc_lines(lines, |text| quote!(#[doc = #text]))
 }
 
 /// Inner doc attributes (`#![doc = "…"]`), one per line, for a file's own docs.
 pub fn attrs_inner<S: AsRef<str>>(lines: &[S]) -> Vec<TokenStream> {
+    doc_lines(lines, |text| quote!(#![doc = #text]))
+}
+
+/// Each line wrapped and given a leading space (none when empty), then made an attribute by
+/// `attr`. Control characters (a newline in a gyro or scene name) are escaped: one doc line
+/// stays one line, whatever prints the attribute.
+fn doc_lines<S: AsRef<str>>(lines: &[S], attr: impl Fn(String) -> TokenStream) -> Vec<TokenStream> {
     lines
         .iter()
         .flat_map(|l| wrap(&super::names::comment_safe(l.as_ref())))
@@ -276,7 +270,7 @@ pub fn attrs_inner<S: AsRef<str>>(lines: &[S]) -> Vec<TokenStream> {
             } else {
                 format!(" {l}")
             };
-            quote!(#![doc = #text])
+            attr(text)
         })
         .collect()
 }
