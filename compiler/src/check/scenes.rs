@@ -161,14 +161,12 @@ fn check_samples(ctx: &mut Ctx, fs: &Quantity, d: &Quantity, path: &str) -> bool
     // Rounded, as the runtime counts a run's samples (`validate_scene`).
     let n = (fs.si * d.si).round();
     if n < 2.0 {
-        ctx.error(
-            fs.span.clone(),
-            format!(
-                "`{path}`: {} over {} gives {n} sample(s); a scene needs at least 2",
-                fs.text, d.text
-            ),
-        )
-        .label(d.span.clone(), "duration");
+        let msg = format!(
+            "`{path}`: {} over {} gives {n} sample(s); a scene needs at least 2",
+            fs.text, d.text
+        );
+        ctx.error(fs.span.clone(), msg)
+            .label(d.span.clone(), "duration");
         return false;
     }
     if n >= MAX_SAMPLES {
@@ -503,14 +501,12 @@ fn soak_cycle(
     };
     let (low, high, soak, ramps, start) = (low?, high?, soak?, ramps?, start?);
     if low.si >= high.si {
-        ctx.error(
-            high.span.clone(),
-            format!(
-                "`{path}`: `high` ({}) must be above `low` ({})",
-                high.text, low.text
-            ),
-        )
-        .label(low.span.clone(), "low");
+        let msg = format!(
+            "`{path}`: `high` ({}) must be above `low` ({})",
+            high.text, low.text
+        );
+        ctx.error(high.span.clone(), msg)
+            .label(low.span.clone(), "low");
         return None;
     }
     let mut ok = true;
