@@ -61,8 +61,7 @@ pub(crate) fn check_scenes(
         let name = k.key_text();
         if let Some((first, _)) = entries[..i].iter().find(|(k0, _)| k0.key_text() == name) {
             ctx.error(k.span.clone(), format!("duplicate scene `{name}`"))
-                .labels
-                .push((first.span.clone(), "first defined here".into()));
+                .label(first.span.clone(), "first defined here");
             ok = false;
             continue;
         }
@@ -162,15 +161,12 @@ fn check_samples(ctx: &mut Ctx, fs: &Quantity, d: &Quantity, path: &str) -> bool
     // Rounded, as the runtime counts a run's samples (`validate_scene`).
     let n = (fs.si * d.si).round();
     if n < 2.0 {
-        ctx.error(
-            fs.span.clone(),
-            format!(
-                "`{path}`: {} over {} gives {n} sample(s); a scene needs at least 2",
-                fs.text, d.text
-            ),
-        )
-        .labels
-        .push((d.span.clone(), "duration".into()));
+        let msg = format!(
+            "`{path}`: {} over {} gives {n} sample(s); a scene needs at least 2",
+            fs.text, d.text
+        );
+        ctx.error(fs.span.clone(), msg)
+            .label(d.span.clone(), "duration");
         return false;
     }
     if n >= MAX_SAMPLES {
@@ -505,15 +501,12 @@ fn soak_cycle(
     };
     let (low, high, soak, ramps, start) = (low?, high?, soak?, ramps?, start?);
     if low.si >= high.si {
-        ctx.error(
-            high.span.clone(),
-            format!(
-                "`{path}`: `high` ({}) must be above `low` ({})",
-                high.text, low.text
-            ),
-        )
-        .labels
-        .push((low.span.clone(), "low".into()));
+        let msg = format!(
+            "`{path}`: `high` ({}) must be above `low` ({})",
+            high.text, low.text
+        );
+        ctx.error(high.span.clone(), msg)
+            .label(low.span.clone(), "low");
         return None;
     }
     let mut ok = true;
