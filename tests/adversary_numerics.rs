@@ -49,7 +49,7 @@ fn csv_profile_check_is_linear_in_rows() {
     let e = errors(&src, dir.path());
     // The line number of the last row is still right (header is line 1).
     assert!(
-        e.contains(&format!("line {}: value `oops`", rows + 1)),
+        e.contains(&format!("line {}: the value field", rows + 1)),
         "{e}"
     );
 }

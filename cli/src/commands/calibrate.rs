@@ -123,7 +123,7 @@ pub fn run(args: Args) -> Result<()> {
     crate::io::memory::ensure(
         &args.recording.display().to_string(),
         "calibrating",
-        crate::io::memory::rows_at_most(&args.recording)?,
+        crate::io::recording::rows_at_most(&args.recording)?,
         CALIBRATE_BYTES_PER_SAMPLE,
     )?;
     let data = load_columns(

@@ -5,8 +5,6 @@
 //! limit (`ulimit -v`), and half the memory the system reports available (Linux
 //! `MemAvailable`), leaving room for everything else the machine runs.
 
-use std::path::Path;
-
 use crate::error::Error;
 
 /// Bytes this process may plan to use, if anything bounds it.
@@ -63,31 +61,5 @@ pub fn ensure(shown: &str, what: &str, samples: u64, bytes_per_sample: u64) -> R
             human(b as f64)
         ))),
         _ => Ok(()),
-    }
-}
-
-/// An upper bound on the number of data rows of a recording, without loading it: the header
-/// of a `.npy`, the line count of a CSV (streamed).
-pub fn rows_at_most(path: &Path) -> Result<u64, Error> {
-    use std::io::Read as _;
-    if path
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("npy"))
-    {
-        return crate::io::recording::npy_rows(path);
-    }
-    crate::io::guard::input(path, "the recording");
-    let mut f = sagnac_compiler::files::open_regular(path)
-        .map_err(|e| Error::Io(format!("{}: {e}", path.display())))?;
-    let mut buf = vec![0u8; 1 << 16];
-    let mut lines = 1u64;
-    loop {
-        let n = f
-            .read(&mut buf)
-            .map_err(|e| Error::Io(format!("{}: {e}", path.display())))?;
-        if n == 0 {
-            return Ok(lines);
-        }
-        lines += buf[..n].iter().filter(|b| **b == b'\n').count() as u64;
     }
 }
