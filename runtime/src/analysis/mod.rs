@@ -28,7 +28,10 @@ pub use allan::{
 pub use edf::{edf, edf_greenhall, edf_simple, edf_strided, edf_table5_oadev, edf_totdev};
 pub use error::AnalysisError;
 pub use estimators::{Kind, RawPoint, deviations, deviations_strided, max_m};
-pub use identify::{FitPoint, NoiseFit, Term, fit_points, identify};
+pub use identify::{
+    Component, FLOOR_FACTOR, FitPoint, GmTerm, IdentifyOptions, NoiseFit, POOR_FIT_P, Status, Term,
+    fit_points, identify, identify_with,
+};
 pub use noise_id::lag1_alpha;
 pub use point::{AllanPoint, Alpha};
 pub use taus::{ALL_TAUS_LIMIT_S, TauSet, check_time, estimated_seconds, resolve_taus};

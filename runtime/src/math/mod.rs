@@ -5,3 +5,4 @@
 pub mod chi2;
 pub mod nnls;
 pub mod qr;
+pub mod special;

@@ -1,0 +1,252 @@
+//! Which components enter the model: stepwise selection on the BIC (forward: add the
+//! component that lowers it most, each candidate's shape parameters searched on a grid and
+//! then refined; backward: drop any component whose removal lowers it), and the refinement of
+//! the shape parameters of a chosen structure (golden-section on ln Tc, neighbour steps on the
+//! bias-instability window).
+
+use std::vec::Vec;
+
+use super::basis::{Comp, Ctx, supported};
+use super::fit::{Data, Fit, fit};
+
+/// At most this many Gauss–Markov components.
+pub const MAX_GM: usize = 3;
+/// Grid density of correlation times and window ends: points per octave.
+const PER_OCTAVE: f64 = 2.0;
+
+/// The τ range a grid spans.
+#[derive(Debug, Clone, Copy)]
+pub struct Span {
+    /// Smallest τ of the data, s.
+    pub lo: f64,
+    /// Largest τ of the data, s.
+    pub hi: f64,
+}
+
+fn log_grid(a: f64, b: f64) -> Vec<f64> {
+    let n = ((b / a).log2() * PER_OCTAVE).ceil().max(1.0) as usize;
+    (0..=n)
+        .map(|i| a * 2f64.powf(i as f64 / PER_OCTAVE))
+        .collect()
+}
+
+/// Correlation times worth trying: a GM with Tc far outside the data acts like N or K.
+fn tc_grid(ctx: &Ctx, span: Span) -> Vec<f64> {
+    let lo = match ctx.dt {
+        Some(dt) => (span.lo / 8.0).max(dt / 4.0),
+        None => span.lo / 8.0,
+    };
+    log_grid(lo, span.hi * 4.0)
+}
+
+/// Bias-instability windows worth trying: lo < hi, both on the τ grid, at least an octave wide.
+fn window_grid(span: Span) -> Vec<(f64, f64)> {
+    // One end per octave: the refinement below moves them by quarter octaves.
+    let ends: Vec<f64> = log_grid(span.lo / 2.0, span.hi * 2.0)
+        .into_iter()
+        .step_by(PER_OCTAVE as usize)
+        .collect();
+    let mut out = Vec::new();
+    for (i, &a) in ends.iter().enumerate() {
+        for &b in ends.iter().skip(i + 1) {
+            out.push((a, b));
+        }
+    }
+    out
+}
+
+/// Best fit with `comps` plus one component of the kind `proto`, its shape on the grid.
+fn best_with(ctx: &Ctx, d: &Data, span: Span, comps: &[Comp], proto: Comp) -> Option<Fit> {
+    let shapes: Vec<Comp> = match proto {
+        Comp::Gm(_) => tc_grid(ctx, span).into_iter().map(Comp::Gm).collect(),
+        Comp::Qf(_) => tc_grid(ctx, span).into_iter().map(Comp::Qf).collect(),
+        Comp::B(Some(_)) => window_grid(span)
+            .into_iter()
+            .map(|w| Comp::B(Some(w)))
+            .collect(),
+        c => vec![c],
+    };
+    shapes
+        .into_iter()
+        .map(|c| {
+            let mut v = comps.to_vec();
+            v.push(c);
+            fit(ctx, d, &v)
+        })
+        .filter(|f| f.chi2.is_finite())
+        .min_by(|a, b| a.chi2.total_cmp(&b.chi2))
+}
+
+/// Refine every shape parameter of `f` by coordinate descent (two sweeps).
+pub fn refine(ctx: &Ctx, d: &Data, f: Fit) -> Fit {
+    let mut best = f;
+    for _ in 0..2 {
+        for j in 0..best.comps.len() {
+            match best.comps[j] {
+                Comp::Gm(tc) => best = golden_tc(ctx, d, best, j, tc, Comp::Gm),
+                Comp::Qf(tc) => best = golden_tc(ctx, d, best, j, tc, Comp::Qf),
+                Comp::B(Some(w)) => best = step_window(ctx, d, best, j, w),
+                _ => {}
+            }
+        }
+    }
+    best
+}
+
+fn with(ctx: &Ctx, d: &Data, f: &Fit, j: usize, c: Comp) -> Fit {
+    let mut comps = f.comps.clone();
+    comps[j] = c;
+    fit(ctx, d, &comps)
+}
+
+/// Golden-section search of ln Tc within ± one grid step (the grid already bracketed it).
+fn golden_tc(ctx: &Ctx, d: &Data, f: Fit, j: usize, tc: f64, make: fn(f64) -> Comp) -> Fit {
+    let r = 0.618_033_988_749_895;
+    let h = core::f64::consts::LN_2 / PER_OCTAVE;
+    let (mut a, mut b) = (tc.ln() - h, tc.ln() + h);
+    let eval = |x: f64| with(ctx, d, &f, j, make(x.exp()));
+    let mut x1 = b - r * (b - a);
+    let mut x2 = a + r * (b - a);
+    let mut f1 = eval(x1);
+    let mut f2 = eval(x2);
+    for _ in 0..14 {
+        if f1.chi2 < f2.chi2 {
+            b = x2;
+            x2 = x1;
+            f2 = f1;
+            x1 = b - r * (b - a);
+            f1 = eval(x1);
+        } else {
+            a = x1;
+            x1 = x2;
+            f1 = f2;
+            x2 = a + r * (b - a);
+            f2 = eval(x2);
+        }
+    }
+    let g = if f1.chi2 < f2.chi2 { f1 } else { f2 };
+    if g.chi2 < f.chi2 { g } else { f }
+}
+
+/// Move either end of the window by factors of 2^(±1/4) while χ² falls.
+fn step_window(ctx: &Ctx, d: &Data, f: Fit, j: usize, w: (f64, f64)) -> Fit {
+    let mut best = f;
+    let mut w = w;
+    let s = 2f64.powf(0.25);
+    for _ in 0..40 {
+        let cands = [
+            (w.0 * s, w.1),
+            (w.0 / s, w.1),
+            (w.0, w.1 * s),
+            (w.0, w.1 / s),
+        ];
+        let mut improved = false;
+        for c in cands {
+            if !(c.1 > 2.0 * c.0) {
+                continue;
+            }
+            let g = with(ctx, d, &best, j, Comp::B(Some(c)));
+            if g.chi2 < best.chi2 - 1e-9 {
+                best = g;
+                w = c;
+                improved = true;
+            }
+        }
+        if !improved {
+            break;
+        }
+    }
+    best
+}
+
+/// Stepwise BIC selection from the empty model.
+pub fn select(ctx: &Ctx, d: &Data, span: Span) -> Fit {
+    let n = d.len();
+    let protos = [
+        Comp::Q,
+        Comp::N,
+        Comp::B(Some((1.0, 2.0))),
+        Comp::K,
+        Comp::R,
+        Comp::Gm(1.0),
+        Comp::Qf(1.0),
+    ];
+    let mut cur = Fit {
+        comps: Vec::new(),
+        theta: Vec::new(),
+        chi2: f64::INFINITY,
+    };
+    let mut cur_bic = f64::INFINITY;
+    loop {
+        let mut best: Option<Fit> = None;
+        for p in protos {
+            let count = cur.comps.iter().filter(|c| c.same_kind(&p)).count();
+            let limit = if matches!(p, Comp::Gm(_)) { MAX_GM } else { 1 };
+            // Low-passed angle noise replaces Q, it does not add to it.
+            let clash = matches!(p, Comp::Qf(_)) && cur.comps.contains(&Comp::Q)
+                || p == Comp::Q && cur.comps.iter().any(|c| matches!(c, Comp::Qf(_)));
+            if clash {
+                continue;
+            }
+            if count >= limit || !supported(ctx, &p) || cur.params() + 1 + p.shape_params() >= n {
+                continue;
+            }
+            if let Some(f) = best_with(ctx, d, span, &cur.comps, p) {
+                if best.as_ref().is_none_or(|b| f.bic(n) < b.bic(n)) {
+                    best = Some(f);
+                }
+            }
+        }
+        let Some(b) = best else { break };
+        let b = refine(ctx, d, b);
+        if std::env::var("SAGNAC_ID_DEBUG").is_ok() {
+            std::eprintln!("forward: {:?} chi2 {} bic {} (cur {})", b.comps, b.chi2, b.bic(n), cur_bic);
+        }
+        if b.bic(n) < cur_bic {
+            cur_bic = b.bic(n);
+            cur = b;
+        } else {
+            break;
+        }
+    }
+    // Backward: drop components (also those fitted to θ = 0) while that lowers the BIC.
+    loop {
+        let mut improved = false;
+        for j in 0..cur.comps.len() {
+            let mut comps = cur.comps.clone();
+            comps.remove(j);
+            if comps.is_empty() {
+                continue;
+            }
+            // Shapes kept as they are: a refinement here would cost more than it changes.
+            let g = fit(ctx, d, &comps);
+            if g.bic(n) < cur_bic || cur.theta[j] <= 0.0 && g.chi2 <= cur.chi2 + 1e-9 {
+                cur_bic = g.bic(n);
+                cur = g;
+                improved = true;
+                break;
+            }
+        }
+        if !improved {
+            break;
+        }
+    }
+    refine(ctx, d, cur)
+}
+
+/// Fit a forced list of component kinds (shapes searched on the grid, then refined).
+pub fn forced(ctx: &Ctx, d: &Data, span: Span, kinds: &[Comp]) -> Fit {
+    let mut comps: Vec<Comp> = Vec::new();
+    let mut f = Fit {
+        comps: Vec::new(),
+        theta: Vec::new(),
+        chi2: f64::INFINITY,
+    };
+    for &k in kinds {
+        if let Some(g) = best_with(ctx, d, span, &comps, k) {
+            f = refine(ctx, d, g);
+            comps = f.comps.clone();
+        }
+    }
+    f
+}
