@@ -347,6 +347,16 @@ struct JsonFit<'a> {
     min_tau_s: f64,
     b_from_min_deg_h: f64,
     chi2_red: f64,
+    p_value: f64,
+    poor_fit: bool,
+    gauss_markov: Vec<JsonGm>,
+}
+
+#[derive(Serialize)]
+struct JsonGm {
+    sigma_deg_h: f64,
+    tc_s: f64,
+    identified: bool,
 }
 
 fn json_fit(f: &NoiseFit) -> JsonFit<'static> {
@@ -356,7 +366,7 @@ fn json_fit(f: &NoiseFit) -> JsonFit<'static> {
             std_err: t.std_err.map(|v| v * k),
             ci95: [t.ci95.0 * k, t.ci95.1 * k],
             unit,
-            identified: t.identified,
+            identified: t.identified(),
         })
         .collect::<Vec<_>>()
         .try_into()
@@ -374,6 +384,17 @@ fn json_fit(f: &NoiseFit) -> JsonFit<'static> {
         min_tau_s: f.min_tau,
         b_from_min_deg_h: f.b_from_min * 3600.0,
         chi2_red: f.chi2_red,
+        p_value: f.p_value,
+        poor_fit: f.poor_fit.is_some(),
+        gauss_markov: f
+            .gm
+            .iter()
+            .map(|g| JsonGm {
+                sigma_deg_h: g.sigma.value * 3600.0,
+                tc_s: g.tc,
+                identified: g.sigma.identified(),
+            })
+            .collect(),
     }
 }
 

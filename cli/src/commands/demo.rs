@@ -312,7 +312,7 @@ fn truth_table(cal: &Calibration, truth: &Thermal, noise_true: &Noise, fit: &Noi
             fmt4(term.value * kk),
             term.std_err.map_or("-".into(), |e| fmt4(e * kk)),
             "",
-            if term.identified {
+            if term.identified() {
                 ""
             } else {
                 " (not identified)"

@@ -9,9 +9,22 @@ use plotters::prelude::*;
 use sagnac_runtime::analysis::compare::WindowAverages;
 use sagnac_runtime::analysis::{AllanPoint, NoiseFit};
 
-/// Labels of the five Allan-polynomial terms, in the order of `NoiseFit::contributions`.
-const TERM_NAMES: [&str; 5] = ["Q (τ⁻¹)", "N (τ^-1/2)", "B (flat)", "K (τ^1/2)", "R (τ)"];
-const TERM_COLORS: [RGBColor; 5] = [
+/// Legend label of a fitted component ("N" → "N (τ^-1/2)"; GM terms as they come).
+fn term_label(name: &str) -> String {
+    let slope = match name {
+        "Q" => " (τ⁻¹)",
+        "N" => " (τ^-1/2)",
+        "B" => " (flat)",
+        "K" => " (τ^1/2)",
+        "R" => " (τ)",
+        _ => " (Gauss–Markov)",
+    };
+    format!("{name}{slope}")
+}
+const TERM_COLORS: [RGBColor; 8] = [
+    RGBColor(0x17, 0xbe, 0xcf),
+    RGBColor(0xbc, 0xbd, 0x22),
+    RGBColor(0xe3, 0x77, 0xc2),
     RGBColor(0x8c, 0x56, 0x4b),
     RGBColor(0x2c, 0xa0, 0x2c),
     RGBColor(0x94, 0x67, 0xbd),
@@ -149,20 +162,18 @@ fn allan_chart(
             let grid: Vec<f64> = (0..=200)
                 .map(|i| x0 * (x1 / x0).powf(i as f64 / 200.0))
                 .collect();
-            for (j, name) in TERM_NAMES.iter().enumerate() {
-                if fit.contributions(1.0)[j] <= 0.0 {
-                    continue;
-                }
-                let color = TERM_COLORS[j];
+            // One line per fitted component (labels "N", "B", "GM1" …) and their sum.
+            for (j, (name, _)) in fit.contributions(1.0).into_iter().enumerate() {
+                let color = TERM_COLORS[j % TERM_COLORS.len()];
                 let line: Vec<(f64, f64)> = grid
                     .iter()
-                    .map(|&t| (t, fit.contributions(t)[j].sqrt()))
+                    .map(|&t| (t, fit.contributions(t)[j].1.max(0.0).sqrt()))
                     .filter(|&(_, d)| d >= y0 && d <= y1)
                     .collect();
                 chart
                     .draw_series(LineSeries::new(line, color.stroke_width(1)))
                     .map_err(e)?
-                    .label(*name)
+                    .label(term_label(&name))
                     .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
             }
             let sum: Vec<(f64, f64)> = grid

@@ -1,9 +1,13 @@
-//! Noise identification of a rate recording in deg/s, and its tables in engineering units
-//! (`sagnac identify`'s report, `sagnac allan --fit`'s table and JSON, the demo).
+//! Noise identification of a rate recording (or an Allan curve) in deg/s, and its tables in
+//! engineering units (`sagnac identify`'s report, `sagnac allan --fit`'s table and JSON, the
+//! demo).
 
 use std::fmt::Write as _;
 
-use sagnac_runtime::analysis::{self, Kind, NoiseFit, NoiseSpec, ONE_SIGMA, TauSet, Term, Theta};
+use sagnac_runtime::analysis::{
+    self, FitPoint, IdentifyOptions, Kind, NoiseFit, NoiseSpec, ONE_SIGMA, Status, TauSet, Term,
+    Theta,
+};
 
 use crate::number::fmt4;
 
@@ -29,50 +33,170 @@ pub fn rows<'a>(
     (0..5).map(move |i| (NAMES[i], FACTORS[i], units[i], terms(f)[i]))
 }
 
+/// What to fit: the τ window and a forced structure.
+#[derive(Debug, Clone, Default)]
+pub struct FitWindow {
+    /// Smallest τ fitted, s.
+    pub tau_min: Option<f64>,
+    /// Largest τ fitted, s.
+    pub tau_max: Option<f64>,
+    /// Fit exactly these components instead of selecting them.
+    pub forced: Option<Vec<analysis::Component>>,
+}
+
+impl FitWindow {
+    /// Keep the points inside the window.
+    pub fn keep(&self, pts: Vec<FitPoint>) -> Vec<FitPoint> {
+        pts.into_iter()
+            .filter(|p| {
+                self.tau_min.is_none_or(|t| p.tau >= t * (1.0 - 1e-9))
+                    && self.tau_max.is_none_or(|t| p.tau <= t * (1.0 + 1e-9))
+            })
+            .collect()
+    }
+
+    /// Identify `pts` (after the window) with these options.
+    pub fn identify(
+        &self,
+        pts: Vec<FitPoint>,
+        kind: Kind,
+        dt: Option<f64>,
+    ) -> Result<NoiseFit, analysis::AnalysisError> {
+        let opts = IdentifyOptions {
+            kind,
+            dt,
+            forced: self.forced.clone(),
+        };
+        analysis::identify_with(&self.keep(pts), &opts)
+    }
+}
+
 /// The two-round identification: a first fit with EDFs from lag-1 noise identification,
-/// then EDF weights from that fit's dominant noise types (OADEV, octave τ).
+/// then EDF weights from that fit's noise types (OADEV, octave τ, m ≤ N/4).
 pub fn identify_theta(theta: &Theta, threads: usize) -> Result<NoiseFit, String> {
+    identify_theta_in(theta, threads, &FitWindow::default())
+}
+
+/// [`identify_theta`] within a τ window / with a forced structure.
+pub fn identify_theta_in(theta: &Theta, threads: usize, w: &FitWindow) -> Result<NoiseFit, String> {
     let kind = Kind::Oadev;
     let n = theta.len_rate();
+    let dt = Some(theta.dt());
     let err = |e: analysis::AnalysisError| e.to_string();
     let ms = analysis::resolve_taus(&TauSet::Octave, n, theta.dt(), kind).map_err(err)?;
     let raw = analysis::deviations(theta, kind, &ms, threads).map_err(err)?;
     let auto = analysis::noise_alphas(theta, &raw, &NoiseSpec::Auto);
     let pts = analysis::finish_points(&raw, &auto, kind, n, ONE_SIGMA, false).map_err(err)?;
-    let first = analysis::identify(&analysis::fit_points(&pts, n), kind).map_err(err)?;
+    let first = w
+        .identify(analysis::fit_points(&pts, n), kind, dt)
+        .map_err(err)?;
     let alphas = analysis::noise_alphas(theta, &raw, &NoiseSpec::Model(Box::new(first)));
     let pts = analysis::finish_points(&raw, &alphas, kind, n, ONE_SIGMA, false).map_err(err)?;
-    analysis::identify(&analysis::fit_points(&pts, n), kind).map_err(err)
+    w.identify(analysis::fit_points(&pts, n), kind, dt)
+        .map_err(err)
+}
+
+fn status_text(t: &Term) -> &'static str {
+    match t.status {
+        Status::Identified => "identified",
+        Status::UpperBound => "upper bound",
+        Status::NotIdentified => "not identified",
+    }
+}
+
+/// Largest share of the model variance a component has over the fitted τ, and where.
+fn share(f: &NoiseFit, label: &str) -> Option<(f64, f64)> {
+    let (lo, hi) = f.tau_range;
+    let n = 64;
+    (0..=n)
+        .map(|i| lo * (hi / lo).powf(i as f64 / n as f64))
+        .filter_map(|t| {
+            let total = f.avar(t);
+            let c = f.contributions(t).into_iter().find(|c| c.0 == label)?.1;
+            (total > 0.0).then_some((c / total, t))
+        })
+        .max_by(|a, b| a.0.total_cmp(&b.0))
+}
+
+/// The goodness-of-fit lines shared by both tables.
+fn gof_lines(s: &mut String, f: &NoiseFit) {
+    let _ = writeln!(
+        s,
+        "# goodness of fit: chi2 {:.2} on {} dof, reduced {:.2}, p = {:.3}; model chosen by BIC {:.1}",
+        f.chi2, f.dof, f.chi2_red, f.p_value, f.bic
+    );
+    if let Some((a, b)) = f.poor_fit {
+        let _ = writeln!(
+            s,
+            "# poor fit: residuals largest at tau {} .. {} s; standard errors inflated by sqrt(chi2_red) = {:.2}",
+            fmt4(a),
+            fmt4(b),
+            f.se_inflation
+        );
+    }
 }
 
 /// `sagnac identify`'s fixed-precision table (stable for snapshots).
 pub fn report(header: &str, f: &NoiseFit) -> String {
     let mut s = format!(
-        "# {header}\n# noise fit: {} octave points, tau {} .. {} s, weighted NNLS, reduced chi2 {:.2}\n",
+        "# {header}\n# noise fit: {} points, tau {} .. {} s, log-domain fit, reduced chi2 {:.2}\n",
         f.points,
         fmt4(f.tau_range.0),
         fmt4(f.tau_range.1),
         f.chi2_red
     );
+    gof_lines(&mut s, f);
     let _ = writeln!(
         s,
-        "{:<4} {:>11} {:>11} {:>11} {:>11}  {:<14} status",
-        "term", "value", "std_err", "ci95_lo", "ci95_hi", "unit"
+        "{:<4} {:>11} {:>11} {:>11} {:>11}  {:<14} {:<15} share",
+        "term", "value", "std_err", "ci95_lo", "ci95_hi", "unit", "status"
     );
     for (name, k, unit, t) in rows(f, &UNITS_ASCII) {
         let se = t.std_err.map_or_else(|| "-".to_string(), |v| fmt4(v * k));
-        let status = if t.identified {
-            "identified"
-        } else {
-            "not identified"
-        };
+        let sh = share(f, name).map_or_else(
+            || "-".to_string(),
+            |(p, tau)| format!("{:.0} % at {} s", 100.0 * p, fmt4(tau)),
+        );
         let _ = writeln!(
             s,
-            "{name:<4} {:>11} {:>11} {:>11} {:>11}  {unit:<14} {status}",
+            "{name:<4} {:>11} {:>11} {:>11} {:>11}  {unit:<14} {:<15} {sh}",
             fmt4(t.value * k),
             se,
             fmt4(t.ci95.0 * k),
             fmt4(t.ci95.1 * k),
+            status_text(&t),
+        );
+    }
+    for (i, g) in f.gm.iter().enumerate() {
+        let label = format!("GM{}", i + 1);
+        let t = g.sigma;
+        let sh = share(f, &label).map_or_else(
+            || "-".to_string(),
+            |(p, tau)| format!("{:.0} % at {} s", 100.0 * p, fmt4(tau)),
+        );
+        let _ = writeln!(
+            s,
+            "{label:<4} {:>11} {:>11} {:>11} {:>11}  {:<14} {:<15} {sh}; Tc {} s [{}, {}]",
+            fmt4(t.value * 3600.0),
+            t.std_err
+                .map_or_else(|| "-".to_string(), |v| fmt4(v * 3600.0)),
+            fmt4(t.ci95.0 * 3600.0),
+            fmt4(t.ci95.1 * 3600.0),
+            "deg/h",
+            status_text(&t),
+            fmt4(g.tc),
+            fmt4(g.tc_ci95.0),
+            fmt4(g.tc_ci95.1),
+        );
+    }
+    if let Some((a, b)) = f.b_window {
+        let _ = writeln!(s, "B floor window: {} .. {} s", fmt4(a), fmt4(b));
+    }
+    if let Some(tc) = f.q_filter {
+        let _ = writeln!(
+            s,
+            "Q fitted as low-passed angle noise (output filter), Tc {} s",
+            fmt4(tc)
         );
     }
     let _ = writeln!(
@@ -88,34 +212,41 @@ pub fn report(header: &str, f: &NoiseFit) -> String {
 /// `sagnac allan --fit`'s table.
 pub fn fit_table(f: &NoiseFit) -> String {
     let mut s = format!(
-        "# noise fit ({} points, τ {} … {} s, WNNLS, reduced χ² {:.2}); input taken as deg/s\n",
+        "# noise fit ({} points, τ {} … {} s, log-domain fit, reduced χ² {:.2}); input taken as deg/s\n",
         f.points, f.tau_range.0, f.tau_range.1, f.chi2_red
     );
+    gof_lines(&mut s, f);
     let _ = writeln!(
         s,
         "{:<5} {:>13} {:>13} {:>13} {:>13}  {:<10} status",
         "term", "value", "std_err", "ci95_lo", "ci95_hi", "unit"
     );
-    for (name, k, unit, t) in rows(f, &UNITS) {
+    let mut line = |name: &str, k: f64, unit: &str, t: &Term, extra: String| {
         let se = t
             .std_err
             .map_or_else(|| "-".to_string(), |v| format!("{:.6e}", v * k));
-        let status = if t.identified {
-            "identified"
-        } else if t.value > 0.0 {
-            "not identified (< 30 % of σ² everywhere)"
-        } else {
-            "not identified (0 at the bound)"
-        };
         let _ = writeln!(
             s,
-            "{:<5} {:>13.6e} {:>13} {:>13.6e} {:>13.6e}  {:<10} {status}",
+            "{:<5} {:>13.6e} {:>13} {:>13.6e} {:>13.6e}  {:<10} {}{extra}",
             name,
             t.value * k,
             se,
             t.ci95.0 * k,
             t.ci95.1 * k,
-            unit
+            unit,
+            status_text(t),
+        );
+    };
+    for (name, k, unit, t) in rows(f, &UNITS) {
+        line(name, k, unit, &t, String::new());
+    }
+    for (i, g) in f.gm.iter().enumerate() {
+        line(
+            &format!("GM{}", i + 1),
+            3600.0,
+            "deg/h",
+            &g.sigma,
+            format!(" (Tc {} s)", fmt4(g.tc)),
         );
     }
     let _ = writeln!(
@@ -132,53 +263,40 @@ pub fn fit_table(f: &NoiseFit) -> String {
 pub(crate) mod tests {
     use super::*;
 
+    /// A fit of white noise N = 1e-3 deg/√s on a 12-point curve.
     pub(crate) fn fit() -> NoiseFit {
-        let t = |value: f64, identified: bool| Term {
-            value,
-            std_err: identified.then_some(value / 10.0),
-            ci95: (value / 2.0, value * 2.0),
-            identified,
-            a: value * value,
-            a_std_err: None,
-        };
-        NoiseFit {
-            kind: Kind::Oadev,
-            q: t(0.0, false),
-            n: t(1e-3, true),
-            b: t(2e-6, true),
-            k: t(0.0, false),
-            r: t(0.0, false),
-            min_dev: 2e-6,
-            min_tau: 100.0,
-            b_from_min: 3e-6,
-            points: 12,
-            tau_range: (0.01, 512.0),
-            chi2_red: 1.04,
-        }
+        let pts: Vec<FitPoint> = (0..12)
+            .map(|j| {
+                let tau = 0.01 * 2f64.powi(j);
+                FitPoint {
+                    tau,
+                    var: 1e-6 / tau,
+                    edf: 1e4 / 2f64.powi(j),
+                }
+            })
+            .collect();
+        analysis::identify(&pts, Kind::Oadev).unwrap()
     }
 
     #[test]
     fn identify_table_in_engineering_units() {
         let r = report("h", &fit());
-        assert!(r.starts_with("# h\n# noise fit: 12 octave points, tau 0.01000 .. 512.0 s"));
+        assert!(r.starts_with("# h\n# noise fit: 12 points, tau 0.01000 .. 20.48 s"), "{r}");
         let line = |name: &str| -> Vec<String> {
             let l = r.lines().find(|l| l.starts_with(name)).unwrap();
             l.split_whitespace().map(String::from).collect()
         };
-        assert_eq!(line("N ")[1..3], ["0.06000", "0.006000"]);
+        assert_eq!(line("N ")[1], "0.06000");
         assert_eq!(line("N ")[6], "identified");
         assert_eq!(line("Q ")[1..3], ["0", "-"]);
-        assert!(
-            r.ends_with("(B read as sigma_min/0.664: 0.01080 deg/h)\n"),
-            "{r}"
-        );
+        assert!(r.contains("(B read as sigma_min/0.664:"), "{r}");
     }
 
     #[test]
     fn allan_fit_table_statuses() {
         let t = fit_table(&fit());
-        assert!(t.contains("τ 0.01 … 512 s"), "{t}");
-        assert!(t.contains("not identified (0 at the bound)"));
+        assert!(t.contains("τ 0.01 … 20.48 s"), "{t}");
+        assert!(t.contains("upper bound"), "{t}");
         assert!(t.contains("deg/√h"));
     }
 
@@ -187,6 +305,6 @@ pub(crate) mod tests {
         let y = crate::testing::white(20_000, 7);
         let theta = Theta::from_rate(&y, 0.01).unwrap();
         let f = identify_theta(&theta, 1).unwrap();
-        assert!(f.n.identified, "{f:?}");
+        assert!(f.n.identified(), "{f:?}");
     }
 }

@@ -31,24 +31,34 @@ pub fn thermal_fit(cal: &Calibration, tau_warmup_s: f64) -> ThermalFit {
     }
 }
 
-/// A noise fit made on deg/s data as SI values for the spec: identified terms with their
-/// standard error, the others as 0 (absent).
+/// A noise fit made on deg/s data as SI values for the spec: the fitted model's terms with
+/// their standard error (an upper bound is written as 0), its Gauss–Markov terms replacing the
+/// spec's list, and the bias-instability window. (Q fitted as low-passed angle noise is written
+/// as its long-τ Q: the spec's `output.filter` carries the filter.)
 pub fn spec_noise(f: &NoiseFit) -> SpecNoise {
     // The identification runs on deg/s data: one degree in SI, from the unit table.
     let si = super::si_of(1.0, "deg");
     let v = |t: Term| {
-        if t.identified {
+        if t.identified() {
             Some((t.value * si, t.std_err.map(|e| e * si)))
         } else {
             Some((0.0, None))
         }
     };
+    let gauss_markov = f
+        .gm
+        .iter()
+        .filter(|g| g.sigma.identified())
+        .map(|g| (g.sigma.value * si, g.tc))
+        .collect();
     SpecNoise {
         quantization_rad: v(f.q),
         arw_rad_per_sqrt_s: v(f.n),
         bias_instability_rad_s: v(f.b),
         rrw_rad_per_s_sqrt_s: v(f.k),
         rate_ramp_rad_s2: v(f.r),
+        bias_instability_window_s: f.b_window.filter(|_| f.b.identified()),
+        gauss_markov: Some(gauss_markov),
     }
 }
 
@@ -73,17 +83,7 @@ pub fn bi_is_map(src: &str) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn term(value: f64, identified: bool) -> Term {
-        Term {
-            value,
-            std_err: Some(value / 10.0),
-            ci95: (0.0, 2.0 * value),
-            identified,
-            a: value * value,
-            a_std_err: None,
-        }
-    }
+    use sagnac_runtime::analysis::{FitPoint, Kind, identify};
 
     #[test]
     fn bias_instability_as_mapping_or_value() {
@@ -96,26 +96,24 @@ mod tests {
     }
 
     #[test]
-    fn unidentified_terms_are_written_as_zero() {
-        let t = term(1.0 / crate::writeback::si_of(1.0, "deg"), true);
-        let off = term(1.0, false);
-        let fit = NoiseFit {
-            q: off,
-            n: t,
-            b: off,
-            k: t,
-            r: off,
-            kind: sagnac_runtime::analysis::Kind::Oadev,
-            min_dev: 1.0,
-            min_tau: 1.0,
-            b_from_min: 1.0,
-            points: 5,
-            tau_range: (1.0, 16.0),
-            chi2_red: 1.0,
-        };
+    fn white_noise_fit_writes_n_and_clears_the_rest() {
+        // Exact white-noise curve N = 1 deg/√s: N identified, others bounds → 0, GM list empty.
+        let pts: Vec<FitPoint> = (0..12)
+            .map(|j| {
+                let tau = 0.01 * 2f64.powi(j);
+                FitPoint {
+                    tau,
+                    var: 1.0 / tau,
+                    edf: 1e4 / 2f64.powi(j),
+                }
+            })
+            .collect();
+        let fit = identify(&pts, Kind::Oadev).unwrap();
         let s = spec_noise(&fit);
         assert_eq!(s.quantization_rad, Some((0.0, None)));
         let (v, se) = s.arw_rad_per_sqrt_s.unwrap();
-        assert!((v - 1.0).abs() < 1e-15 && (se.unwrap() - 0.1).abs() < 1e-15);
+        let deg = crate::writeback::si_of(1.0, "deg");
+        assert!((v / deg - 1.0).abs() < 1e-6 && se.unwrap() > 0.0, "{v} {se:?}");
+        assert_eq!(s.gauss_markov, Some(vec![]));
     }
 }

@@ -470,6 +470,11 @@ pub struct NoiseFit {
     pub rrw_rad_per_s_sqrt_s: Option<(f64, Option<f64>)>,
     /// Rate ramp R, rad/s².
     pub rate_ramp_rad_s2: Option<(f64, Option<f64>)>,
+    /// The fitted τ window of the bias-instability floor, s (written as the map form).
+    pub bias_instability_window_s: Option<(f64, f64)>,
+    /// First-order Gauss–Markov terms (σ rad/s, Tc s); `Some` *replaces* the spec's list
+    /// (`Some(vec![])` removes it), so a fitted GM is never counted twice.
+    pub gauss_markov: Option<Vec<(f64, f64)>>,
 }
 
 /// Edits that put `fit` into `model.noise`. `bi_is_map`: the spec writes bias_instability as
@@ -488,12 +493,22 @@ pub fn noise_edits(fit: &NoiseFit, bi_is_map: bool, note: &str) -> Vec<Edit> {
     for (key, v, unit) in terms {
         let Some((value, se)) = v else { continue };
         let mut path = vec!["model".to_string(), "noise".to_string(), key.to_string()];
-        if key == "bias_instability" && bi_is_map {
-            path.push("value".into());
-        }
+        let text = format!("{} {unit}", num(in_unit(value, unit)));
+        let text = match fit.bias_instability_window_s {
+            // The fitted window goes with the value: the whole entry in its map form.
+            Some((lo, hi)) if key == "bias_instability" && value > 0.0 => {
+                format!("{{value: {text}, window: {} s .. {} s}}", num(lo), num(hi))
+            }
+            _ => {
+                if key == "bias_instability" && bi_is_map {
+                    path.push("value".into());
+                }
+                text
+            }
+        };
         edits.push(Edit {
             path,
-            value: Val::Text(format!("{} {unit}", num(in_unit(value, unit)))),
+            value: Val::Text(text),
             note: Some(note.into()),
         });
         if let Some(se) = se {
@@ -502,6 +517,23 @@ pub fn noise_edits(fit: &NoiseFit, bi_is_map: bool, note: &str) -> Vec<Edit> {
                 Val::Text(format!("{} {unit}", num(in_unit(se, unit)))),
             ));
         }
+    }
+    if let Some(gm) = &fit.gauss_markov {
+        let items: Vec<String> = gm
+            .iter()
+            .map(|&(s, tc)| {
+                format!(
+                    "{{sigma: {} deg/h, correlation_time: {} s}}",
+                    num(in_unit(s, "deg/h")),
+                    num(tc)
+                )
+            })
+            .collect();
+        edits.push(Edit {
+            path: vec!["model".into(), "noise".into(), "gauss_markov".into()],
+            value: Val::Text(format!("[{}]", items.join(", "))),
+            note: Some(note.into()),
+        });
     }
     edits.push(Edit {
         path: vec!["model".into(), "noise".into()],
