@@ -4,6 +4,7 @@
 
 pub mod atomic;
 pub mod columns;
+pub mod curve;
 pub mod guard;
 pub mod memory;
 pub mod plot;
