@@ -9,6 +9,8 @@ use std::vec::Vec;
 use super::basis::{Comp, Ctx, supported};
 use super::fit::{Data, Fit, fit};
 
+/// Structures kept per size in the beam search.
+const BEAM: usize = 4;
 /// At most this many Gauss–Markov components.
 pub const MAX_GM: usize = 3;
 /// Grid density of correlation times and window ends: points per octave.
@@ -159,8 +161,16 @@ fn step_window(ctx: &Ctx, d: &Data, f: Fit, j: usize, w: (f64, f64)) -> Fit {
     best
 }
 
-/// Stepwise BIC selection from the empty model.
+/// Stepwise BIC selection from the empty model: the greedy path and a beam search, the
+/// lower BIC of the two (the beam's few survivors can crowd out the greedy path's branch).
 pub fn select(ctx: &Ctx, d: &Data, span: Span) -> Fit {
+    let n = d.len();
+    let a = select_beam(ctx, d, span, 1);
+    let b = select_beam(ctx, d, span, BEAM);
+    if b.bic(n) < a.bic(n) { b } else { a }
+}
+
+fn select_beam(ctx: &Ctx, d: &Data, span: Span, width: usize) -> Fit {
     let n = d.len();
     let protos = [
         Comp::Q,
@@ -171,43 +181,61 @@ pub fn select(ctx: &Ctx, d: &Data, span: Span) -> Fit {
         Comp::Gm(1.0),
         Comp::Qf(1.0),
     ];
-    let mut cur = Fit {
+    let empty = Fit {
         comps: Vec::new(),
         theta: Vec::new(),
         chi2: f64::INFINITY,
     };
+    // Beam search: the greedy path alone stalls in local optima on real curves (a term that
+    // only pays once a second one is in); the BEAM best structures of each size go on.
+    let mut beam = vec![empty.clone()];
+    let mut cur = empty;
     let mut cur_bic = f64::INFINITY;
     loop {
-        let mut best: Option<Fit> = None;
-        for p in protos {
-            let count = cur.comps.iter().filter(|c| c.same_kind(&p)).count();
-            let limit = if matches!(p, Comp::Gm(_)) { MAX_GM } else { 1 };
-            // Low-passed angle noise replaces Q, it does not add to it.
-            let clash = matches!(p, Comp::Qf(_)) && cur.comps.contains(&Comp::Q)
-                || p == Comp::Q && cur.comps.iter().any(|c| matches!(c, Comp::Qf(_)));
-            if clash {
-                continue;
-            }
-            if count >= limit || !supported(ctx, &p) || cur.params() + 1 + p.shape_params() >= n {
-                continue;
-            }
-            if let Some(f) = best_with(ctx, d, span, &cur.comps, p) {
-                if best.as_ref().is_none_or(|b| f.bic(n) < b.bic(n)) {
-                    best = Some(f);
+        let mut next: Vec<Fit> = Vec::new();
+        for base in &beam {
+            for p in protos {
+                let count = base.comps.iter().filter(|c| c.same_kind(&p)).count();
+                let limit = if matches!(p, Comp::Gm(_)) { MAX_GM } else { 1 };
+                // Low-passed angle noise replaces Q, it does not add to it.
+                let clash = matches!(p, Comp::Qf(_)) && base.comps.contains(&Comp::Q)
+                    || p == Comp::Q && base.comps.iter().any(|c| matches!(c, Comp::Qf(_)));
+                if clash
+                    || count >= limit
+                    || !supported(ctx, &p)
+                    || base.params() + 1 + p.shape_params() >= n
+                {
+                    continue;
+                }
+                if let Some(f) = best_with(ctx, d, span, &base.comps, p) {
+                    next.push(f);
                 }
             }
         }
-        let Some(b) = best else { break };
-        let b = refine(ctx, d, b);
-        if std::env::var("SAGNAC_ID_DEBUG").is_ok() {
-            std::eprintln!("forward: {:?} chi2 {} bic {} (cur {})", b.comps, b.chi2, b.bic(n), cur_bic);
+        next.sort_by(|a, b| a.bic(n).total_cmp(&b.bic(n)));
+        let mut kept: Vec<Fit> = Vec::new();
+        for f in next {
+            if kept.len() == width {
+                break;
+            }
+            let f = refine(ctx, d, f);
+            if !kept.iter().any(|k| same_structure(k, &f)) {
+                kept.push(f);
+            }
         }
-        if b.bic(n) < cur_bic {
-            cur_bic = b.bic(n);
-            cur = b;
-        } else {
+        kept.sort_by(|a, b| a.bic(n).total_cmp(&b.bic(n)));
+        let Some(top) = kept.first() else { break };
+        if std::env::var("SAGNAC_ID_DEBUG").is_ok() {
+            std::eprintln!("level: {:?} chi2 {} bic {}", top.comps, top.chi2, top.bic(n));
+        }
+        if top.bic(n) < cur_bic {
+            cur_bic = top.bic(n);
+            cur = top.clone();
+        } else if kept.iter().all(|k| k.bic(n) > cur_bic + 2.0 * (n as f64).ln()) {
+            // Two more parameters could not pay for themselves from here: stop.
             break;
         }
+        beam = kept;
     }
     // Backward: drop components (also those fitted to θ = 0) while that lowers the BIC.
     loop {
@@ -232,6 +260,28 @@ pub fn select(ctx: &Ctx, d: &Data, span: Span) -> Fit {
         }
     }
     refine(ctx, d, cur)
+}
+
+/// The same multiset of component kinds (shapes may differ).
+fn same_structure(a: &Fit, b: &Fit) -> bool {
+    let key = |f: &Fit| {
+        let mut k: Vec<u8> = f
+            .comps
+            .iter()
+            .map(|c| match c {
+                Comp::Q => 0,
+                Comp::N => 1,
+                Comp::B(_) => 2,
+                Comp::K => 3,
+                Comp::R => 4,
+                Comp::Gm(_) => 5,
+                Comp::Qf(_) => 6,
+            })
+            .collect();
+        k.sort_unstable();
+        k
+    };
+    key(a) == key(b) && (a.chi2 - b.chi2).abs() < 1e-6 * a.chi2.abs().max(1.0)
 }
 
 /// Fit a forced list of component kinds (shapes searched on the grid, then refined).
