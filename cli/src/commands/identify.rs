@@ -163,7 +163,9 @@ fn unit_factor(unit: &str) -> Result<f64> {
         .map_err(|e| Error::Usage(format!("--unit {unit}: {e}")))?;
     let d = sagnac_compiler::expr::parse_unit("deg/s").map_err(|e| Error::Io(e.to_string()))?;
     if u.dim() != d.dim() {
-        return Err(Error::Usage(format!("--unit {unit} is not an angular rate")));
+        return Err(Error::Usage(format!(
+            "--unit {unit} is not an angular rate"
+        )));
     }
     Ok(u.to_si(1.0) / d.to_si(1.0))
 }
@@ -176,7 +178,9 @@ fn curve_axis(args: &Args, path: &Path) -> Result<Vec<Axis>> {
         _ => None,
     };
     if args.samples.is_some() && duration.is_none() {
-        return Err(Error::Usage("--samples needs --rate (or give --duration)".into()));
+        return Err(Error::Usage(
+            "--samples needs --rate (or give --duration)".into(),
+        ));
     }
     let c = read_curve(
         path,
@@ -330,7 +334,13 @@ fn csv(axes: &[Axis], pool: Option<&NoiseFit>) -> String {
     let many = axes.len() > 1;
     let mut s = String::from(if many { "axis," } else { "" });
     s.push_str("tau,dev,dev_lo,dev_hi,model\n");
-    let num = |v: f64| if v.is_finite() { format!("{v:e}") } else { String::new() };
+    let num = |v: f64| {
+        if v.is_finite() {
+            format!("{v:e}")
+        } else {
+            String::new()
+        }
+    };
     for a in axes {
         let f = pool.unwrap_or(&a.fit);
         for p in &a.shown {
@@ -375,7 +385,9 @@ pub fn run(args: Args) -> Result<()> {
     }
     for (name, v) in [("--tau-min", args.tau_min), ("--tau-max", args.tau_max)] {
         if v.is_some_and(|t| !(t > 0.0 && t.is_finite())) {
-            return Err(Error::Usage(format!("{name} must be a positive number of seconds")));
+            return Err(Error::Usage(format!(
+                "{name} must be a positive number of seconds"
+            )));
         }
     }
     let spec = match &args.spec {
@@ -391,7 +403,9 @@ pub fn run(args: Args) -> Result<()> {
         recording_axes(&args, &input_path, s0)?
     };
     if args.out.is_some() && axes.len() > 1 && !args.pool {
-        return Err(Error::Usage("--out with several columns needs --pool (one model)".into()));
+        return Err(Error::Usage(
+            "--out with several columns needs --pool (one model)".into(),
+        ));
     }
     let pool = if args.pool && axes.len() > 1 {
         Some(pooled(&args, &axes)?)

@@ -69,13 +69,19 @@ pub fn read_curve(path: &Path, o: &CurveOptions) -> Result<Curve, Error> {
     }
     let tau_i = match &o.tau_column {
         Some(c) => t.find(c)?,
-        None => find(&t, &["tau_s", "tau"])
-            .ok_or_else(|| Error::Input(format!("{shown}: no tau_s column; name it with --tau-column")))?,
+        None => find(&t, &["tau_s", "tau"]).ok_or_else(|| {
+            Error::Input(format!(
+                "{shown}: no tau_s column; name it with --tau-column"
+            ))
+        })?,
     };
     let dev_i = match &o.dev_column {
         Some(c) => t.find(c)?,
-        None => find(&t, &["adev", "dev", "avar", "allan_variance"])
-            .ok_or_else(|| Error::Input(format!("{shown}: no adev or avar column; name it with --dev-column")))?,
+        None => find(&t, &["adev", "dev", "avar", "allan_variance"]).ok_or_else(|| {
+            Error::Input(format!(
+                "{shown}: no adev or avar column; name it with --dev-column"
+            ))
+        })?,
     };
     let column = t.names[dev_i].clone();
     let is_var = column.to_ascii_lowercase().contains("var");
@@ -93,16 +99,17 @@ pub fn read_curve(path: &Path, o: &CurveOptions) -> Result<Curve, Error> {
         }
         let dev = if is_var { raw.sqrt() } else { raw } * o.to_deg_s;
         let interval = match (lo_i, hi_i) {
-            (Some(a), Some(b)) => Some((
-                t.columns[a][r] * o.to_deg_s,
-                t.columns[b][r] * o.to_deg_s,
-            )),
+            (Some(a), Some(b)) => {
+                Some((t.columns[a][r] * o.to_deg_s, t.columns[b][r] * o.to_deg_s))
+            }
             _ => None,
         };
         points.push(CurvePoint { tau, dev, interval });
     }
     if points.windows(2).any(|w| !(w[1].tau > w[0].tau)) {
-        return Err(Error::Input(format!("{shown}: tau must increase down the file")));
+        return Err(Error::Input(format!(
+            "{shown}: tau must increase down the file"
+        )));
     }
     let relative_only = points.iter().all(|p| p.interval.is_none()) && o.duration.is_none();
     let fit = points

@@ -281,7 +281,10 @@ pub(crate) mod tests {
     #[test]
     fn identify_table_in_engineering_units() {
         let r = report("h", &fit());
-        assert!(r.starts_with("# h\n# noise fit: 12 points, tau 0.01000 .. 20.48 s"), "{r}");
+        assert!(
+            r.starts_with("# h\n# noise fit: 12 points, tau 0.01000 .. 20.48 s"),
+            "{r}"
+        );
         let line = |name: &str| -> Vec<String> {
             let l = r.lines().find(|l| l.starts_with(name)).unwrap();
             l.split_whitespace().map(String::from).collect()

@@ -45,12 +45,11 @@ pub fn spec_noise(f: &NoiseFit) -> SpecNoise {
             Some((0.0, None))
         }
     };
-    let gauss_markov = f
-        .gm
-        .iter()
-        .filter(|g| g.sigma.identified())
-        .map(|g| (g.sigma.value * si, g.tc))
-        .collect();
+    let gauss_markov =
+        f.gm.iter()
+            .filter(|g| g.sigma.identified())
+            .map(|g| (g.sigma.value * si, g.tc))
+            .collect();
     SpecNoise {
         quantization_rad: v(f.q),
         arw_rad_per_sqrt_s: v(f.n),
@@ -113,7 +112,10 @@ mod tests {
         assert_eq!(s.quantization_rad, Some((0.0, None)));
         let (v, se) = s.arw_rad_per_sqrt_s.unwrap();
         let deg = crate::writeback::si_of(1.0, "deg");
-        assert!((v / deg - 1.0).abs() < 1e-6 && se.unwrap() > 0.0, "{v} {se:?}");
+        assert!(
+            (v / deg - 1.0).abs() < 1e-6 && se.unwrap() > 0.0,
+            "{v} {se:?}"
+        );
         assert_eq!(s.gauss_markov, Some(vec![]));
     }
 }

@@ -32,7 +32,10 @@ impl Data {
             .iter()
             .map(|&(_, v, nu)| v.ln() - (digamma(nu / 2.0) + (2.0 / nu).ln()))
             .collect();
-        let s = pts.iter().map(|&(_, _, nu)| trigamma(nu / 2.0).sqrt()).collect();
+        let s = pts
+            .iter()
+            .map(|&(_, _, nu)| trigamma(nu / 2.0).sqrt())
+            .collect();
         Data { tau, y, s }
     }
 

@@ -23,10 +23,7 @@ pub struct Summary {
 fn term(a: f64, se: Option<f64>) -> Term {
     let value = a.max(0.0).sqrt();
     let ci95 = match se {
-        Some(s) => (
-            (a - Z95 * s).max(0.0).sqrt(),
-            (a.max(0.0) + Z95 * s).sqrt(),
-        ),
+        Some(s) => ((a - Z95 * s).max(0.0).sqrt(), (a.max(0.0) + Z95 * s).sqrt()),
         None => (value, value),
     };
     let status = match se {
@@ -91,9 +88,7 @@ fn worst_span(tau: &[f64], z: &[f64]) -> (f64, f64) {
 pub fn assemble(ctx: &Ctx, d: &Data, best: Fit, s: Summary) -> NoiseFit {
     let n = d.len();
     let model: Vec<f64> = d.tau.iter().map(|&t| best.model(ctx, t)).collect();
-    let residuals: Vec<f64> = (0..n)
-        .map(|i| (d.y[i] - model[i].ln()) / d.s[i])
-        .collect();
+    let residuals: Vec<f64> = (0..n).map(|i| (d.y[i] - model[i].ln()) / d.s[i]).collect();
     let dof = n as f64 - best.params() as f64;
     let chi2_red = if dof > 0.0 { best.chi2 / dof } else { f64::NAN };
     let p_value = if dof > 0.0 {

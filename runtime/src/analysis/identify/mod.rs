@@ -211,16 +211,37 @@ pub fn identify_with(
         .filter(|p| p.var > 0.0 && p.edf.is_finite() && p.edf > 0.0)
         .copied()
         .collect();
+    let ctx = Ctx {
+        kind: opts.kind,
+        dt: opts.dt,
+    };
+    if used.is_empty() && !points.is_empty() && points.iter().all(|p| p.var == 0.0) {
+        // Constant input: nothing to identify, every term absent.
+        let empty = fit::Fit {
+            comps: Vec::new(),
+            theta: Vec::new(),
+            chi2: 0.0,
+        };
+        let span = points.iter().fold((f64::INFINITY, 0.0f64), |(a, b), p| {
+            (a.min(p.tau), b.max(p.tau))
+        });
+        return Ok(gof::assemble(
+            &ctx,
+            &Data::new(&[]),
+            empty,
+            gof::Summary {
+                min_dev: 0.0,
+                min_tau: points[0].tau,
+                span,
+            },
+        ));
+    }
     if used.len() < 2 {
         return Err(AnalysisError::Fit(format!(
             "{} usable points (positive variance and EDF); need at least 2",
             used.len()
         )));
     }
-    let ctx = Ctx {
-        kind: opts.kind,
-        dt: opts.dt,
-    };
     let triples: Vec<(f64, f64, f64)> = used.iter().map(|p| (p.tau, p.var, p.edf)).collect();
     let data = Data::new(&triples);
     let span = Span {

@@ -175,6 +175,7 @@ fn select_beam(ctx: &Ctx, d: &Data, span: Span, width: usize) -> Fit {
     let protos = [
         Comp::Q,
         Comp::N,
+        Comp::B(None),
         Comp::B(Some((1.0, 2.0))),
         Comp::K,
         Comp::R,
@@ -226,12 +227,20 @@ fn select_beam(ctx: &Ctx, d: &Data, span: Span, width: usize) -> Fit {
         kept.sort_by(|a, b| a.bic(n).total_cmp(&b.bic(n)));
         let Some(top) = kept.first() else { break };
         if std::env::var("SAGNAC_ID_DEBUG").is_ok() {
-            std::eprintln!("level: {:?} chi2 {} bic {}", top.comps, top.chi2, top.bic(n));
+            std::eprintln!(
+                "level: {:?} chi2 {} bic {}",
+                top.comps,
+                top.chi2,
+                top.bic(n)
+            );
         }
         if top.bic(n) < cur_bic {
             cur_bic = top.bic(n);
             cur = top.clone();
-        } else if kept.iter().all(|k| k.bic(n) > cur_bic + 2.0 * (n as f64).ln()) {
+        } else if kept
+            .iter()
+            .all(|k| k.bic(n) > cur_bic + 2.0 * (n as f64).ln())
+        {
             // Two more parameters could not pay for themselves from here: stop.
             break;
         }
