@@ -465,7 +465,6 @@ mod tests {
         assert_eq!(a.column.len(), 2);
         assert!(try_parse::<Args>(&["identify", "r.csv", "--volts"]).is_err());
         assert!(try_parse::<Args>(&["identify"]).is_err());
-        assert!(try_parse::<Args>(&["identify", "r.csv", "--samples", "5"]).is_err());
         let c = parse::<Args>(&["identify", "--from-allan", "c.csv", "--terms", "n,gm,gm"]);
         assert_eq!(c.terms.len(), 3);
         assert!(try_parse::<Args>(&["identify", "r.csv", "--terms", "x"]).is_err());

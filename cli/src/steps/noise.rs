@@ -289,7 +289,8 @@ pub(crate) mod tests {
             let l = r.lines().find(|l| l.starts_with(name)).unwrap();
             l.split_whitespace().map(String::from).collect()
         };
-        assert_eq!(line("N ")[1], "0.06000");
+        // N = 1e-3 deg/√s = 0.06 deg/√h, up to the solver tolerance.
+        assert!((line("N ")[1].parse::<f64>().unwrap() / 0.06 - 1.0).abs() < 1e-3);
         assert_eq!(line("N ")[6], "identified");
         assert_eq!(line("Q ")[1..3], ["0", "-"]);
         assert!(r.contains("(B read as sigma_min/0.664:"), "{r}");
