@@ -45,24 +45,26 @@ pub(super) fn noise(p: &mut Parts, s: Stage<'_>, nz: &Noise) -> Result<bool, Str
 fn quantization(p: &mut Parts, s: Stage<'_>, nz: &Noise) -> Result<(), String> {
     let Stage { rt, dt, docs } = s;
     let q = l(nz.quantization_rad);
-    let gain = match known_dt(dt) {
-        Some(dt) => l(quantization_gain(nz.quantization_rad, dt).map_err(kerr)?),
-        None => {
-            p.init.push(quote! {
-                let q_kernel = #rt::noise::Quantization::new(seed, #q, dt_s)?;
-                let q_stream = q_kernel.stream;
-                let q_prev = q_kernel.prev;
-            });
-            let c = p.coeff("q_gain", quote!(f64), quote!(q_kernel.gain), "`Q/dt`.");
-            quote!(self.c.#c)
-        }
-    };
-    if known_dt(dt).is_some() {
-        p.init.push(quote! {
+    let gain = gains(
+        p,
+        dt,
+        quote! {
             let mut q_stream = #rt::stream::Stream::new(seed, #rt::stream::TermId::Quantization);
             let q_prev = q_stream.normal();
-        });
-    }
+        },
+        quote! {
+            let q_kernel = #rt::noise::Quantization::new(seed, #q, dt_s)?;
+            let q_stream = q_kernel.stream;
+            let q_prev = q_kernel.prev;
+        },
+        &[("q_gain", quote!(q_kernel.gain), "`Q/dt`.")],
+        |dt| {
+            Ok(vec![
+                quantization_gain(nz.quantization_rad, dt).map_err(kerr)?,
+            ])
+        },
+    )?;
+    let gain = &gain[0];
     p.field(
         "q_stream",
         quote!(#rt::stream::Stream),
@@ -74,83 +76,75 @@ fn quantization(p: &mut Parts, s: Stage<'_>, nz: &Noise) -> Result<(), String> {
         let n_q = #gain * (q_w - self.q_prev);
         self.q_prev = q_w;
     });
-    p.noise.push(format_ident!("n_q"));
-    p.term_docs.push(value(
+    let doc = value(
         "quantization Q",
         &docs.quantization,
         nz.quantization_rad,
         "rad",
-    ));
-    Ok(())
+    );
+    summed(p, "n_q", doc)
 }
 
 /// Angle random walk: one draw times `N/√dt`.
 fn arw(p: &mut Parts, s: Stage<'_>, nz: &Noise) -> Result<(), String> {
     let Stage { rt, dt, docs } = s;
     let n = l(nz.arw_rad_per_sqrt_s);
-    let gain = match known_dt(dt) {
-        Some(dt) => {
-            p.init.push(quote! {
-                let arw_stream = #rt::stream::Stream::new(seed, #rt::stream::TermId::Arw);
-            });
-            l(arw_gain(nz.arw_rad_per_sqrt_s, dt).map_err(kerr)?)
-        }
-        None => {
-            p.init.push(quote! {
-                let arw_kernel = #rt::noise::Arw::new(seed, #n, dt_s)?;
-                let arw_stream = arw_kernel.stream;
-            });
-            let c = p.coeff("arw_gain", quote!(f64), quote!(arw_kernel.gain), "`N/√dt`.");
-            quote!(self.c.#c)
-        }
-    };
+    let gain = gains(
+        p,
+        dt,
+        quote! {
+            let arw_stream = #rt::stream::Stream::new(seed, #rt::stream::TermId::Arw);
+        },
+        quote! {
+            let arw_kernel = #rt::noise::Arw::new(seed, #n, dt_s)?;
+            let arw_stream = arw_kernel.stream;
+        },
+        &[("arw_gain", quote!(arw_kernel.gain), "`N/√dt`.")],
+        |dt| Ok(vec![arw_gain(nz.arw_rad_per_sqrt_s, dt).map_err(kerr)?]),
+    )?;
+    let gain = &gain[0];
     p.field("arw_stream", quote!(#rt::stream::Stream), "ARW stream.");
     p.step
         .push(quote!(let n_arw = #gain * self.arw_stream.normal();));
-    p.noise.push(format_ident!("n_arw"));
-    p.term_docs.push(value(
+    let doc = value(
         "angle random walk N",
         &docs.arw,
         nz.arw_rad_per_sqrt_s,
         "rad/√s",
-    ));
-    Ok(())
+    );
+    summed(p, "n_arw", doc)
 }
 
 /// Rate random walk: a Brownian path, averaged over the sample (a bridge).
 fn rrw(p: &mut Parts, s: Stage<'_>, nz: &Noise) -> Result<(), String> {
     let Stage { rt, dt, docs } = s;
     let k = l(nz.rrw_rad_per_s_sqrt_s);
-    let (step_gain, bridge_gain) = match known_dt(dt) {
-        Some(dt) => {
-            p.init.push(quote! {
-                let rrw_stream = #rt::stream::Stream::new(seed, #rt::stream::TermId::Rrw);
-                let rrw_b = 0.0;
-            });
-            let (step, bridge) = rrw_gains(nz.rrw_rad_per_s_sqrt_s, dt).map_err(kerr)?;
-            (l(step), l(bridge))
-        }
-        None => {
-            p.init.push(quote! {
-                let rrw_kernel = #rt::noise::Rrw::new(seed, #k, dt_s)?;
-                let rrw_stream = rrw_kernel.stream;
-                let rrw_b = rrw_kernel.b;
-            });
-            let a = p.coeff(
-                "rrw_step",
-                quote!(f64),
-                quote!(rrw_kernel.step_gain),
-                "`K·√dt`.",
-            );
-            let b = p.coeff(
+    let g = gains(
+        p,
+        dt,
+        quote! {
+            let rrw_stream = #rt::stream::Stream::new(seed, #rt::stream::TermId::Rrw);
+            let rrw_b = 0.0;
+        },
+        quote! {
+            let rrw_kernel = #rt::noise::Rrw::new(seed, #k, dt_s)?;
+            let rrw_stream = rrw_kernel.stream;
+            let rrw_b = rrw_kernel.b;
+        },
+        &[
+            ("rrw_step", quote!(rrw_kernel.step_gain), "`K·√dt`."),
+            (
                 "rrw_bridge",
-                quote!(f64),
                 quote!(rrw_kernel.bridge_gain),
                 "`K·√(dt/12)`.",
-            );
-            (quote!(self.c.#a), quote!(self.c.#b))
-        }
-    };
+            ),
+        ],
+        |dt| {
+            let (step, bridge) = rrw_gains(nz.rrw_rad_per_s_sqrt_s, dt).map_err(kerr)?;
+            Ok(vec![step, bridge])
+        },
+    )?;
+    let (step_gain, bridge_gain) = (&g[0], &g[1]);
     p.field("rrw_stream", quote!(#rt::stream::Stream), "RRW stream.");
     p.field("rrw_b", quote!(f64), "Brownian end point, rad/s.");
     p.step.push(quote! {
@@ -160,13 +154,49 @@ fn rrw(p: &mut Parts, s: Stage<'_>, nz: &Noise) -> Result<(), String> {
         let n_rrw = 0.5 * (self.rrw_b + rrw_next) + #bridge_gain * rrw_w2;
         self.rrw_b = rrw_next;
     });
-    p.noise.push(format_ident!("n_rrw"));
-    p.term_docs.push(value(
+    let doc = value(
         "rate random walk K",
         &docs.rrw,
         nz.rrw_rad_per_s_sqrt_s,
         "rad/s/√s",
-    ));
+    );
+    summed(p, "n_rrw", doc)
+}
+
+/// A kernel term's gains, one expression each. With the scene's dt they are folded to literals
+/// (`fold`, the runtime's own gain functions) and `known_init` starts the stream; with a
+/// runtime dt, `runtime_init` builds the runtime kernel and each `(name, kernel field, doc)`
+/// becomes a coefficient.
+fn gains(
+    p: &mut Parts,
+    dt: Dt,
+    known_init: TokenStream,
+    runtime_init: TokenStream,
+    coeffs: &[(&str, TokenStream, &str)],
+    fold: impl FnOnce(f64) -> Result<Vec<f64>, String>,
+) -> Result<Vec<TokenStream>, String> {
+    match known_dt(dt) {
+        Some(dt) => {
+            let folded = fold(dt)?;
+            p.init.push(known_init);
+            Ok(folded.into_iter().map(l).collect())
+        }
+        None => {
+            p.init.push(runtime_init);
+            let mut out = Vec::new();
+            for (name, field, doc) in coeffs {
+                let c = p.coeff(name, quote!(f64), field.clone(), doc);
+                out.push(quote!(self.c.#c));
+            }
+            Ok(out)
+        }
+    }
+}
+
+/// The term's sample `n` joins the noise sum, and its doc line the term list.
+fn summed(p: &mut Parts, n: &str, doc: String) -> Result<(), String> {
+    p.noise.push(format_ident!("{n}"));
+    p.term_docs.push(doc);
     Ok(())
 }
 
