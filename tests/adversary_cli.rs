@@ -727,12 +727,17 @@ fn a_misspelled_scene_gets_did_you_mean() {
         vec!["sim", &vg, "--scene", "statc_day", "--out", "x.csv"],
         vec!["plan", &vg, "--scene", "Static_Day"],
         vec!["compare", &vg, "x.csv", "--scene", "thermal_chamer"],
+        vec!["gen", &vg, "--out", "g", "--scene", "statc_day"],
     ] {
         if args[0] == "compare" {
             std::fs::write(d.path().join("x.csv"), "t_s,u_v\n0,0\n0.01,0\n0.02,0\n").unwrap();
         }
         let (code, _, err) = parts(&run_in(d.path(), &args));
         assert_eq!(code, 1, "{args:?}: {err}");
+        assert!(
+            !d.path().join("g").exists(),
+            "gen wrote a crate for no scene"
+        );
         let want = if args.last() == Some(&"thermal_chamer") {
             "thermal_chamber"
         } else {
@@ -770,6 +775,23 @@ fn minimal_with(from: &str, to: &str) -> String {
     let src = std::fs::read_to_string(root().join("spec/minimal.yaml")).unwrap();
     assert!(src.contains(from));
     src.replace(from, to)
+}
+
+#[test]
+fn huge_numbers_print_in_exponent_form_not_300_digits() {
+    let d = tmp();
+    let rec: String = (0..64).map(|i| format!("{}\n", (i * 37) % 11)).collect();
+    std::fs::write(d.path().join("r.csv"), rec).unwrap();
+    let (code, out, err) = parts(&run_in(d.path(), &["allan", "r.csv", "--rate", "1e300"]));
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("samples at 1e300 Hz"), "{out}");
+    std::fs::write(d.path().join("t.csv"), "t_s,r\n0,1\n1,2\n2,3\n1e300,4\n").unwrap();
+    let (code, _, gap) = parts(&run_in(d.path(), &["allan", "t.csv"]));
+    assert_eq!(code, 1, "{gap}");
+    assert!(gap.contains("t.csv:5: time step 1e300 s"), "{gap}");
+    for s in [&out, &gap] {
+        assert!(!s.contains(&"0".repeat(20)), "{s}");
+    }
 }
 
 #[test]

@@ -126,6 +126,76 @@ fn gauss_markov_setup_is_linear_in_terms() {
     assert!(sim.step(0.0, 298.15).u_v.is_finite());
 }
 
+// --- 11: Allan deviations of rates near the f64 limits (the squares used to overflow)
+
+/// `sagnac allan --format csv` on `y` (1 kHz, one number per line) with extra flags:
+/// (dev, dev_lo, dev_hi) per τ.
+fn allan_csv(y: &[f64], extra: &[&str]) -> Vec<[f64; 3]> {
+    let dir = tempfile::tempdir().unwrap();
+    let r = dir.path().join("r.csv");
+    let mut csv = String::new();
+    for x in y {
+        csv.push_str(&format!("{x:e}\n")); // shortest round-trip form: the same f64 back
+    }
+    std::fs::write(&r, csv).unwrap();
+    let out = sagnac()
+        .arg("allan")
+        .arg(&r)
+        .args(["--rate", "1000", "--format", "csv"])
+        .args(extra)
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    text.lines()
+        .skip(1)
+        .map(|l| {
+            let f: Vec<f64> = l.split(',').map(|v| v.parse().unwrap()).collect();
+            [f[3], f[4], f[5]]
+        })
+        .collect()
+}
+
+#[test]
+fn allan_deviations_scale_past_the_f64_square_range() {
+    let y: Vec<f64> = (0..4096u64)
+        .map(|i| ((i * 2_654_435_761) % 1_000_003) as f64 / 1e6 - 0.5)
+        .collect();
+    let base = allan_csv(&y, &[]);
+    assert!(base.len() >= 8 && base.iter().all(|d| d[0] > 0.0 && d[0].is_finite()));
+    // Samples times 2^±600 (beyond 1e180 and below 1e-180): every θ difference, sum and square
+    // is the unscaled one times a power of two, so the deviations must be too, to the bit
+    // (not a statistical tolerance: power-of-two scaling is exact in f64).
+    for k in [600, -600] {
+        let f = 2f64.powi(k);
+        let big: Vec<f64> = y.iter().map(|v| v * f).collect();
+        let got = allan_csv(&big, &[]);
+        assert_eq!(got.len(), base.len());
+        for (g, b) in got.iter().zip(&base) {
+            assert_eq!(*g, b.map(|v| v * f), "samples scaled by 2^{k}");
+        }
+    }
+    // --scale at the f64 limits: the deviations are the unscaled ones times the scale, to
+    // rounding (a few ulp of the product, plus half a subnormal step for --scale 1e-320).
+    for s in ["1e308", "1e-320"] {
+        let f: f64 = s.parse().unwrap();
+        let got = allan_csv(&y, &["--scale", s]);
+        for (g, b) in got.iter().zip(&base) {
+            for (gv, bv) in g.iter().zip(b) {
+                let want = bv * f;
+                let tol = 1e-14 * want.abs() + 1e-323;
+                assert!(want.is_finite() && want != 0.0, "--scale {s}: {want}");
+                assert!((gv - want).abs() <= tol, "--scale {s}: {gv} vs {want}");
+            }
+        }
+    }
+}
+
 // --- 13: values whose simulation overflows, underflowing literals
 
 #[test]

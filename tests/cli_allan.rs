@@ -206,7 +206,8 @@ fn bad_csv_line_is_reported() {
         "{err}"
     );
 
-    // A time gap names its line (issue 15 item 12: one jitter rule for every command).
+    // A time gap names its own line, not a correct step before it (issue 15 item 12: one
+    // jitter rule for every command, against the median step).
     let f = tmp("gap.csv");
     std::fs::write(&f, "t_s,rate\n0,1\n1,2\n2,3\n4,4\n5,5\n6,6\n").unwrap();
     let out = sagnac()
@@ -216,7 +217,7 @@ fn bad_csv_line_is_reported() {
     assert_eq!(out.status.code(), Some(1));
     assert!(
         String::from_utf8_lossy(&out.stderr)
-            .contains("gap.csv:3: time step 1 s, the mean period is 1.2 s")
+            .contains("gap.csv:5: time step 2 s, the median step is 1 s")
     );
 }
 

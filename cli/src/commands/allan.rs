@@ -84,6 +84,9 @@ pub struct Args {
     /// Write a log-log SVG plot of the deviation with confidence bars (and the fit with --fit).
     #[arg(long, value_name = "FILE.svg")]
     plot: Option<PathBuf>,
+    /// Unit of the input after --scale, for the plot's y axis (e.g. deg/h; a label only).
+    #[arg(long, default_value = "input units")]
+    unit: String,
     /// Identify Q, N, B, K, R (weighted NNLS on the Allan polynomial, τ ≤ T/4) and use the
     /// fitted model's dominant noise type for the confidence intervals.
     #[arg(long)]
@@ -192,7 +195,7 @@ fn analyse(args: &Args, rec: &Loaded) -> Result<Analysis> {
 
 /// Analyse the recording; print the result, write the plot.
 pub fn run(args: Args) -> Result<()> {
-    let rec = load_theta(
+    let mut rec = load_theta(
         &args.file,
         &ReadOptions {
             column: args.sampled.column.clone(),
@@ -201,13 +204,25 @@ pub fn run(args: Args) -> Result<()> {
         },
     )?;
     let kind: Kind = args.kind.into();
-    let Analysis { points, fit } = analyse(&args, &rec)?;
+    // The estimators work on a power-of-two normalised record (exact); results come back in
+    // the input's units, so rates near the f64 limits neither overflow nor underflow.
+    let shown = args.file.display();
+    let e =
+        analysis::normalize(&mut rec.theta).map_err(|e| Error::Input(format!("{shown}: {e}")))?;
+    let Analysis {
+        mut points,
+        mut fit,
+    } = analyse(&args, &rec)?;
+    analysis::unscale_points(&mut points, e);
+    if let Some(f) = &mut fit {
+        analysis::unscale_fit(f, e);
+    }
     let header = format!(
         "{} [{}], {} samples at {} Hz, {}, {:.1} % confidence{}",
         args.file.display(),
         rec.column,
         rec.samples,
-        1.0 / rec.dt,
+        crate::number::sig6(1.0 / rec.dt),
         kind.name(),
         args.ci * 100.0,
         if rec.theta.is_exact() {
@@ -239,14 +254,14 @@ pub fn run(args: Args) -> Result<()> {
             kind.name().to_uppercase(),
             file_name(&args.file)
         );
-        let svg = plot::allan_svg(
-            &points,
-            fit.as_ref(),
-            &title,
-            "deviation [input units]",
-            kind.name(),
-        )
-        .map_err(Error::Io)?;
+        let y_label = format!("{} [{}]", kind.name().to_uppercase(), args.unit);
+        let labels = plot::AllanLabels {
+            title: &title,
+            y_label: &y_label,
+            curve: &kind.name().to_uppercase(),
+            level: Some(args.ci),
+        };
+        let svg = plot::allan_plot(&points, fit.as_ref(), &labels).map_err(Error::Io)?;
         atomic::write(path, svg.as_bytes()).map_err(|e| writing(path, e))?;
     }
     stdout::print(&out)

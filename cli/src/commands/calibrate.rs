@@ -61,9 +61,6 @@ pub struct Args {
     white_se: bool,
 }
 
-/// Peak memory of `calibrate` per recording sample (measured ≈ 365 B on a 12 h / 1 kHz run).
-const CALIBRATE_BYTES_PER_SAMPLE: u64 = 400;
-
 /// `--window` as a half width (None: the MSE rule).
 fn half_width(window: Option<usize>) -> Result<Option<usize>> {
     match window {
@@ -124,7 +121,7 @@ pub fn run(args: Args) -> Result<()> {
         &args.recording.display().to_string(),
         "calibrating",
         crate::io::recording::rows_at_most(&args.recording)?,
-        CALIBRATE_BYTES_PER_SAMPLE,
+        calibrate::BYTES_PER_SAMPLE,
     )?;
     let data = load_columns(
         &args.recording,
@@ -176,6 +173,9 @@ pub fn run(args: Args) -> Result<()> {
         let base = args.spec.parent().unwrap_or(Path::new(""));
         let text = emit::apply(&args.spec.display().to_string(), &src, base, &edits)
             .map_err(|e| implausible(&shown, &args, &cal, s0, &e))?;
+        let out_dir = out.parent().unwrap_or(Path::new(""));
+        let spec_name = args.spec.display().to_string();
+        let text = emit::rebase_files(&spec_name, &text, base, out_dir).map_err(Error::Io)?;
         atomic::write(out, text.as_bytes()).map_err(|e| writing(out, e))?;
         stdout::print(&format!("wrote {}\n", out.display()))?;
     }

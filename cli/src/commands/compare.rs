@@ -18,7 +18,7 @@ use crate::io::columns::{load_columns, load_columns_at_rate};
 use crate::io::stdout;
 use crate::number::fmt4;
 use crate::spec::{load_spec, not_an_input};
-use crate::steps::comparison::{compare_rates, simulate_output};
+use crate::steps::comparison::{Plots, compare_rates, simulate_output};
 
 /// `sagnac compare`'s arguments.
 #[derive(clap::Args, Debug)]
@@ -38,6 +38,10 @@ pub struct Args {
     /// Averaged outputs (1 s, 100 s, 15 min) of both, as the paper's Fig. 3 (SVG).
     #[arg(long)]
     series_plot: Option<PathBuf>,
+    /// In the series plot, subtract each record's mean (the turn-on offset between two runs
+    /// otherwise hides the shapes).
+    #[arg(long)]
+    remove_mean: bool,
     /// Scene of the spec to simulate (default: the first scene with a static rate).
     #[arg(long)]
     scene: Option<String>,
@@ -134,8 +138,11 @@ pub fn run(args: Args) -> Result<()> {
         data.dt,
         args.ci,
         ("recorded", "simulated"),
-        args.plot.as_deref(),
-        args.series_plot.as_deref(),
+        Plots {
+            allan: args.plot.as_deref(),
+            series: args.series_plot.as_deref(),
+            remove_mean: args.remove_mean,
+        },
     )?;
     stdout::print(&c.text)
 }

@@ -24,7 +24,7 @@ use crate::error::{Error, Result, writing};
 use crate::io::atomic;
 use crate::number::fmt4;
 use crate::spec::same_file;
-use crate::steps::comparison::{compare_rates, simulate_output};
+use crate::steps::comparison::{Plots, compare_rates, simulate_output};
 use crate::steps::compensation::{compensate_all, compensator, error_vs_truth};
 use crate::steps::noise::{self, identify_theta, terms};
 use crate::steps::thermal::{self, coefficient_rows};
@@ -383,8 +383,11 @@ fn compare_static(
         day.dt,
         0.95,
         ("true spec", "recovered"),
-        Some(&demo.dir.join("compare_allan.svg")),
-        Some(&demo.dir.join("compare_series.svg")),
+        Plots {
+            allan: Some(&demo.dir.join("compare_allan.svg")),
+            series: Some(&demo.dir.join("compare_series.svg")),
+            remove_mean: false,
+        },
     )?;
     demo.write("compare.txt", c.text.as_bytes())?;
     demo.say(format!(

@@ -74,6 +74,11 @@ pub fn run(args: Args) -> Result<()> {
     if !checked.warnings.is_empty() {
         eprint!("{}", checked.warnings.render_plain());
     }
+    if let Some(name) = &args.scene
+        && !checked.ir.scene_names().any(|n| n == name)
+    {
+        return Err(crate::spec::no_scene(name, &args.spec, &checked.ir));
+    }
     let opts = Options {
         runtime: quote_runtime(),
         module_name: args.name.clone(),

@@ -53,7 +53,11 @@ fn write_spec(spec: &Path, src: &str, fit: &NoiseFit, out: &Path, source: &str) 
     let note = format!("identified by sagnac identify from {source}");
     let edits = emit::noise_edits(&spec_noise(fit), bi_is_map(src), &note);
     let base = spec.parent().unwrap_or(Path::new(""));
-    let text = emit::apply(&spec.display().to_string(), src, base, &edits).map_err(Error::Io)?;
+    let shown = spec.display().to_string();
+    let text = emit::apply(&shown, src, base, &edits).map_err(Error::Io)?;
+    // Relative CSV paths must still find their files from where the spec is written.
+    let out_dir = out.parent().unwrap_or(Path::new(""));
+    let text = emit::rebase_files(&shown, &text, base, out_dir).map_err(Error::Io)?;
     atomic::write(out, text.as_bytes()).map_err(|e| writing(out, e))
 }
 

@@ -5,6 +5,8 @@ use std::path::Path;
 
 use crate::error::Error;
 use crate::io::recording::{ColumnSel, Table, irregular, read_table, regular_step};
+use crate::io::sampling::FirstSteps;
+use crate::number::sig6;
 
 /// Selected columns of a recording, checked.
 #[derive(Debug, Clone, PartialEq)]
@@ -108,22 +110,23 @@ pub fn load_columns_at_rate(
     Ok(Columns { t, cols, dt })
 }
 
-/// The mean period of a strictly increasing time column whose steps stay within 1 %.
+/// The mean period of a strictly increasing time column whose steps stay within 1 % of the
+/// median step.
 fn uniform_period(shown: &str, table: &Table, t: &[f64]) -> Result<f64, Error> {
     for i in 1..t.len() {
         if t[i] == t[i - 1] {
             return Err(Error::Input(format!(
                 "{}: time {} s repeats the previous row (duplicated sample?)",
                 at(shown, table, i),
-                t[i]
+                sig6(t[i])
             )));
         }
         if t[i] < t[i - 1] {
             return Err(Error::Input(format!(
                 "{}: time {} s is before the previous row's {} s; time must increase",
                 at(shown, table, i),
-                t[i],
-                t[i - 1]
+                sig6(t[i]),
+                sig6(t[i - 1])
             )));
         }
     }
@@ -132,14 +135,16 @@ fn uniform_period(shown: &str, table: &Table, t: &[f64]) -> Result<f64, Error> {
             "{shown}: a single row is not a recording"
         )));
     }
-    let dt = (t[t.len() - 1] - t[0]) / (t.len() - 1) as f64;
+    let mut first = FirstSteps::new();
+    t.iter().for_each(|&ti| first.push(ti));
+    let period = first.median();
     for i in 1..t.len() {
         let step = t[i] - t[i - 1];
-        if !regular_step(step, dt) {
-            return Err(irregular(&at(shown, table, i), step, dt));
+        if !regular_step(step, period) {
+            return Err(irregular(&at(shown, table, i), step, period));
         }
     }
-    Ok(dt)
+    Ok((t[t.len() - 1] - t[0]) / (t.len() - 1) as f64)
 }
 
 #[cfg(test)]

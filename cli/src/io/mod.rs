@@ -8,5 +8,6 @@ pub mod guard;
 pub mod memory;
 pub mod plot;
 pub mod recording;
+pub mod sampling;
 pub mod signals;
 pub mod stdout;

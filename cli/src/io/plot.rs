@@ -1,13 +1,17 @@
 //! The SVG plots, with plotters (SVG backend only: text is emitted as SVG `<text>`, so no
 //! system fonts are needed; plotters' built-in size estimate lays out the labels).
 //!
-//! One Allan plot ([`allan_svg`] for one curve with its fit, [`allan_pair_svg`] for a
-//! comparison share its drawing) and the averaged-series panels of `sagnac compare`.
+//! One Allan plot ([`allan_plot`] for one curve with its fit, [`allan_pair_plot`] for a
+//! comparison share its drawing: capped interval bars, their level in the legend, decades
+//! labelled 10ⁿ, the legend in the corner with the least data) and the averaged-series panels
+//! of `sagnac compare` ([`series_plot`], optionally each record's mean removed).
 
 use plotters::coord::CoordTranslate;
 use plotters::prelude::*;
 use sagnac_runtime::analysis::compare::WindowAverages;
 use sagnac_runtime::analysis::{AllanPoint, NoiseFit};
+
+use crate::number::{Sig, Style};
 
 /// Labels of the five Allan-polynomial terms, in the order of `NoiseFit::contributions`.
 const TERM_NAMES: [&str; 5] = ["Q (τ⁻¹)", "N (τ^-1/2)", "B (flat)", "K (τ^1/2)", "R (τ)"];
@@ -23,6 +27,20 @@ const ORANGE: RGBColor = RGBColor(0xff, 0x7f, 0x0e);
 
 fn plot_err(e: DrawingAreaErrorKind<std::io::Error>) -> String {
     format!("plot: {e}")
+}
+
+/// What an Allan plot states besides its points: the caption, the y axis, the curve's legend
+/// entry and the level of its interval bars (stated in the legend when known).
+#[derive(Debug, Clone, Copy)]
+pub struct AllanLabels<'a> {
+    /// Caption above the chart.
+    pub title: &'a str,
+    /// Y axis description, e.g. `OADEV [deg/h]`.
+    pub y_label: &'a str,
+    /// Legend entry of the curve.
+    pub curve: &'a str,
+    /// Two-sided level of the interval bars.
+    pub level: Option<f64>,
 }
 
 /// One deviation curve: points with interval bars, drawn at `tau · shift` (so two curves'
@@ -41,6 +59,7 @@ struct Frame<'a> {
     y_label: &'a str,
     x: (f64, f64),
     y: (f64, f64),
+    level: Option<f64>,
 }
 
 fn drawable(p: &&AllanPoint) -> bool {
@@ -66,20 +85,102 @@ fn dev_bounds(points: &[&AllanPoint]) -> (f64, f64) {
     (lo, hi)
 }
 
+/// `10ⁿ` for a power of ten, else "" (an unlabelled tick), or the plain number when the axis
+/// spans less than a decade and would otherwise have no label at all.
+fn decade_label(v: f64, spans_decade: bool) -> String {
+    let e = v.log10().round();
+    if (v.log10() - e).abs() < 1e-9 {
+        const SUP: [char; 10] = ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'];
+        let digits = (e as i64).to_string();
+        let sup: String = digits
+            .chars()
+            .map(|c| c.to_digit(10).map_or('⁻', |d| SUP[d as usize]))
+            .collect();
+        format!("10{sup}")
+    } else if spans_decade {
+        String::new()
+    } else {
+        format!("{v:.2e}")
+    }
+}
+
+/// True when `[lo, hi]` contains a power of ten.
+fn spans_decade((lo, hi): (f64, f64)) -> bool {
+    hi.log10().floor() >= lo.log10().ceil()
+}
+
+/// The corner of the plotting area with the fewest of `marks` (fractions of the axes, 0 = left
+/// or bottom) under a legend of `rows` entries, so the legend does not hide the data.
+fn emptiest_corner(marks: &[(f64, f64)], rows: usize) -> SeriesLabelPosition {
+    // Legend size as a fraction of the plotting area (~830 × 560 px: 20 px a row, 230 px wide).
+    let (w, h) = (0.3, (rows as f64 * 20.0 + 16.0) / 560.0);
+    let corners = [
+        (
+            SeriesLabelPosition::UpperRight,
+            (1.0 - w, 1.0),
+            (1.0 - h, 1.0),
+        ),
+        (SeriesLabelPosition::LowerLeft, (0.0, w), (0.0, h)),
+        (SeriesLabelPosition::UpperLeft, (0.0, w), (1.0 - h, 1.0)),
+        (SeriesLabelPosition::LowerRight, (1.0 - w, 1.0), (0.0, h)),
+    ];
+    let under = |(x, y): (f64, f64), (x0, x1): (f64, f64), (y0, y1): (f64, f64)| {
+        x >= x0 && x <= x1 && y >= y0 && y <= y1
+    };
+    let mut best = (usize::MAX, SeriesLabelPosition::UpperRight);
+    for (pos, xs, ys) in corners {
+        let n = marks.iter().filter(|&&m| under(m, xs, ys)).count();
+        if n < best.0 {
+            best = (n, pos);
+        }
+    }
+    best.1
+}
+
 fn legend<'a, 'b: 'a, CT: CoordTranslate>(
     chart: &mut ChartContext<'a, SVGBackend<'b>, CT>,
+    position: SeriesLabelPosition,
 ) -> Result<(), String> {
     chart
         .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .background_style(WHITE.mix(0.85))
+        .position(position)
+        .background_style(WHITE.mix(0.9))
         .border_style(BLACK)
         .draw()
         .map_err(plot_err)
 }
 
-/// Log-log deviation plot: each curve with its interval bars, optionally each fitted term and
-/// their sum; `empty_note` when nothing is drawable.
+/// Each fitted term's deviation line and their sum over `grid` (only where inside `y`).
+fn fit_lines(
+    fit: &NoiseFit,
+    grid: &[f64],
+    y: (f64, f64),
+) -> Vec<(String, RGBColor, Vec<(f64, f64)>)> {
+    let inside = |&(_, d): &(f64, f64)| d >= y.0 && d <= y.1;
+    let mut lines = Vec::new();
+    for (j, name) in TERM_NAMES.iter().enumerate() {
+        if fit.contributions(1.0)[j] <= 0.0 {
+            continue;
+        }
+        let line = grid
+            .iter()
+            .map(|&t| (t, fit.contributions(t)[j].sqrt()))
+            .filter(inside)
+            .collect();
+        lines.push((name.to_string(), TERM_COLORS[j], line));
+    }
+    let sum = grid
+        .iter()
+        .map(|&t| (t, fit.avar(t).max(0.0).sqrt()))
+        .filter(inside)
+        .collect();
+    lines.push(("fit (sum)".to_string(), BLACK, sum));
+    lines
+}
+
+/// Log-log deviation plot: each curve with its capped interval bars, optionally each fitted
+/// term and their sum; `empty_note` when nothing is drawable. The legend goes in the corner
+/// with the least data and states the bars' level.
 fn allan_chart(
     curves: &[Curve],
     fit: Option<&NoiseFit>,
@@ -88,6 +189,38 @@ fn allan_chart(
 ) -> Result<String, String> {
     let ((x0, x1), (y0, y1)) = (frame.x, frame.y);
     let e = plot_err;
+    let grid: Vec<f64> = (0..=200)
+        .map(|i| x0 * (x1 / x0).powf(i as f64 / 200.0))
+        .collect();
+    let lines = fit
+        .map(|f| fit_lines(f, &grid, frame.y))
+        .unwrap_or_default();
+    // Where the data lie, as fractions of the log axes, for the legend's corner.
+    let frac = |(x, y): (f64, f64)| {
+        (
+            (x / x0).ln() / (x1 / x0).ln(),
+            (y / y0).ln() / (y1 / y0).ln(),
+        )
+    };
+    let mut marks: Vec<(f64, f64)> = Vec::new();
+    for c in curves {
+        for w in c.points.windows(2) {
+            for k in 0..=8 {
+                let f = k as f64 / 8.0;
+                let x = w[0].tau * (w[1].tau / w[0].tau).powf(f) * c.shift;
+                let y = w[0].dev * (w[1].dev / w[0].dev).powf(f);
+                marks.push(frac((x, y)));
+            }
+        }
+        for p in &c.points {
+            for y in [p.dev, p.dev_lo.max(y0), p.dev_hi.min(y1)] {
+                marks.push(frac((p.tau * c.shift, y)));
+            }
+        }
+    }
+    marks.extend(lines.iter().flat_map(|l| l.2.iter().map(|&m| frac(m))));
+    let rows = curves.len() + lines.len() + usize::from(frame.level.is_some());
+    let position = emptiest_corner(&marks, rows);
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (960, 680)).into_drawing_area();
@@ -99,32 +232,40 @@ fn allan_chart(
             .y_label_area_size(84)
             .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())
             .map_err(e)?;
+        let (xd, yd) = (spans_decade(frame.x), spans_decade(frame.y));
         chart
             .configure_mesh()
             .x_desc("τ [s]")
             .y_desc(frame.y_label)
-            .x_label_formatter(&|v| format!("{v:.0e}"))
-            .y_label_formatter(&|v| format!("{v:.1e}"))
+            .x_label_formatter(&|v| decade_label(*v, xd))
+            .y_label_formatter(&|v| decade_label(*v, yd))
+            .label_style(("sans-serif", 15))
             .draw()
             .map_err(e)?;
+        // Bar caps: 1 % of the x axis (in log space) either side.
+        let cap = (x1 / x0).powf(0.01);
         for c in curves {
             let (color, shift) = (c.color, c.shift);
-            chart
-                .draw_series(c.points.iter().map(|p| {
-                    let lo = if p.dev_lo > 0.0 {
-                        p.dev_lo.max(y0)
-                    } else {
-                        p.dev
-                    };
-                    let hi = if p.dev_hi.is_finite() {
-                        p.dev_hi.min(y1)
-                    } else {
-                        p.dev
-                    };
-                    let x = p.tau * shift;
-                    PathElement::new(vec![(x, lo), (x, hi)], color.stroke_width(1))
-                }))
-                .map_err(e)?;
+            let bars = c.points.iter().flat_map(|p| {
+                let lo = if p.dev_lo > 0.0 {
+                    p.dev_lo.max(y0)
+                } else {
+                    p.dev
+                };
+                let hi = if p.dev_hi.is_finite() {
+                    p.dev_hi.min(y1)
+                } else {
+                    p.dev
+                };
+                let x = p.tau * shift;
+                let style = color.stroke_width(1);
+                [
+                    PathElement::new(vec![(x, lo), (x, hi)], style),
+                    PathElement::new(vec![(x / cap, lo), (x * cap, lo)], style),
+                    PathElement::new(vec![(x / cap, hi), (x * cap, hi)], style),
+                ]
+            });
+            chart.draw_series(bars).map_err(e)?;
             chart
                 .draw_series(LineSeries::new(
                     c.points.iter().map(|p| (p.tau * shift, p.dev)),
@@ -145,36 +286,29 @@ fn allan_chart(
                     .map_err(e)?;
             }
         }
-        if let Some(fit) = fit {
-            let grid: Vec<f64> = (0..=200)
-                .map(|i| x0 * (x1 / x0).powf(i as f64 / 200.0))
-                .collect();
-            for (j, name) in TERM_NAMES.iter().enumerate() {
-                if fit.contributions(1.0)[j] <= 0.0 {
-                    continue;
-                }
-                let color = TERM_COLORS[j];
-                let line: Vec<(f64, f64)> = grid
-                    .iter()
-                    .map(|&t| (t, fit.contributions(t)[j].sqrt()))
-                    .filter(|&(_, d)| d >= y0 && d <= y1)
-                    .collect();
-                chart
-                    .draw_series(LineSeries::new(line, color.stroke_width(1)))
-                    .map_err(e)?
-                    .label(*name)
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
-            }
-            let sum: Vec<(f64, f64)> = grid
-                .iter()
-                .map(|&t| (t, fit.avar(t).max(0.0).sqrt()))
-                .filter(|&(_, d)| d >= y0 && d <= y1)
-                .collect();
+        if let Some(level) = frame.level {
+            // A legend entry for the bars (an empty series): a capped bar glyph and the level.
             chart
-                .draw_series(LineSeries::new(sum, BLACK.stroke_width(1)))
+                .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())
                 .map_err(e)?
-                .label("fit (sum)")
-                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK));
+                .label(format!("bars: {:.1} % χ² interval", level * 100.0))
+                .legend(|(x, y)| {
+                    let s = BLACK.stroke_width(1);
+                    EmptyElement::at((x + 10, y))
+                        + PathElement::new(vec![(0, -7), (0, 7)], s)
+                        + PathElement::new(vec![(-4, -7), (4, -7)], s)
+                        + PathElement::new(vec![(-4, 7), (4, 7)], s)
+                });
+        }
+        for (name, color, line) in lines {
+            let width = if color == BLACK { 2 } else { 1 };
+            chart
+                .draw_series(LineSeries::new(line, color.stroke_width(width)))
+                .map_err(e)?
+                .label(name)
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(width))
+                });
         }
         if empty_note {
             root.draw(&Text::new(
@@ -184,7 +318,7 @@ fn allan_chart(
             ))
             .map_err(e)?;
         }
-        legend(&mut chart)?;
+        legend(&mut chart, position)?;
         root.present().map_err(e)?;
     }
     Ok(svg)
@@ -198,6 +332,21 @@ pub fn allan_svg(
     title: &str,
     y_label: &str,
     kind_label: &str,
+) -> Result<String, String> {
+    let labels = AllanLabels {
+        title,
+        y_label,
+        curve: kind_label,
+        level: None,
+    };
+    allan_plot(points, fit, &labels)
+}
+
+/// As [`allan_svg`], with the interval level stated on the chart.
+pub fn allan_plot(
+    points: &[AllanPoint],
+    fit: Option<&NoiseFit>,
+    labels: &AllanLabels,
 ) -> Result<String, String> {
     let pos: Vec<&AllanPoint> = points.iter().filter(drawable).collect();
     let taus = points.iter().map(|p| p.tau).filter(|t| *t > 0.0);
@@ -216,15 +365,16 @@ pub fn allan_svg(
     let curve = Curve {
         points: pos,
         color: BLUE,
-        label: kind_label,
+        label: labels.curve,
         shift: 1.0,
         markers: true,
     };
     let frame = Frame {
-        title,
-        y_label,
+        title: labels.title,
+        y_label: labels.y_label,
         x: (tmin / 1.5, tmax * 1.5),
         y: (ymin / 2.0, ymax * 2.0),
+        level: labels.level,
     };
     allan_chart(&[curve], fit, &frame, empty)
 }
@@ -245,6 +395,18 @@ pub fn allan_pair_svg(
     b: &[AllanPoint],
     labels: (&str, &str),
 ) -> Result<String, String> {
+    allan_pair_plot(a, b, labels, None, None)
+}
+
+/// As [`allan_pair_svg`], with the intervals' level stated and a noise fit of the first
+/// curve drawn term by term (as `allan --fit` draws it).
+pub fn allan_pair_plot(
+    a: &[AllanPoint],
+    b: &[AllanPoint],
+    labels: (&str, &str),
+    fit: Option<&NoiseFit>,
+    level: Option<f64>,
+) -> Result<String, String> {
     let all: Vec<&AllanPoint> = a.iter().chain(b).filter(drawable).collect();
     if all.is_empty() {
         return Err("nothing to plot: every deviation is 0".into());
@@ -253,23 +415,47 @@ pub fn allan_pair_svg(
         (l.min(p.tau), h.max(p.tau))
     });
     let (lo, hi) = dev_bounds(&all);
+    let title = format!("OADEV: {} vs {}", labels.0, labels.1);
     let frame = Frame {
-        title: "OADEV: recorded vs simulated",
-        y_label: "Allan deviation [deg/h]",
+        title: &title,
+        y_label: "OADEV [deg/h]",
         x: (t0 / 1.5, t1 * 1.5),
         y: (lo / 1.5, hi * 1.5),
+        level,
     };
     let curves = [
         pair_curve(a, BLUE, labels.0, 0.97),
         pair_curve(b, ORANGE, labels.1, 1.03),
     ];
-    allan_chart(&curves, None, &frame, false)
+    allan_chart(&curves, fit, &frame, false)
 }
 
 /// Stacked panels, one per window: both records' averages over time.
 pub fn series_svg(
     series: &[(&str, &WindowAverages)],
     labels: (&str, &str),
+) -> Result<String, String> {
+    series_plot(series, labels, false)
+}
+
+/// The finite values of `v`, less their mean when `remove_mean` (so a turn-on offset between
+/// the records does not hide the shapes).
+fn centred(v: &[f64], remove_mean: bool) -> Vec<f64> {
+    let finite = v.iter().copied().filter(|x| x.is_finite());
+    let n = finite.clone().count();
+    let mean = if remove_mean && n > 0 {
+        finite.sum::<f64>() / n as f64
+    } else {
+        0.0
+    };
+    v.iter().map(|x| x - mean).collect()
+}
+
+/// As [`series_svg`]; with `remove_mean` each record's mean is subtracted in every panel.
+pub fn series_plot(
+    series: &[(&str, &WindowAverages)],
+    labels: (&str, &str),
+    remove_mean: bool,
 ) -> Result<String, String> {
     let e = plot_err;
     let mut svg = String::new();
@@ -278,31 +464,43 @@ pub fn series_svg(
         root.fill(&WHITE).map_err(e)?;
         let panels = root.split_evenly((series.len().max(1), 1));
         for ((name, w), area) in series.iter().zip(panels.iter()) {
-            let (w_s, a, b) = (w.window_s, &w.a, &w.b);
-            let vals = a.iter().chain(b).copied().filter(|v| v.is_finite());
+            let w_s = w.window_s;
+            let (a, b) = (centred(&w.a, remove_mean), centred(&w.b, remove_mean));
+            let vals = a.iter().chain(&b).copied().filter(|v| v.is_finite());
             let (lo, hi) = vals.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| {
                 (l.min(v), h.max(v))
             });
             if !(lo.is_finite() && hi.is_finite()) {
                 continue;
             }
+            // Headroom above the data for the legend.
             let pad = ((hi - lo) * 0.05).max(1e-12);
+            let (y0, y1) = (lo - pad, hi + (hi - lo) * 0.35 + pad);
             let t_end = a.len().max(b.len()) as f64 * w_s / 3600.0;
+            let caption = if remove_mean {
+                format!("u/S0 averaged over {name}, each record's mean removed")
+            } else {
+                format!("u/S0 averaged over {name}")
+            };
             let mut chart = ChartBuilder::on(area)
-                .caption(format!("u/S0 averaged over {name}"), ("sans-serif", 16))
+                .caption(caption, ("sans-serif", 16))
                 .margin(10)
                 .x_label_area_size(36)
                 .y_label_area_size(84)
-                .build_cartesian_2d(0.0..t_end.max(1e-9), (lo - pad)..(hi + pad))
+                .build_cartesian_2d(0.0..t_end.max(1e-9), y0..y1)
                 .map_err(e)?;
             chart
                 .configure_mesh()
                 .x_desc("t [h]")
-                .y_desc("deg/h")
-                .y_label_formatter(&|v| format!("{v:.2}"))
+                .y_desc(if remove_mean {
+                    "deg/h − mean"
+                } else {
+                    "deg/h"
+                })
+                .y_label_formatter(&|v| Sig::new(3, Style::Shortest).fmt(*v))
                 .draw()
                 .map_err(e)?;
-            for (data, color, label) in [(a, BLUE, labels.0), (b, ORANGE, labels.1)] {
+            for (data, color, label) in [(&a, BLUE, labels.0), (&b, ORANGE, labels.1)] {
                 // At most ~4000 points per curve keeps the SVG small.
                 let step = (data.len() / 4000).max(1);
                 chart
@@ -317,7 +515,7 @@ pub fn series_svg(
                     .label(label)
                     .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
             }
-            legend(&mut chart)?;
+            legend(&mut chart, SeriesLabelPosition::UpperRight)?;
         }
         root.present().map_err(e)?;
     }

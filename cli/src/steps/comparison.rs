@@ -4,6 +4,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
+use sagnac_runtime::analysis;
 use sagnac_runtime::analysis::compare::{self, RateComparison};
 use sagnac_runtime::model::{GyroModel, Scene};
 use sagnac_runtime::scene::{Sample, SceneSim};
@@ -112,6 +113,30 @@ pub fn table(c: &RateComparison, level: f64, labels: (&str, &str)) -> String {
     s
 }
 
+/// The plots of a comparison and how to draw them.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Plots<'a> {
+    /// Both OADEV curves (SVG), with the first record's noise fit term by term.
+    pub allan: Option<&'a Path>,
+    /// The averaged outputs (SVG), as the paper's Fig. 3.
+    pub series: Option<&'a Path>,
+    /// Subtract each record's mean in the series plot (a turn-on offset hides the shapes).
+    pub remove_mean: bool,
+}
+
+/// A record's first non-finite sample, named by its label (so an overflowing simulation is
+/// not reported as a bad recording).
+fn finite(v: &[f64], dt: f64, label: &str) -> Result<(), Error> {
+    match v.iter().position(|x| !x.is_finite()) {
+        None => Ok(()),
+        Some(i) => Err(Error::Input(format!(
+            "the {label} rate is {} at sample {i} (t = {} s); nothing to compare",
+            v[i],
+            fmt4(i as f64 * dt)
+        ))),
+    }
+}
+
 /// Compare two rate records (same dt; deg/h), write the plots, return the table.
 pub fn compare_rates(
     rec: &[f64],
@@ -119,19 +144,24 @@ pub fn compare_rates(
     dt: f64,
     level: f64,
     labels: (&str, &str),
-    plot: Option<&Path>,
-    series_plot: Option<&Path>,
+    plots: Plots,
 ) -> Result<Comparison, Error> {
+    finite(rec, dt, labels.0)?;
+    finite(sim, dt, labels.1)?;
     let windows = WINDOWS.map(|(w, _)| w);
     let c = compare::compare_rates(rec, sim, dt, level, &windows)
         .map_err(|e| Error::Input(e.to_string()))?;
-    if let Some(p) = plot {
-        let svg = plot::allan_pair_svg(&c.a, &c.b, labels).map_err(Error::Io)?;
+    if let Some(p) = plots.allan {
+        // The first record's noise terms, as `allan --fit` draws them (none if it cannot be fitted).
+        let n = rec.len();
+        let fit = analysis::identify(&analysis::fit_points(&c.a, n), analysis::Kind::Oadev).ok();
+        let svg = plot::allan_pair_plot(&c.a, &c.b, labels, fit.as_ref(), Some(level))
+            .map_err(Error::Io)?;
         atomic::write(p, svg.as_bytes()).map_err(|e| writing(p, e))?;
     }
-    if let Some(p) = series_plot {
+    if let Some(p) = plots.series {
         let series: Vec<(&str, _)> = WINDOWS.iter().map(|w| w.1).zip(&c.windows).collect();
-        let svg = plot::series_svg(&series, labels).map_err(Error::Io)?;
+        let svg = plot::series_plot(&series, labels, plots.remove_mean).map_err(Error::Io)?;
         atomic::write(p, svg.as_bytes()).map_err(|e| writing(p, e))?;
     }
     Ok(Comparison {
@@ -146,9 +176,31 @@ mod tests {
     use super::*;
 
     #[test]
+    fn an_infinite_simulation_is_blamed_not_the_recording() {
+        let y = crate::testing::white(2_000, 3);
+        let mut sim = y.clone();
+        sim[1234] = f64::INFINITY;
+        let e = compare_rates(
+            &y,
+            &sim,
+            0.1,
+            0.95,
+            ("recorded", "simulated"),
+            Plots::default(),
+        )
+        .unwrap_err();
+        let m = e.to_string();
+        assert!(
+            m.contains("the simulated rate is inf at sample 1234"),
+            "{m}"
+        );
+        assert!(!m.contains("recorded"), "{m}");
+    }
+
+    #[test]
     fn table_of_a_record_against_itself() {
         let y = crate::testing::white(20_000, 3);
-        let c = compare_rates(&y, &y, 0.1, 0.95, ("a", "b"), None, None).unwrap();
+        let c = compare_rates(&y, &y, 0.1, 0.95, ("a", "b"), Plots::default()).unwrap();
         assert_eq!(c.inside, c.octaves);
         assert!(c.text.starts_with("averages of u/S0 [deg/h]"));
         assert!(c.text.contains("1 s        2000 "), "{}", c.text);

@@ -32,6 +32,12 @@ pub fn rows<'a>(
 /// The two-round identification: a first fit with EDFs from lag-1 noise identification,
 /// then EDF weights from that fit's dominant noise types (OADEV, octave τ).
 pub fn identify_theta(theta: &Theta, threads: usize) -> Result<NoiseFit, String> {
+    // On a power-of-two normalised copy when the record's squares would leave f64 (exact).
+    if let Some((scaled, e)) = analysis::normalized(theta).map_err(|e| e.to_string())? {
+        let mut fit = identify_theta(&scaled, threads)?;
+        analysis::unscale_fit(&mut fit, e);
+        return Ok(fit);
+    }
     let kind = Kind::Oadev;
     let n = theta.len_rate();
     let err = |e: analysis::AnalysisError| e.to_string();

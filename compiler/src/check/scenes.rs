@@ -216,22 +216,15 @@ fn one_of<'n>(
     Some(entries[0])
 }
 
-fn rate_profile(
-    ctx: &mut Ctx,
-    node: &Node,
-    path: &str,
-    owner: Range<usize>,
-    base_dir: &Path,
-    duration: Option<&Quantity>,
-    read: &mut Vec<PathBuf>,
-) -> Option<RateProfile> {
+fn rate_profile(ctx: &mut Ctx, node: &Node, path: &str, sc: &mut Scope) -> Option<RateProfile> {
+    let duration = sc.duration;
     match &node.kind {
         Kind::Str(s) if s.trim() == "static" => return Some(RateProfile::Static),
         Kind::Map(_) => {}
         _ => return quantity(ctx, node, path, &RATE).map(RateProfile::Constant),
     }
     let kinds = ["static", "constant", "steps", "sinusoid", "csv"];
-    let (k, v) = one_of(ctx, node, path, owner, &kinds)?;
+    let (k, v) = one_of(ctx, node, path, sc.owner.clone(), &kinds)?;
     let sub = format!("{path}.{}", k.key_text());
     match k.key_text().as_str() {
         "static" => Some(RateProfile::Static),
@@ -276,8 +269,8 @@ fn rate_profile(
                 components: comps?,
             })
         }
-        "csv" => read_table(ctx, v, &sub, k.span.clone(), base_dir, &RATE, read)
-            .and_then(|t| inside_scene(ctx, t, duration))
+        "csv" => sc
+            .csv(ctx, v, &sub, k.span.clone(), &RATE)
             .map(RateProfile::Table),
         _ => None,
     }
@@ -306,9 +299,17 @@ fn inside_scene(ctx: &mut Ctx, table: Table, duration: Option<&Quantity>) -> Opt
     Some(table)
 }
 
-fn quantity_list(ctx: &mut Ctx, node: &Node, path: &str, ex: &Expect) -> Option<Vec<Quantity>> {
+/// A non-empty YAML list, each item read by `item` (with its path `path[i]`). Every item is
+/// read, so all their errors are reported; None if the list or any item is wrong.
+fn list<T>(
+    ctx: &mut Ctx,
+    node: &Node,
+    path: &str,
+    expected: &str,
+    mut item: impl FnMut(&mut Ctx, &Node, &str) -> Option<T>,
+) -> Option<Vec<T>> {
     let Kind::Seq(items) = &node.kind else {
-        ctx.wrong_type(node, path, &format!("a list like `[{}]`", ex.example));
+        ctx.wrong_type(node, path, expected);
         return None;
     };
     if items.is_empty() {
@@ -318,89 +319,67 @@ fn quantity_list(ctx: &mut Ctx, node: &Node, path: &str, ex: &Expect) -> Option<
     let mut out = Vec::new();
     let mut ok = true;
     for (i, it) in items.iter().enumerate() {
-        match quantity(ctx, it, &format!("{path}[{i}]"), ex) {
-            Some(q) => out.push(q),
+        match item(ctx, it, &format!("{path}[{i}]")) {
+            Some(v) => out.push(v),
             None => ok = false,
         }
     }
     ok.then_some(out)
 }
 
+fn quantity_list(ctx: &mut Ctx, node: &Node, path: &str, ex: &Expect) -> Option<Vec<Quantity>> {
+    let expected = format!("a list like `[{}]`", ex.example);
+    list(ctx, node, path, &expected, |ctx, it, p| {
+        quantity(ctx, it, p, ex)
+    })
+}
+
 fn sine_components(ctx: &mut Ctx, node: &Node, path: &str) -> Option<Vec<SineComponent>> {
-    let Kind::Seq(items) = &node.kind else {
-        ctx.wrong_type(node, path, "a list of `{amplitude, frequency, phase}`");
-        return None;
-    };
-    if items.is_empty() {
-        ctx.error(node.span.clone(), format!("`{path}` is empty"));
-        return None;
-    }
-    let mut out = Vec::new();
-    let mut ok = true;
-    for (i, it) in items.iter().enumerate() {
-        let p = format!("{path}[{i}]");
-        let Some(f) = Fields::read(
-            ctx,
-            it,
-            &p,
-            it.span.clone(),
-            &["amplitude", "frequency", "phase"],
-        ) else {
-            ok = false;
-            continue;
-        };
+    let expected = "a list of `{amplitude, frequency, phase}`";
+    list(ctx, node, path, expected, |ctx, it, p| {
+        let keys = ["amplitude", "frequency", "phase"];
+        let f = Fields::read(ctx, it, p, it.span.clone(), &keys)?;
         let a = req_quantity(ctx, &f, "amplitude", AMPLITUDE.example, &AMPLITUDE);
         let fr = req_quantity(ctx, &f, "frequency", FREQUENCY.example, &FREQUENCY);
         let ph = match f.opt("phase") {
             Some(n) => quantity(ctx, n, &f.child("phase"), &PHASE),
             None => Some(Quantity::default_value(0.0)),
         };
-        match (a, fr, ph) {
-            (Some(amplitude), Some(frequency), Some(phase)) => out.push(SineComponent {
-                amplitude,
-                frequency,
-                phase,
-            }),
-            _ => ok = false,
-        }
-    }
-    ok.then_some(out)
+        Some(SineComponent {
+            amplitude: a?,
+            frequency: fr?,
+            phase: ph?,
+        })
+    })
 }
 
 fn ambient_profile(
     ctx: &mut Ctx,
     node: &Node,
     path: &str,
-    owner: Range<usize>,
-    base_dir: &Path,
-    duration: Option<&Quantity>,
-    read: &mut Vec<PathBuf>,
+    sc: &mut Scope,
 ) -> Option<AmbientProfile> {
+    let duration = sc.duration;
     if !matches!(node.kind, Kind::Map(_)) {
         return quantity(ctx, node, path, &TEMP).map(AmbientProfile::Constant);
     }
     let kinds = ["constant", "ramp", "soak_cycle", "csv"];
-    let (k, v) = one_of(ctx, node, path, owner, &kinds)?;
+    let (k, v) = one_of(ctx, node, path, sc.owner.clone(), &kinds)?;
     let sub = format!("{path}.{}", k.key_text());
     match k.key_text().as_str() {
         "constant" => quantity(ctx, v, &sub, &TEMP).map(AmbientProfile::Constant),
         "ramp" => ramp(ctx, v, &sub, k.span.clone()),
         "soak_cycle" => soak_cycle(ctx, v, &sub, k.span.clone(), duration),
-        "csv" => read_table(ctx, v, &sub, k.span.clone(), base_dir, &TEMP, read)
-            .and_then(|t| inside_scene(ctx, t, duration))
+        "csv" => sc
+            .csv(ctx, v, &sub, k.span.clone(), &TEMP)
             .map(AmbientProfile::Table),
         _ => None,
     }
 }
 
 fn ramp(ctx: &mut Ctx, node: &Node, path: &str, owner: Range<usize>) -> Option<AmbientProfile> {
-    let f = Fields::read(
-        ctx,
-        node,
-        path,
-        owner.clone(),
-        &["from", "to", "rate", "over", "start"],
-    )?;
+    let keys = ["from", "to", "rate", "over", "start"];
+    let f = Fields::read(ctx, node, path, owner.clone(), &keys)?;
     let from = req_quantity(ctx, &f, "from", "15 degC", &TEMP);
     let to = req_quantity(ctx, &f, "to", "35 degC", &TEMP);
     let start = match f.opt("start") {
@@ -476,13 +455,8 @@ fn soak_cycle(
     owner: Range<usize>,
     duration: Option<&Quantity>,
 ) -> Option<AmbientProfile> {
-    let f = Fields::read(
-        ctx,
-        node,
-        path,
-        owner.clone(),
-        &["low", "high", "soak", "ramps", "start"],
-    )?;
+    let keys = ["low", "high", "soak", "ramps", "start"];
+    let f = Fields::read(ctx, node, path, owner.clone(), &keys)?;
     let low = req_quantity(ctx, &f, "low", "-40 degC", &TEMP);
     let high = req_quantity(ctx, &f, "high", "60 degC", &TEMP);
     let soak = req_quantity(ctx, &f, "soak", SOAK.example, &SOAK);
@@ -574,16 +548,32 @@ fn soak_cycle(
     })
 }
 
-/// A profile parser: (ctx, node, path, owner key span, base dir, scene duration, files read).
-type ProfileParser<T> = fn(
-    &mut Ctx,
-    &Node,
-    &str,
-    Range<usize>,
-    &Path,
-    Option<&Quantity>,
-    &mut Vec<PathBuf>,
-) -> Option<T>;
+/// What a profile parser needs besides its node and path: the key's span (for errors), where
+/// CSV files resolve, the scene's duration and the files read so far.
+struct Scope<'a> {
+    owner: Range<usize>,
+    base_dir: &'a Path,
+    duration: Option<&'a Quantity>,
+    read: &'a mut Vec<PathBuf>,
+}
+
+impl Scope<'_> {
+    /// A `csv:` profile: the table, read and checked to overlap the scene.
+    fn csv(
+        &mut self,
+        ctx: &mut Ctx,
+        node: &Node,
+        path: &str,
+        owner: Range<usize>,
+        ex: &Expect,
+    ) -> Option<Table> {
+        read_table(ctx, node, path, owner, self.base_dir, ex, self.read)
+            .and_then(|t| inside_scene(ctx, t, self.duration))
+    }
+}
+
+/// A profile parser: (ctx, node, path, scope).
+type ProfileParser<T> = fn(&mut Ctx, &Node, &str, &mut Scope) -> Option<T>;
 
 /// The profile `key` of a scene through `parse`, or `default()` when absent or null.
 fn profile<T>(
@@ -596,15 +586,15 @@ fn profile<T>(
     default: impl FnOnce() -> T,
 ) -> Option<T> {
     match f.get(key) {
-        Some((k, n)) if n.kind != Kind::Null => parse(
-            ctx,
-            n,
-            &f.child(key),
-            k.span.clone(),
-            base_dir,
-            duration,
-            read,
-        ),
+        Some((k, n)) if n.kind != Kind::Null => {
+            let mut sc = Scope {
+                owner: k.span.clone(),
+                base_dir,
+                duration,
+                read,
+            };
+            parse(ctx, n, &f.child(key), &mut sc)
+        }
         _ => Some(default()),
     }
 }

@@ -4,8 +4,8 @@
 //! f32: the polynomials, scale factor, guard and division run in f32 with f32 constants. The
 //! Ṫ estimator stays the runtime's f64 one: it sums ~100 temperatures of ~300 K per block and
 //! regresses over ~120 block means, where f32 (ulp 3e-5 K at 300 K) would swamp the slope.
-//! One difference from the runtime, by design: a model without Ṫ terms gets no Ṫ estimator
-//! (it would only raise `TDOT_WARMUP` for a value nothing uses).
+//! A model without Ṫ terms gets no Ṫ estimator: nothing reads Ṫ. The runtime keeps its
+//! estimator but raises no `TDOT_WARMUP` for such a model, so outputs and flags agree.
 
 use proc_macro2::TokenStream;
 use quote::quote;

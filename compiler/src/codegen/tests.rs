@@ -26,16 +26,9 @@ fn bare() -> GyroModel {
             rate_ramp_rad_s2: 0.0,
             gauss_markov: vec![],
         },
-        turn_on: TurnOn {
-            bias_rad_s: 0.0,
-            scale_factor: 0.0,
-        },
+        turn_on: TurnOn::default(),
         thermal: None,
-        output: OutputChain {
-            saturate: false,
-            filter_hz: None,
-            adc_lsb_v: None,
-        },
+        output: OutputChain::default(),
     }
 }
 

@@ -23,16 +23,9 @@ fn model(noise: Noise) -> GyroModel {
         range_rad_s: 1.0,
         scale_factor_v_per_rad_s: 1.0,
         noise,
-        turn_on: TurnOn {
-            bias_rad_s: 0.0,
-            scale_factor: 0.0,
-        },
+        turn_on: TurnOn::default(),
         thermal: None,
-        output: OutputChain {
-            saturate: false,
-            filter_hz: None,
-            adc_lsb_v: None,
-        },
+        output: OutputChain::default(),
     }
 }
 

@@ -58,7 +58,13 @@ impl Edit {
 /// with the compiler (CSV paths relative to `base_dir`); a patch that does not compile is an
 /// error, never written.
 pub fn apply(file: &str, src: &str, base_dir: &Path, edits: &[Edit]) -> Result<String, String> {
-    let mut text = src.to_string();
+    // Edits are made on LF text; a CRLF file gets CRLF back (no mixed line endings).
+    let crlf = src.contains("\r\n");
+    let mut text = if crlf {
+        src.replace("\r\n", "\n")
+    } else {
+        src.to_string()
+    };
     for e in edits {
         text = apply_one(file, &text, &e.path, &e.value, e.note.as_deref())?;
     }
@@ -68,7 +74,85 @@ pub fn apply(file: &str, src: &str, base_dir: &Path, edits: &[Edit]) -> Result<S
             d.render_plain()
         ));
     }
-    Ok(text)
+    Ok(if crlf {
+        text.replace('\n', "\r\n")
+    } else {
+        text
+    })
+}
+
+/// The spec text `src` (in `from_dir`) as it must read when written into `to_dir`: every
+/// relative CSV `file:` is rewritten to the path from `to_dir` to the same file (as a quoted
+/// YAML string), so the written spec reads the same profiles. Absolute paths, and a spec
+/// written into its own folder, are unchanged.
+pub fn rebase_files(
+    file: &str,
+    src: &str,
+    from_dir: &Path,
+    to_dir: &Path,
+) -> Result<String, String> {
+    let abs = |d: &Path| {
+        let d = if d.as_os_str().is_empty() {
+            Path::new(".")
+        } else {
+            d
+        };
+        d.canonicalize()
+            .map_err(|e| format!("{}: {e}", d.display()))
+    };
+    let (from, to) = (abs(from_dir)?, abs(to_dir)?);
+    if from == to {
+        return Ok(src.to_string());
+    }
+    let root = syntax::parse(file, src).map_err(|d| d.message.clone())?;
+    let mut spans = Vec::new();
+    csv_files(&root, &mut spans);
+    let mut out = src.to_string();
+    // Back to front, so earlier spans stay valid.
+    spans.sort_by_key(|(r, _)| std::cmp::Reverse(r.start));
+    for (r, f) in spans {
+        if Path::new(&f).is_absolute() {
+            continue;
+        }
+        let moved = relative(&from.join(&f), &to);
+        let text = moved
+            .to_string_lossy()
+            .replace('\\', "\\\\")
+            .replace('"', "\\\"");
+        out.replace_range(r, &format!("\"{text}\""));
+    }
+    Ok(out)
+}
+
+/// The spans and texts of every `file:` string inside a `csv:` mapping of the tree.
+fn csv_files(n: &Node, out: &mut Vec<(Range<usize>, String)>) {
+    if let Some(entries) = n.as_map() {
+        for (k, v) in entries {
+            if k.key_text() == "csv"
+                && let Some(m) = v.as_map()
+            {
+                for (fk, fv) in m {
+                    if let (true, Kind::Str(f)) = (fk.key_text() == "file", &fv.kind) {
+                        out.push((fv.span.clone(), f.clone()));
+                    }
+                }
+            }
+        }
+    }
+    children(n).for_each(|c| csv_files(c, out));
+}
+
+/// `target` as seen from the directory `base` (both absolute): `..` up to their common
+/// ancestor, then down.
+fn relative(target: &Path, base: &Path) -> std::path::PathBuf {
+    let (t, b): (Vec<_>, Vec<_>) = (target.components().collect(), base.components().collect());
+    let common = t.iter().zip(&b).take_while(|(x, y)| x == y).count();
+    let mut p = std::path::PathBuf::new();
+    for _ in common..b.len() {
+        p.push("..");
+    }
+    t[common..].iter().for_each(|c| p.push(c));
+    p
 }
 
 fn apply_one(
@@ -83,6 +167,18 @@ fn apply_one(
     let mut node = &root;
     let mut owner_key: Option<&Node> = None;
     for (depth, key) in path.iter().enumerate() {
+        if node.kind == Kind::Null && depth > 0 {
+            // An empty value (`noise:`, `noise: ~`): a mapping with no entries yet.
+            let (a, b) = (node.span.start, node.span.end);
+            if matches!(src[a..b].trim(), "~" | "null" | "Null" | "NULL") {
+                let cleared = format!("{}{}", src[..a].trim_end_matches(' '), &src[b..]);
+                return apply_one(file, &cleared, path, value, note);
+            }
+            if *value == Val::KeyComment {
+                return Ok(src.to_string());
+            }
+            return insert(src, node, owner_key, &path[depth..], value, note);
+        }
         let Some(entries) = node.as_map() else {
             return Err(format!(
                 "`{}` is not a mapping; cannot set `{}`",
@@ -184,7 +280,12 @@ fn column(src: &str, at: usize) -> usize {
 
 /// Replace the value `n` by `text`; a trailing comment on its last line becomes `note`.
 fn replace(src: &str, n: &Node, text: &str, note: Option<&str>) -> String {
-    let r = extent(src, n);
+    let mut r = extent(src, n);
+    // A block scalar (`>`, `|`): replace from its indicator to its last text line.
+    if let Some(start) = block_indicator(src, r.start) {
+        r.start = start;
+        r.end = start + src[start..r.end.max(start)].trim_end().len();
+    }
     let eol = line_end(src, r.end);
     let rest = &src[r.end..eol];
     let keep_rest = rest.trim_start();
@@ -200,6 +301,24 @@ fn replace(src: &str, n: &Node, text: &str, note: Option<&str>) -> String {
     out.push_str(&tail);
     out.push_str(&src[eol..]);
     out
+}
+
+/// Where the block-scalar indicator (`>`, `|-`, `>+2` …) of a value starting at `at` is: at
+/// `at` itself, or ending the text before it (the value's lines follow the indicator's).
+fn block_indicator(src: &str, at: usize) -> Option<usize> {
+    if matches!(src.as_bytes().get(at), Some(b'|' | b'>')) {
+        return Some(at);
+    }
+    let prev = src[..at].trim_end();
+    let start = prev
+        .char_indices()
+        .rev()
+        .find(|&(_, c)| c.is_whitespace() || c == ':')
+        .map_or(0, |(i, c)| i + c.len_utf8());
+    let tok = &prev[start..];
+    let indicator =
+        tok.starts_with(['|', '>']) && tok[1..].chars().all(|c| matches!(c, '-' | '+' | '0'..='9'));
+    indicator.then_some(start)
 }
 
 /// Set the comment at the end of the line holding key `k` to `note`.
@@ -226,17 +345,18 @@ fn insert(
     value: &Val,
     note: Option<&str>,
 ) -> Result<String, String> {
-    let Some(entries) = map.as_map() else {
-        return Err(format!(
-            "cannot insert `{}`: parent is not a mapping",
-            path[0]
-        ));
+    let entries: &[(Node, Node)] = match &map.kind {
+        Kind::Map(m) => m,
+        Kind::Null => &[],
+        _ => {
+            return Err(format!(
+                "cannot insert `{}`: parent is not a mapping",
+                path[0]
+            ));
+        }
     };
     if src.as_bytes().get(map.span.start) == Some(&b'{') {
-        return Err(format!(
-            "cannot insert `{}` into a flow-style mapping `{{…}}`; write it as a block",
-            path[0]
-        ));
+        return Ok(insert_flow(src, map, entries.is_empty(), path, value));
     }
     let (indent, at) = match entries.last() {
         Some((_, last_v)) => {
@@ -275,6 +395,34 @@ fn insert(
         out.push('\n');
     }
     Ok(out)
+}
+
+/// Insert `path` with `value` before the closing `}` of the flow mapping `map` (`{a: 1}` →
+/// `{a: 1, b: 2}`; nested keys as nested flow mappings). A flow line has no room for the
+/// edit's note, so none is written.
+fn insert_flow(src: &str, map: &Node, empty: bool, path: &[String], value: &Val) -> String {
+    fn flow(key: &str, v: &Val) -> String {
+        match v {
+            Val::Text(t) => format!("{key}: {t}"),
+            Val::Map(entries) => {
+                let inner: Vec<String> = entries.iter().map(|(k, v)| flow(k, v)).collect();
+                format!("{key}: {{{}}}", inner.join(", "))
+            }
+            Val::KeyComment => String::new(),
+        }
+    }
+    let mut v = value.clone();
+    for key in path[1..].iter().rev() {
+        v = Val::Map(vec![(key.clone(), v)]);
+    }
+    let entry = flow(&path[0], &v);
+    if entry.is_empty() {
+        return src.to_string();
+    }
+    let close = matching_bracket(src, map.span.start) - 1;
+    let before = src[..close].trim_end();
+    let sep = if empty { "" } else { ", " };
+    format!("{before}{sep}{entry}{}", &src[close..])
 }
 
 fn render(out: &mut String, indent: usize, key: &str, v: &Val, note: Option<&str>) {
@@ -525,6 +673,89 @@ mod tests {
     const RAD_SQRT_S_TO_DEG_SQRT_H: f64 = 180.0 / std::f64::consts::PI * 60.0;
 
     const SPEC: &str = "sagnac: 1\ngyro: T\ndatasheet:\n  range: 100 deg/s\n  scale_factor: 10 mV/(deg/s)\nmodel:\n  noise:\n    arw: 0.1 deg/sqrt(h)   # old comment\n  thermal:\n    warmup_time_constant: 300 s\n    reference: 20 degC\n    calibrated_range: 0 degC .. 40 degC\n    bias_t: 1 deg/h + 0.1 deg/h/K*dT\n";
+
+    #[test]
+    fn inserts_into_flow_style_empty_and_null_noise_mappings() {
+        let edits = vec![
+            Edit::text(&["model", "noise", "arw"], "0.2 deg/sqrt(h)", Some("id")),
+            Edit::text(&["model", "noise", "rrw"], "1 deg/h/sqrt(h)", Some("id")),
+        ];
+        let block = "    arw: 0.1 deg/sqrt(h)   # old comment\n";
+        for (noise, want) in [
+            (
+                "  noise: {arw: 0.1 deg/sqrt(h)}\n",
+                "  noise: {arw: 0.2 deg/sqrt(h), rrw: 1 deg/h/sqrt(h)}\n",
+            ),
+            (
+                "  noise: {}\n",
+                "  noise: {arw: 0.2 deg/sqrt(h), rrw: 1 deg/h/sqrt(h)}\n",
+            ),
+            (
+                "  noise:\n",
+                "  noise:\n    arw: 0.2 deg/sqrt(h)  # id\n    rrw: 1 deg/h/sqrt(h)  # id\n",
+            ),
+            (
+                "  noise: ~\n",
+                "  noise:\n    arw: 0.2 deg/sqrt(h)  # id\n    rrw: 1 deg/h/sqrt(h)  # id\n",
+            ),
+        ] {
+            let src = SPEC.replace(&format!("  noise:\n{block}"), noise);
+            let out = apply("t.yaml", &src, Path::new("."), &edits)
+                .unwrap_or_else(|e| panic!("{noise:?}: {e}"));
+            assert!(out.contains(want), "{noise:?}:\n{out}");
+        }
+    }
+
+    #[test]
+    fn relative_csv_paths_are_rebased_to_where_the_spec_is_written() {
+        let dir = std::env::temp_dir().join(format!("sagnac-rebase-{}", std::process::id()));
+        let (a, b) = (dir.join("a"), dir.join("b").join("c"));
+        std::fs::create_dir_all(&a).unwrap();
+        std::fs::create_dir_all(&b).unwrap();
+        let src = "x:\n  csv: {file: p.csv, time: t}\ny:\n  csv:\n    file: /abs/q.csv\n";
+        let out = rebase_files("s.yaml", src, &a, &b).unwrap();
+        assert_eq!(
+            out,
+            "x:\n  csv: {file: \"../../a/p.csv\", time: t}\ny:\n  csv:\n    file: /abs/q.csv\n"
+        );
+        assert_eq!(rebase_files("s.yaml", src, &a, &a).unwrap(), src);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn folded_and_literal_scalars_are_replaced_whole() {
+        let edits = vec![Edit::text(
+            &["model", "noise", "arw"],
+            "0.2 deg/sqrt(h)",
+            Some("id"),
+        )];
+        for folded in [
+            "    arw: >\n      0.1 deg/sqrt(h)\n",
+            "    arw: >-\n      0.1\n      deg/sqrt(h)\n",
+            "    arw: |\n      0.1 deg/sqrt(h)\n",
+        ] {
+            let src = SPEC.replace("    arw: 0.1 deg/sqrt(h)   # old comment\n", folded);
+            let out = apply("t.yaml", &src, Path::new("."), &edits)
+                .unwrap_or_else(|e| panic!("{folded:?}: {e}"));
+            assert!(
+                out.contains("  noise:\n    arw: 0.2 deg/sqrt(h)  # id\n  thermal:"),
+                "{folded:?}:\n{out}"
+            );
+        }
+    }
+
+    #[test]
+    fn a_crlf_spec_is_written_back_with_crlf_only() {
+        let edits = vec![Edit::text(
+            &["model", "noise", "rrw"],
+            "1 deg/h/sqrt(h)",
+            None,
+        )];
+        let src = SPEC.replace('\n', "\r\n");
+        let out = apply("t.yaml", &src, Path::new("."), &edits).unwrap();
+        assert!(out.contains("rrw: 1 deg/h/sqrt(h)\r\n"), "{out:?}");
+        assert_eq!(out.matches('\n').count(), out.matches("\r\n").count());
+    }
 
     #[test]
     fn replaces_in_place_and_inserts_missing_keys() {

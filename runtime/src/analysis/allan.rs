@@ -61,6 +61,11 @@ impl Default for AllanOptions {
 
 /// Compute the deviations of `opts.kind` at `opts.taus`, with confidence intervals.
 pub fn allan(theta: &Theta, opts: &AllanOptions) -> Result<Vec<AllanPoint>, AnalysisError> {
+    if let Some((scaled, e)) = super::pow2::normalized(theta)? {
+        let mut points = allan(&scaled, opts)?;
+        super::pow2::unscale_points(&mut points, e);
+        return Ok(points);
+    }
     let ms = resolve_taus(&opts.taus, theta.len_rate(), theta.dt(), opts.kind)?;
     let raw = deviations(theta, opts.kind, &ms, opts.threads)?;
     let alphas = noise_alphas(theta, &raw, &opts.noise);

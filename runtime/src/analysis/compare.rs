@@ -16,14 +16,17 @@ use super::{
 /// OADEV of the rate samples `y` at octave τ with `4·m ≤ N` (as for identification), with
 /// two-sided intervals at `level` and EDFs from lag-1 noise identification.
 pub fn oadev_octaves(y: &[f64], dt: f64, level: f64) -> Result<Vec<AllanPoint>, AnalysisError> {
-    let theta = Theta::from_rate(y, dt)?;
+    let mut theta = Theta::from_rate(y, dt)?;
+    let e = super::pow2::normalize(&mut theta)?; // exact; keeps the squares inside f64
     let kind = Kind::Oadev;
     let n = theta.len_rate();
     let ms = resolve_taus(&TauSet::Octave, n, dt, kind)?;
     let ms: Vec<usize> = ms.into_iter().filter(|&m| 4 * m <= n).collect();
     let raw = deviations(&theta, kind, &ms, 0)?;
     let alphas = noise_alphas(&theta, &raw, &NoiseSpec::Auto);
-    finish_points(&raw, &alphas, kind, n, level, false)
+    let mut points = finish_points(&raw, &alphas, kind, n, level, false)?;
+    super::pow2::unscale_points(&mut points, e);
+    Ok(points)
 }
 
 /// Two-sided standard normal quantile: `P(|Z| ≤ z) = level` ⇔ `P(χ²₁ ≤ z²) = level`.

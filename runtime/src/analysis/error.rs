@@ -60,11 +60,16 @@ impl fmt::Display for AnalysisError {
                 write!(f, "record has {n} samples, at least {needed} are needed")
             }
             AnalysisError::BadDt(dt) => {
-                write!(f, "sample period must be finite and > 0, got {dt}")
+                write!(
+                    f,
+                    "sample period must be finite and > 0, got {}",
+                    short(*dt)
+                )
             }
             AnalysisError::TauOutOfRange { tau, m, max_m } => write!(
                 f,
-                "tau {tau} s (m = {m}) is beyond this record: the largest m is {max_m}"
+                "tau {} s (m = {m}) is beyond this record: the largest m is {max_m}",
+                short(*tau)
             ),
             AnalysisError::TooSlow {
                 estimated_s,
@@ -85,6 +90,15 @@ impl fmt::Display for AnalysisError {
 }
 
 impl std::error::Error for AnalysisError {}
+
+/// A number as Rust prints it inside [1e-4, 1e7), in exponent form outside (never 300 digits).
+fn short(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() || (1e-4..1e7).contains(&x.abs()) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
 
 fn human_seconds(s: f64) -> String {
     if s < 120.0 {

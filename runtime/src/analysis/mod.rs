@@ -16,6 +16,7 @@ mod estimators;
 mod identify;
 mod noise_id;
 mod point;
+mod pow2;
 mod taus;
 mod theta;
 
@@ -31,5 +32,11 @@ pub use estimators::{Kind, RawPoint, deviations, deviations_strided, max_m};
 pub use identify::{FitPoint, NoiseFit, Term, fit_points, identify};
 pub use noise_id::lag1_alpha;
 pub use point::{AllanPoint, Alpha};
+pub use pow2::{normalize, normalized, unscale_fit, unscale_points};
 pub use taus::{ALL_TAUS_LIMIT_S, TauSet, check_time, estimated_seconds, resolve_taus};
 pub use theta::{Phase, RateMean, Theta, ThetaBuilder, rounded_mean};
+
+/// Peak memory of an analysis per rate sample, bytes: θ (8 B, f64 or i64) and as much again
+/// for a normalised copy ([`normalized`]) when the data lie near the f64 limits. The CLI
+/// refuses a recording whose count times this exceeds its memory budget.
+pub const BYTES_PER_SAMPLE: u64 = 16;

@@ -314,6 +314,10 @@ impl Theta {
     pub fn is_exact(&self) -> bool {
         matches!(self.phase, Phase::I64(_))
     }
+    /// The stored angle and the scale, for the exact power-of-two rescaling in `pow2`.
+    pub(super) fn parts_mut(&mut self) -> (&mut Phase, &mut f64) {
+        (&mut self.phase, &mut self.scale)
+    }
 }
 
 /// Mean of integer codes rounded to an integer, exact (i128 sum).

@@ -51,6 +51,9 @@ pub use crate::math::qr;
 /// coefficients is ≥ 20× less determined than the best one, which in these designs only
 /// happens when Ṫ is (nearly) a function of T, the rate never changes, or T barely moves.
 pub const MAX_CONDITION: f64 = 1e3;
+/// Peak memory of [`calibrate`] per recording sample, bytes (design matrix and work arrays;
+/// measured ≈ 365 B on a 12 h / 1 kHz run), for a caller's check before loading.
+pub const BYTES_PER_SAMPLE: u64 = 400;
 
 /// The columns of a recording, all the same length, SI units.
 #[derive(Debug, Clone, Copy)]

@@ -61,8 +61,8 @@ pub struct GaussMarkov {
     pub tau_s: f64,
 }
 
-/// Run-to-run (turn-on) draws, 1σ. Drawn once per run.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// Run-to-run (turn-on) draws, 1σ. Drawn once per run. Default: none.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct TurnOn {
     /// Turn-on bias 1σ, rad/s.
     pub bias_rad_s: f64,
@@ -91,8 +91,9 @@ pub struct Thermal {
     pub calibrated_k: (f64, f64),
 }
 
-/// The analog output chain after u = S·ω + S0·(b + n).
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// The analog output chain after u = S·ω + S0·(b + n). Default: ideal (no saturation, filter
+/// or ADC).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct OutputChain {
     /// Clamp |u| to S0·range and flag the sample.
     pub saturate: bool,

@@ -10,9 +10,11 @@ use std::fs::File;
 use std::io::BufReader;
 use std::path::{Path, PathBuf};
 
-use sagnac_runtime::analysis::{AnalysisError, RateMean, Theta, ThetaBuilder};
+use sagnac_runtime::analysis::{AnalysisError, BYTES_PER_SAMPLE, RateMean, Theta, ThetaBuilder};
 
 use crate::error::Error;
+use crate::io::sampling::FirstSteps;
+use crate::number::sig6;
 
 /// Column chosen by name (CSV header) or 0-based index.
 #[derive(Debug, Clone, PartialEq)]
@@ -96,8 +98,8 @@ fn open(path: &Path) -> Result<File, Error> {
 /// Longest CSV line read (bytes): a bound on what one line may cost.
 const MAX_LINE_BYTES: u64 = 1 << 20;
 
-/// Steps of a time column may differ from the mean period by at most this fraction, in every
-/// command (`allan`, `identify`, `calibrate`, `compensate`, `compare`).
+/// Steps of a time column may differ from the median step ([`crate::io::sampling`]) by at most
+/// this fraction, in every command (`allan`, `identify`, `calibrate`, `compensate`, `compare`).
 pub const MAX_JITTER: f64 = 0.01;
 
 /// Whether a time step `step` is regular sampling at period `dt` ([`MAX_JITTER`]).
@@ -108,8 +110,10 @@ pub fn regular_step(step: f64, dt: f64) -> bool {
 /// The message for the first irregular step (`at` names the file and line).
 pub fn irregular(at: &str, step: f64, dt: f64) -> Error {
     Error::Input(format!(
-        "{at}: time step {step} s, the mean period is {dt} s: gaps and jitter over 1 % are not \
-         supported (split the recording at the gap, or resample it)"
+        "{at}: time step {} s, the median step is {} s: gaps and jitter over 1 % are not \
+         supported (split the recording at the gap, or resample it)",
+        sig6(step),
+        sig6(dt)
     ))
 }
 
@@ -447,7 +451,8 @@ fn rate_dt(rate: f64) -> Result<f64, Error> {
         Ok(1.0 / rate)
     } else {
         Err(Error::Input(format!(
-            "--rate must be a positive number of Hz, got {rate}"
+            "--rate must be a positive number of Hz, got {}",
+            sig6(rate)
         )))
     }
 }
@@ -457,7 +462,7 @@ pub fn load_theta(path: &Path, opts: &ReadOptions) -> Result<Loaded, Error> {
     if !(opts.scale.is_finite() && opts.scale != 0.0) {
         return Err(Error::Input(format!(
             "--scale must be finite and non-zero, got {}",
-            opts.scale
+            sig6(opts.scale)
         )));
     }
     if is_npy(path) {
@@ -541,6 +546,7 @@ fn load_csv(path: &Path, opts: &ReadOptions) -> Result<Loaded, Error> {
     let mut mean = RateMean::new();
     let mut count = 0usize;
     let (mut t0, mut t_last) = (f64::NAN, f64::NAN);
+    let mut first_steps = FirstSteps::new();
     let mut seen_header = header.is_none();
     let mut line_of_first = 0usize;
     let parse = |lineno: usize, fields: &[&str], c: usize| -> Result<f64, Error> {
@@ -572,6 +578,7 @@ fn load_csv(path: &Path, opts: &ReadOptions) -> Result<Loaded, Error> {
                 line_of_first = lineno;
             }
             t_last = t;
+            first_steps.push(t);
         }
         count += 1;
         Ok(())
@@ -593,8 +600,9 @@ fn load_csv(path: &Path, opts: &ReadOptions) -> Result<Loaded, Error> {
             dt
         }
     };
-    crate::io::memory::ensure(&shown, "analysing", count as u64, 16)?;
-    // Pass 2: θ, and every time step against the mean period.
+    crate::io::memory::ensure(&shown, "analysing", count as u64, BYTES_PER_SAMPLE)?;
+    // Pass 2: θ, and every time step against the median step.
+    let period = first_steps.median();
     let mut builder = ThetaBuilder::f64(mean.mean(), dt, opts.scale, count)
         .map_err(|e| analysis_err(&shown, e, |_| None))?;
     let mut t_prev = f64::NAN;
@@ -610,8 +618,8 @@ fn load_csv(path: &Path, opts: &ReadOptions) -> Result<Loaded, Error> {
             .map_err(|e| analysis_err(&shown, e, |_| Some(lineno)))?;
         if let Some(tc) = time {
             let t = parse(lineno, fields, tc)?;
-            if !t_prev.is_nan() && !regular_step(t - t_prev, dt) {
-                return Err(irregular(&format!("{shown}:{lineno}"), t - t_prev, dt));
+            if !t_prev.is_nan() && !regular_step(t - t_prev, period) {
+                return Err(irregular(&format!("{shown}:{lineno}"), t - t_prev, period));
             }
             t_prev = t;
         }
@@ -682,6 +690,7 @@ fn load_npy(path: &Path, opts: &ReadOptions) -> Result<Loaded, Error> {
     let mut isum: i128 = 0;
     let mut count = 0usize;
     let (mut t0, mut t_last) = (f64::NAN, f64::NAN);
+    let mut first_steps = FirstSteps::new();
     npy_scan(path, &info, &mut |r, c, v| {
         if c == col {
             match v {
@@ -698,6 +707,7 @@ fn load_npy(path: &Path, opts: &ReadOptions) -> Result<Loaded, Error> {
                 t0 = t;
             }
             t_last = t;
+            first_steps.push(t);
         }
         Ok(())
     })?;
@@ -718,7 +728,7 @@ fn load_npy(path: &Path, opts: &ReadOptions) -> Result<Loaded, Error> {
             dt
         }
     };
-    crate::io::memory::ensure(&shown, "analysing", count as u64, 16)?;
+    crate::io::memory::ensure(&shown, "analysing", count as u64, BYTES_PER_SAMPLE)?;
     // Pass 2: θ, and the time-step check now that dt is known.
     let mut builder = if integer {
         let n = count as i128;
@@ -728,6 +738,7 @@ fn load_npy(path: &Path, opts: &ReadOptions) -> Result<Loaded, Error> {
         ThetaBuilder::f64(mean.mean(), dt, opts.scale, count)
     }
     .map_err(|e| analysis_err(&shown, e, |_| None))?;
+    let period = first_steps.median();
     let mut t_prev = f64::NAN;
     npy_scan(path, &info, &mut |r, c, v| {
         if c == col {
@@ -739,8 +750,8 @@ fn load_npy(path: &Path, opts: &ReadOptions) -> Result<Loaded, Error> {
         }
         if Some(c) == time {
             let t = v.f64();
-            if r > 0 && !regular_step(t - t_prev, dt) {
-                return Err(irregular(&format!("{shown}: row {r}"), t - t_prev, dt));
+            if r > 0 && !regular_step(t - t_prev, period) {
+                return Err(irregular(&format!("{shown}: row {r}"), t - t_prev, period));
             }
             t_prev = t;
         }
