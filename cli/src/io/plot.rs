@@ -60,6 +60,8 @@ struct Frame<'a> {
     x: (f64, f64),
     y: (f64, f64),
     level: Option<f64>,
+    /// Prefix of the fit's legend entries (whose curve was fitted), "" for a single curve.
+    fit_of: &'a str,
 }
 
 fn drawable(p: &&AllanPoint) -> bool {
@@ -155,6 +157,7 @@ fn fit_lines(
     fit: &NoiseFit,
     grid: &[f64],
     y: (f64, f64),
+    prefix: &str,
 ) -> Vec<(String, RGBColor, Vec<(f64, f64)>)> {
     let inside = |&(_, d): &(f64, f64)| d >= y.0 && d <= y.1;
     let mut lines = Vec::new();
@@ -167,14 +170,14 @@ fn fit_lines(
             .map(|&t| (t, fit.contributions(t)[j].sqrt()))
             .filter(inside)
             .collect();
-        lines.push((name.to_string(), TERM_COLORS[j], line));
+        lines.push((format!("{prefix}{name}"), TERM_COLORS[j], line));
     }
     let sum = grid
         .iter()
         .map(|&t| (t, fit.avar(t).max(0.0).sqrt()))
         .filter(inside)
         .collect();
-    lines.push(("fit (sum)".to_string(), BLACK, sum));
+    lines.push((format!("{prefix}fit (sum)"), BLACK, sum));
     lines
 }
 
@@ -193,7 +196,7 @@ fn allan_chart(
         .map(|i| x0 * (x1 / x0).powf(i as f64 / 200.0))
         .collect();
     let lines = fit
-        .map(|f| fit_lines(f, &grid, frame.y))
+        .map(|f| fit_lines(f, &grid, frame.y, frame.fit_of))
         .unwrap_or_default();
     // Where the data lie, as fractions of the log axes, for the legend's corner.
     let frac = |(x, y): (f64, f64)| {
@@ -240,6 +243,8 @@ fn allan_chart(
             .x_label_formatter(&|v| decade_label(*v, xd))
             .y_label_formatter(&|v| decade_label(*v, yd))
             .label_style(("sans-serif", 15))
+            // Plotters' minor lines on a log axis crowd into grey bands; the decades suffice.
+            .light_line_style(TRANSPARENT)
             .draw()
             .map_err(e)?;
         // Bar caps: 1 % of the x axis (in log space) either side.
@@ -375,6 +380,7 @@ pub fn allan_plot(
         x: (tmin / 1.5, tmax * 1.5),
         y: (ymin / 2.0, ymax * 2.0),
         level: labels.level,
+        fit_of: "",
     };
     allan_chart(&[curve], fit, &frame, empty)
 }
@@ -416,12 +422,14 @@ pub fn allan_pair_plot(
     });
     let (lo, hi) = dev_bounds(&all);
     let title = format!("OADEV: {} vs {}", labels.0, labels.1);
+    let fit_of = format!("{} fit: ", labels.0);
     let frame = Frame {
         title: &title,
         y_label: "OADEV [deg/h]",
         x: (t0 / 1.5, t1 * 1.5),
         y: (lo / 1.5, hi * 1.5),
         level,
+        fit_of: &fit_of,
     };
     let curves = [
         pair_curve(a, BLUE, labels.0, 0.97),
@@ -520,4 +528,83 @@ pub fn series_plot(
         root.present().map_err(e)?;
     }
     Ok(svg)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn falling() -> Vec<AllanPoint> {
+        (0..8)
+            .map(|i| {
+                let tau = 0.01 * 2f64.powi(i);
+                let dev = 1.0 / tau.sqrt();
+                AllanPoint {
+                    tau,
+                    m: 1 << i,
+                    n: 100,
+                    var: dev * dev,
+                    dev,
+                    dev_lo: 0.9 * dev,
+                    dev_hi: 1.1 * dev,
+                    edf: 10.0,
+                    alpha: 0,
+                }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn allan_plot_states_the_level_caps_the_bars_and_labels_decades() {
+        let labels = AllanLabels {
+            title: "OADEV of r.csv",
+            y_label: "OADEV [deg/h]",
+            curve: "OADEV",
+            level: Some(0.95),
+        };
+        let svg = allan_plot(&falling(), None, &labels).unwrap();
+        assert!(svg.contains("bars: 95.0 % χ² interval"), "no level");
+        assert!(svg.contains("OADEV [deg/h]") && svg.contains("OADEV of r.csv"));
+        assert!(
+            svg.contains(">10⁻¹<") && svg.contains(">10⁰<"),
+            "no 10ⁿ labels"
+        );
+        // A bar and its two caps per point, plus the legend's bar glyph.
+        assert!(svg.matches("<polyline").count() >= 3 * 8, "bars not capped");
+    }
+
+    #[test]
+    fn decades_are_labelled_10_to_the_n_and_others_left_blank() {
+        assert_eq!(decade_label(1e-3, true), "10⁻³");
+        assert_eq!(decade_label(100.0, true), "10²");
+        assert_eq!(decade_label(2e-3, true), "");
+        assert_eq!(decade_label(2e-3, false), "2.00e-3");
+    }
+
+    #[test]
+    fn the_legend_goes_where_the_data_are_not() {
+        let diagonal = |up: bool| -> Vec<(f64, f64)> {
+            (0..=50)
+                .map(|i| {
+                    let x = i as f64 / 50.0;
+                    (x, if up { x } else { 1.0 - x })
+                })
+                .collect()
+        };
+        // A falling curve leaves the upper right free; a rising one covers it.
+        let down = emptiest_corner(&diagonal(false), 3);
+        assert!(matches!(down, SeriesLabelPosition::UpperRight));
+        let up = emptiest_corner(&diagonal(true), 3);
+        assert!(matches!(
+            up,
+            SeriesLabelPosition::UpperLeft | SeriesLabelPosition::LowerRight
+        ));
+    }
+
+    #[test]
+    fn the_series_plot_can_remove_each_records_mean() {
+        assert_eq!(centred(&[1.0, 2.0, 3.0], true), [-1.0, 0.0, 1.0]);
+        assert_eq!(centred(&[1.0, f64::NAN, 3.0], true)[2], 1.0);
+        assert_eq!(centred(&[1.0, 2.0], false), [1.0, 2.0]);
+    }
 }
