@@ -77,8 +77,8 @@ fn render(fs: &[Factor]) -> (String, Vec<(Atom, Rational)>) {
 }
 
 fn dimension() -> impl Strategy<Value = Dimension> {
-    (rational(), rational(), rational(), rational())
-        .prop_map(|(a, t, k, v)| Dimension::new(a, t, k, v))
+    (rational(), rational(), rational(), rational(), rational())
+        .prop_map(|(a, t, k, v, l)| Dimension::new(a, t, k, v, l))
 }
 
 /// Finite values over many magnitudes, both signs.

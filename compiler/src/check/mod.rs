@@ -5,6 +5,7 @@
 //! need the whole model (scale-factor excursion, datasheet vs model, sampling vs bandwidth).
 
 mod csv;
+mod datasheet;
 mod reader;
 mod rules;
 mod runs;
@@ -19,6 +20,8 @@ use crate::ir::{
     BiasInstability, Datasheet, GaussMarkov, Interval, Ir, Model, Noise, Output, Poly, Quantity,
     Thermal, TurnOn,
 };
+use datasheet::TEMPERATURE_RANGE;
+use datasheet::{ARW, check_datasheet};
 use reader::{Ctx, Fields};
 use value::{Expect, PolyExpect, Sign, interval, poly, quantity};
 
@@ -193,67 +196,6 @@ fn name_text(ctx: &mut Ctx, n: &Node, what: &str) -> Option<String> {
         return None;
     }
     Some(s)
-}
-
-const DATASHEET_KEYS: &[&str] = &[
-    "range",
-    "scale_factor",
-    "bandwidth",
-    "arw",
-    "bias_drift",
-    "sf_stability",
-    "operating_temperature",
-];
-
-pub(crate) const RATE_RANGE: Expect = Expect::new("rate range", "rad/s", "150 deg/s", Sign::Pos);
-const SCALE_FACTOR: Expect = Expect::new("scale factor", "V/(rad/s)", "7 mV/(deg/s)", Sign::Pos);
-const BANDWIDTH: Expect = Expect::new("bandwidth", "Hz", "450 Hz", Sign::Pos);
-const ARW: Expect = Expect::new("ARW", "rad/sqrt(s)", "0.04 deg/sqrt(h)", Sign::NonNeg);
-const BIAS_DRIFT: Expect = Expect::new("bias drift", "rad/s", "10 deg/h", Sign::NonNeg);
-const SF_STABILITY: Expect = Expect::new("scale-factor stability", "1", "0.1 %", Sign::NonNeg);
-pub(crate) const TEMPERATURE_RANGE: Expect =
-    Expect::new("temperature range", "K", "-40 degC .. 60 degC", Sign::Pos);
-
-fn check_datasheet(ctx: &mut Ctx, node: &Node, owner: std::ops::Range<usize>) -> Option<Datasheet> {
-    let f = Fields::read(ctx, node, "datasheet", owner, DATASHEET_KEYS)?;
-    let range = req_q(ctx, &f, "range", &RATE_RANGE);
-    let scale_factor = req_q(ctx, &f, "scale_factor", &SCALE_FACTOR);
-    let mut ok = true;
-    let mut opt = |ctx: &mut Ctx, key: &str, ex: &Expect| match f.opt(key) {
-        Some(n) => {
-            let q = quantity(ctx, n, &f.child(key), ex);
-            ok &= q.is_some();
-            q
-        }
-        None => None,
-    };
-    let bandwidth = opt(ctx, "bandwidth", &BANDWIDTH);
-    let arw = opt(ctx, "arw", &ARW);
-    let bias_drift = opt(ctx, "bias_drift", &BIAS_DRIFT);
-    let sf_stability = opt(ctx, "sf_stability", &SF_STABILITY);
-    let operating_temperature = match f.opt("operating_temperature") {
-        Some(n) => {
-            let r = interval(
-                ctx,
-                n,
-                "datasheet.operating_temperature",
-                &TEMPERATURE_RANGE,
-            );
-            ok &= r.is_some();
-            r
-        }
-        None => None,
-    };
-    let (range, scale_factor) = (range?, scale_factor?);
-    ok.then_some(Datasheet {
-        range,
-        scale_factor,
-        bandwidth,
-        arw,
-        bias_drift,
-        sf_stability,
-        operating_temperature,
-    })
 }
 
 /// A required quantity key.

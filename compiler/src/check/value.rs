@@ -6,13 +6,34 @@ use std::ops::Range;
 
 use super::reader::Ctx;
 use crate::front::syntax::{Kind, Node};
-use crate::ir::{Interval, Poly, Quantity};
+use crate::ir::{Interval, Poly, Qualifier, Quantity, Written};
 
 use crate::front::expr::{self, ExprError as PErr, Quantity as Qv, Value as Parsed, Var};
 use crate::front::units::Dimension as Dim;
 
-fn parse_text(text: &str) -> Result<Parsed, PErr> {
-    expr::parse_value(text)
+/// The parsed value and its qualifier (only datasheet values may have one).
+fn parse_text(text: &str, datasheet: bool) -> Result<(Parsed, Option<Qualifier>), PErr> {
+    if !datasheet {
+        return expr::parse_value(text).map(|v| (v, None));
+    }
+    let d = expr::parse_datasheet_value(text)?;
+    let qualifier = match d.qualifier {
+        None => None,
+        Some((expr::Qualifier::Typical, _)) => Some(Qualifier::Typical),
+        Some((expr::Qualifier::Max, _)) => Some(Qualifier::Max),
+        Some((expr::Qualifier::Min, _)) => Some(Qualifier::Min),
+        Some((expr::Qualifier::Sigma(1), _)) => Some(Qualifier::OneSigma),
+        Some((expr::Qualifier::Sigma(k), span)) => {
+            return Err(PErr {
+                span,
+                message: format!("a {k}σ figure: datasheet values here are 1σ"),
+                hint: Some(format!(
+                    "divide the value by {k} and write `1σ` after it (a {k}σ bound is {k} standard deviations)"
+                )),
+            });
+        }
+    };
+    Ok((d.value, qualifier))
 }
 
 /// Which signs a value may take.
@@ -123,9 +144,20 @@ pub(crate) fn parse_node(
     path: &str,
     expected: &str,
 ) -> Option<(Parsed, String)> {
+    parse_node_in(ctx, node, path, expected, false).map(|(p, t, _)| (p, t))
+}
+
+/// [`parse_node`]; `datasheet` also reads a qualifier after the value.
+fn parse_node_in(
+    ctx: &mut Ctx,
+    node: &Node,
+    path: &str,
+    expected: &str,
+    datasheet: bool,
+) -> Option<(Parsed, String, Option<Qualifier>)> {
     let (text, base) = scalar_text(ctx, node, path, expected)?;
-    match parse_text(&text) {
-        Ok(p) => Some((p, text)),
+    match parse_text(&text, datasheet) {
+        Ok((p, q)) => Some((p, text, q)),
         Err(e) => {
             report_expr_error(ctx, node, base, &text, path, e);
             None
@@ -150,16 +182,41 @@ fn report_expr_error(ctx: &mut Ctx, node: &Node, base: usize, text: &str, path: 
 
 /// A single quantity with the expected dimension and sign.
 pub(crate) fn quantity(ctx: &mut Ctx, node: &Node, path: &str, ex: &Expect) -> Option<Quantity> {
+    quantity_in(ctx, node, path, ex, false).map(|(q, _)| q)
+}
+
+/// A datasheet quantity: [`quantity`], plus how it was written (`±`, a qualifier).
+pub(crate) fn datasheet_quantity(
+    ctx: &mut Ctx,
+    node: &Node,
+    path: &str,
+    ex: &Expect,
+) -> Option<(Quantity, Written)> {
+    quantity_in(ctx, node, path, ex, true)
+}
+
+fn quantity_in(
+    ctx: &mut Ctx,
+    node: &Node,
+    path: &str,
+    ex: &Expect,
+    datasheet: bool,
+) -> Option<(Quantity, Written)> {
     // A bare 0 is zero in every unit (`rate_ramp: 0`), as in the coefficient-list form.
     if ex.sign != Sign::Pos && (node.kind == Kind::Int(0) || node.kind == Kind::Float(0.0)) {
-        return Some(Quantity {
+        let q = Quantity {
             si: 0.0,
             span: node.span.clone(),
             text: ctx.src.get(node.span.clone()).unwrap_or("0").to_owned(),
-        });
+        };
+        return Some((q, Written::default()));
     }
     let expected = format!("a quantity like `{}`", ex.example);
-    let (parsed, text) = parse_node(ctx, node, path, &expected)?;
+    let (parsed, text, qualifier) = parse_node_in(ctx, node, path, &expected, datasheet)?;
+    let mut written = Written {
+        plus_minus: false,
+        qualifier,
+    };
     let q = match parsed {
         Parsed::Quantity(q) => q,
         Parsed::Polynomial(ref p) if p.is_constant() => Qv {
@@ -167,6 +224,21 @@ pub(crate) fn quantity(ctx: &mut Ctx, node: &Node, path: &str, ex: &Expect) -> O
             dim: p.dim,
             absolute_temperature: false,
         },
+        // `±x` where a magnitude is expected is that magnitude (`range: ±490 deg/s`).
+        Parsed::Symmetric(q) if ex.sign != Sign::Any => {
+            written.plus_minus = true;
+            q
+        }
+        Parsed::Symmetric(_) => {
+            let magnitude = text.trim_start_matches(['±', '+', '/', '-']).trim();
+            ctx.error(
+                node.span.clone(),
+                format!("`{path}` takes one signed value; `±` leaves the sign open"),
+            )
+            .help
+            .push(format!("write `{magnitude}` or `-{magnitude}`"));
+            return None;
+        }
         Parsed::Range(..) => {
             ctx.error(
                 node.span.clone(),
@@ -187,11 +259,12 @@ pub(crate) fn quantity(ctx: &mut Ctx, node: &Node, path: &str, ex: &Expect) -> O
         }
     };
     let q = check_qv(ctx, node.span.clone(), &text, path, ex, q)?;
-    Some(Quantity {
+    let q = Quantity {
         si: q,
         span: node.span.clone(),
         text,
-    })
+    };
+    Some((q, written))
 }
 
 /// Dimension, finiteness and sign of one parsed quantity; returns its SI value.
@@ -271,14 +344,19 @@ fn article(what: &str) -> String {
 pub(crate) fn interval(ctx: &mut Ctx, node: &Node, path: &str, ex: &Expect) -> Option<Interval> {
     let expected = format!("a range like `{}`", ex.example);
     let (parsed, text) = parse_node(ctx, node, path, &expected)?;
-    let Parsed::Range(lo, hi) = parsed else {
+    let (lo, hi) = match parsed {
+        Parsed::Range(lo, hi) => (lo, hi),
+        // `±x` is the range -x .. x.
+        Parsed::Symmetric(q) => (Qv { value: -q.value, ..q }, q),
+        _ => {
         ctx.error(
             node.span.clone(),
             format!("`{path}` expects a range `lo .. hi`"),
         )
         .help
         .push(format!("write e.g. `{}`", ex.example));
-        return None;
+            return None;
+        }
     };
     let lo = check_qv(ctx, node.span.clone(), &text, path, ex, lo);
     let hi = check_qv(ctx, node.span.clone(), &text, path, ex, hi);

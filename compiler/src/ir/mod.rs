@@ -113,6 +113,77 @@ pub struct Datasheet {
     pub sf_stability: Option<Quantity>,
     /// Operating temperature range, K.
     pub operating_temperature: Option<Interval>,
+    /// In-run bias instability in the datasheet's convention, with the B it implies.
+    pub bias_instability: Option<DatasheetBiasInstability>,
+    /// Turn-on to turn-on bias repeatability, 1σ, rad/s.
+    pub bias_repeatability: Option<Quantity>,
+    /// Scale-factor nonlinearity, relative (of full scale).
+    pub sf_nonlinearity: Option<Quantity>,
+    /// Output data rate of a digital gyro, Hz.
+    pub output_data_rate: Option<Quantity>,
+    /// Bias sensitivity to acceleration, rad/s per m/s².
+    pub g_sensitivity: Option<Quantity>,
+    /// How values were qualified (`±`, `typ`, `max`, `min`, `1σ`), by datasheet key, in
+    /// file order; keys written plainly are absent.
+    pub notation: Vec<(String, Written)>,
+}
+
+/// How a datasheet value was written beside its number: metadata, shown by `check`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Written {
+    /// Written with `±` (`±490 deg/s`).
+    pub plus_minus: bool,
+    /// The qualifier after the value, if any.
+    pub qualifier: Option<Qualifier>,
+}
+
+/// A qualifier after a datasheet value.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Qualifier {
+    /// `typ`, `typical`.
+    Typical,
+    /// `max`.
+    Max,
+    /// `min`.
+    Min,
+    /// `1σ`, `1sigma`.
+    OneSigma,
+}
+
+impl Qualifier {
+    /// The canonical spelling.
+    pub const fn text(self) -> &'static str {
+        match self {
+            Qualifier::Typical => "typ",
+            Qualifier::Max => "max",
+            Qualifier::Min => "min",
+            Qualifier::OneSigma => "1σ",
+        }
+    }
+}
+
+/// sqrt(2 ln 2 / π) = 0.66428…: the flat Allan deviation of flicker rate noise of coefficient
+/// B is this times B (IEEE 952; math-reference §1.1, §1.3).
+pub const ALLAN_FLOOR_PER_B: f64 = 0.664_282_470_267_960_1;
+
+/// The datasheet's bias instability and how it is meant.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DatasheetBiasInstability {
+    /// Which figure the datasheet states.
+    pub convention: BiasConvention,
+    /// The figure as stated, rad/s.
+    pub stated: Quantity,
+    /// The IEEE 952 coefficient B it implies, rad/s (σmin / 0.6643 for an Allan minimum).
+    pub b: f64,
+}
+
+/// What a datasheet's "bias instability" figure is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BiasConvention {
+    /// `allan_minimum:` the minimum of the Allan deviation (ADI's "in-run bias stability").
+    AllanMinimum,
+    /// `floor:` the IEEE 952 coefficient B itself.
+    Floor,
 }
 
 /// The error model: noise, turn-on, thermal and output terms.

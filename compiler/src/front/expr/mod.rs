@@ -2,7 +2,8 @@
 //!
 //! ```text
 //! 0.04 deg/sqrt(h)          quantity (number + unit; the unit binds tighter than operators)
-//! -40 degC .. 60 degC       range (degC only as a plain absolute temperature)
+//! -40 degC .. 60 degC       range (a lone degC is an absolute temperature)
+//! ±490 deg/s                a symmetric value (a magnitude, or the range -x .. x)
 //! 0.5 deg/h + 0.08 deg/h/K*dT - 2e-3 deg/h/K^2*dT^2
 //!                           polynomial in dT = T - T_ref [K] and Tdot [K/s]
 //! ```
@@ -28,44 +29,113 @@ use unit::eval_unit;
 use value::{err, err_hint};
 
 pub use value::{
-    CoefficientError, ExprError, MAX_DEPTH, MAX_POLY_DEGREE, Polynomial, Quantity, Value, Var,
+    CoefficientError, DatasheetValue, ExprError, MAX_DEPTH, MAX_POLY_DEGREE, Polynomial,
+    Qualifier, Quantity, Value, Var,
 };
 
-/// Parses a quantity, a range or a polynomial.
+/// Parses a quantity, a range, a `±` value or a polynomial.
 pub fn parse_value(src: &str) -> Result<Value, ExprError> {
+    parse_top(src, Rule::value_top).map(|(v, _)| v)
+}
+
+/// Parses a datasheet value: [`parse_value`]'s language, optionally followed by a qualifier
+/// (`typ`, `typical`, `max`, `min`, `1σ`, `1sigma`; `3σ` is read and left to the caller).
+pub fn parse_datasheet_value(src: &str) -> Result<DatasheetValue, ExprError> {
+    parse_top(src, Rule::datasheet_top).map(|(value, qualifier)| DatasheetValue {
+        value,
+        qualifier,
+    })
+}
+
+fn parse_top(
+    src: &str,
+    rule: Rule,
+) -> Result<(Value, Option<(Qualifier, std::ops::Range<usize>)>), ExprError> {
     prescan(src)?;
-    let top = ExprParser::parse(Rule::value_top, src)
+    let top = ExprParser::parse(rule, src)
         .map_err(|e| syntax_error(src, &e, false))?
         .next()
         .ok_or_else(|| err(0..src.len(), "empty expression"))?;
-    let mut inner = top.into_inner();
+    let mut inner = top.into_inner().peekable();
+    let symmetric = inner
+        .next_if(|p| p.as_rule() == Rule::plus_minus)
+        .map(|p| p.as_span().start());
     let first = inner
         .next()
         .ok_or_else(|| err(0..src.len(), "empty expression"))?;
     let lo = eval_expr(first, src, 0)?;
-    match inner.next() {
-        Some(op) if op.as_rule() == Rule::range_op => {
-            let second = inner.next().ok_or_else(|| {
-                err(
-                    op.as_span().end()..src.len(),
-                    "a range needs an upper bound",
-                )
-            })?;
-            let hi = eval_expr(second, src, 0)?;
-            let (a, b) = (range_bound(&lo)?, range_bound(&hi)?);
-            if a.dim != b.dim {
-                return Err(err_hint(
-                    lo.span.start..hi.span.end,
-                    format!(
-                        "the bounds of a range differ in dimension: {} and {}",
-                        a.dim, b.dim
-                    ),
-                    "write both bounds in units of the same kind, e.g. `-40 degC .. 60 degC`",
-                ));
+    let mut qualifier = None;
+    let mut value = match symmetric {
+        Some(start) => Some(plus_minus(lo.clone(), start)?),
+        None => None,
+    };
+    while let Some(op) = inner.next() {
+        match op.as_rule() {
+            Rule::range_op => {
+                let second = inner.next().ok_or_else(|| {
+                    err(
+                        op.as_span().end()..src.len(),
+                        "a range needs an upper bound",
+                    )
+                })?;
+                let hi = eval_expr(second, src, 0)?;
+                let (a, b) = (range_bound(&lo)?, range_bound(&hi)?);
+                if a.dim != b.dim {
+                    return Err(err_hint(
+                        lo.span.start..hi.span.end,
+                        format!(
+                            "the bounds of a range differ in dimension: {} and {}",
+                            a.dim, b.dim
+                        ),
+                        "write both bounds in units of the same kind, e.g. `-40 degC .. 60 degC`",
+                    ));
+                }
+                value = Some(Value::Range(a, b));
             }
-            Ok(Value::Range(a, b))
+            Rule::qualifier => qualifier = Some((qualifier_of(&op), parse::span_of(&op))),
+            _ => {}
         }
-        _ => Ok(finish(lo)),
+    }
+    Ok((value.unwrap_or_else(|| finish(lo)), qualifier))
+}
+
+/// `±x`: x must be a plain non-negative quantity (not a polynomial, not an absolute degC).
+fn plus_minus(e: eval::Ev, start: usize) -> Result<Value, ExprError> {
+    let span = start..e.span.end;
+    if e.celsius.is_some() {
+        return Err(err_hint(
+            span,
+            "`±` on an absolute temperature in degC is ambiguous",
+            "write the range out, e.g. `-40 degC .. 40 degC`",
+        ));
+    }
+    let q = range_bound(&e).map_err(|mut x| {
+        x.message = "`±` takes a quantity, not an expression in dT or Tdot".into();
+        x
+    })?;
+    if q.value < 0.0 {
+        return Err(err_hint(
+            span,
+            "`±` takes a magnitude, found a negative value",
+            "write e.g. `±490 deg/s`",
+        ));
+    }
+    Ok(Value::Symmetric(q))
+}
+
+fn qualifier_of(p: &pest::iterators::Pair<'_, Rule>) -> Qualifier {
+    let body = p.clone().into_inner().next();
+    match body {
+        Some(b) if b.as_rule() == Rule::q_sigma => {
+            let digits: String = b.as_str().chars().take_while(char::is_ascii_digit).collect();
+            Qualifier::Sigma(digits.parse().unwrap_or(u32::MAX))
+        }
+        Some(b) => match b.as_str() {
+            "max" => Qualifier::Max,
+            "min" => Qualifier::Min,
+            _ => Qualifier::Typical,
+        },
+        None => Qualifier::Typical,
     }
 }
 

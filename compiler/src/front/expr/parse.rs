@@ -70,6 +70,8 @@ pub(super) fn syntax_error(src: &str, e: &pest::error::Error<Rule>, unit_mode: b
         && (rest.starts_with('(') || rest.starts_with("dT") || rest.starts_with("Tdot"));
     let hint = if rest.starts_with(',') {
         Some("the decimal separator is `.`; several values are written as a YAML list".to_string())
+    } else if seen[3] && !unit_mode && is_qualifier(rest) {
+        Some("a qualifier (`typ`, `max`, `min`, `1σ`) may follow a value only in `datasheet:`; here write the value alone".to_string())
     } else {
         product_missing
             .then(|| "write `*` for a product, e.g. `2 * (1 + dT)`, `50 ppm/K * dT`".to_string())
@@ -79,6 +81,15 @@ pub(super) fn syntax_error(src: &str, e: &pest::error::Error<Rule>, unit_mode: b
         message: format!("expected {expected}, found {found}"),
         hint,
     }
+}
+
+/// `rest` starts with a datasheet qualifier word.
+fn is_qualifier(rest: &str) -> bool {
+    let word: String = rest
+        .chars()
+        .take_while(|c| c.is_alphanumeric() || *c == '_')
+        .collect();
+    ["typ", "typical", "max", "min", "1σ", "1sigma"].contains(&word.as_str())
 }
 
 // What was expected, in a fixed order; unit rules tried after a number read as "a unit".
@@ -120,7 +131,8 @@ fn expected_kinds(
                 | Rule::unit_one
                 | Rule::unit_inv
                 | Rule::unit_group
-                | Rule::sqrt_kw => 1,
+                | Rule::sqrt_kw
+                | Rule::root_sign => 1,
                 Rule::lparen => 2,
                 Rule::add | Rule::sub | Rule::mul | Rule::div | Rule::unit_mul | Rule::unit_div => {
                     3

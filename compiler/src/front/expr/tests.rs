@@ -399,7 +399,7 @@ fn extreme_dimensions_print_without_panicking() {
     let k = Rational::checked_new(-i64::from(i32::MAX), 1).unwrap();
     let z = Rational::ZERO;
     let p = Polynomial {
-        dim: Dimension::new(z, z, k, z),
+        dim: Dimension::new(z, z, k, z, z),
         terms: BTreeMap::from([((1, 0), 1.0)]),
     };
     assert!(p.to_string().ends_with("*dT"));

@@ -131,8 +131,16 @@ pub(super) fn eval_unit(p: Pair<'_, Rule>, src: &str, top: bool) -> Result<Unit,
         let parts: Vec<Pair<'_, Rule>> = factor.clone().into_inner().collect();
         if let [name] = parts.as_slice()
             && name.as_rule() == Rule::unit_name
+            && !name.as_str().starts_with("rt")
         {
             return lookup(name).map(Unit::from_atom);
+        }
+        // `(degC)` alone is still the absolute temperature.
+        if let [group] = parts.as_slice()
+            && group.as_rule() == Rule::unit_group
+            && let Some(inner) = group.clone().into_inner().find(|r| r.as_rule() == Rule::unit)
+        {
+            return eval_unit(inner, src, true);
         }
     }
     let mut acc: Option<Unit> = None;
@@ -171,24 +179,18 @@ pub(super) fn eval_unit_factor(p: Pair<'_, Rule>, src: &str) -> Result<Unit, Exp
     for q in p.into_inner() {
         let qspan = span_of(&q);
         match q.as_rule() {
-            Rule::unit_name => {
-                let a = lookup(&q)?;
-                if a.is_affine() {
-                    return Err(err_hint(
-                        qspan,
-                        "degC cannot be part of a compound unit",
-                        AFFINE_HINT,
-                    ));
-                }
-                base = Some(Unit::from_atom(a));
-            }
+            Rule::unit_name => base = Some(compound_name(&q)?),
             Rule::unit_group | Rule::unit_sqrt => {
                 let sqrt = q.as_rule() == Rule::unit_sqrt;
                 let inner = q
                     .into_inner()
-                    .find(|r| r.as_rule() == Rule::unit)
+                    .find(|r| matches!(r.as_rule(), Rule::unit | Rule::unit_inv | Rule::unit_name))
                     .ok_or_else(|| err(qspan.clone(), "missing unit"))?;
-                let u = eval_unit(inner, src, false)?;
+                let u = if inner.as_rule() == Rule::unit_name {
+                    compound_name(&inner)?
+                } else {
+                    eval_unit(inner, src, false)?
+                };
                 base = Some(if sqrt {
                     u.checked_pow(Rational::HALF)
                         .map_err(|e| unit_op_error(e, qspan))?
@@ -214,6 +216,25 @@ pub(super) fn eval_unit_factor(p: Pair<'_, Rule>, src: &str) -> Result<Unit, Exp
         }
     }
     base.ok_or_else(|| err(span, "missing unit"))
+}
+
+/// A unit name inside a compound unit. There `degC` is a temperature *difference* and equals
+/// `K` (`40 ppm/degC`, `1 degC/min`): every datasheet means that, and a difference has no
+/// offset. `rtHz`, `rth`, `rthr` are √Hz, √h (the ASCII spellings datasheets use).
+fn compound_name(q: &Pair<'_, Rule>) -> Result<Unit, ExprError> {
+    if let Some(rest) = q.as_str().strip_prefix("rt")
+        && ["Hz", "h", "hr", "s"].contains(&rest)
+        && let Ok(a) = Atom::lookup(rest)
+    {
+        return Unit::from_atom(a)
+            .checked_pow(Rational::HALF)
+            .map_err(|e| unit_op_error(e, span_of(q)));
+    }
+    let a = lookup(q)?;
+    if a.is_affine() {
+        return Ok(Unit::from_atom(Atom::lookup("K").expect("K is in the table")));
+    }
+    Ok(Unit::from_atom(a))
 }
 
 pub(super) fn unit_op_error(e: UnitOpError, span: Range<usize>) -> ExprError {

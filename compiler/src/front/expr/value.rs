@@ -109,6 +109,31 @@ pub enum Value {
     Range(Quantity, Quantity),
     /// Any expression that mentions `dT` or `Tdot` (even if it cancels out).
     Polynomial(Polynomial),
+    /// `±x`, x ≥ 0 and not an absolute temperature: a magnitude where one value is
+    /// expected, the range `-x .. x` where a range is.
+    Symmetric(Quantity),
+}
+
+/// A qualifier written after a datasheet value.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Qualifier {
+    /// `typ`, `typical`.
+    Typical,
+    /// `max`.
+    Max,
+    /// `min`.
+    Min,
+    /// `1σ`, `1sigma` (and `3σ` …: the number as written).
+    Sigma(u32),
+}
+
+/// A datasheet value and its qualifier, if one was written.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DatasheetValue {
+    /// The value.
+    pub value: Value,
+    /// The qualifier and its byte range in the parsed string.
+    pub qualifier: Option<(Qualifier, Range<usize>)>,
 }
 
 impl Value {
@@ -143,6 +168,7 @@ impl Value {
             Value::Quantity(_) => "a quantity",
             Value::Range(..) => "a range",
             Value::Polynomial(_) => "a polynomial",
+            Value::Symmetric(_) => "a ± value",
         }
     }
 }
@@ -382,6 +408,7 @@ impl fmt::Display for Value {
             Value::Quantity(q) => q.fmt(f),
             Value::Range(a, b) => write!(f, "{a} .. {b}"),
             Value::Polynomial(p) => p.fmt(f),
+            Value::Symmetric(q) => write!(f, "±{q}"),
         }
     }
 }

@@ -1,4 +1,5 @@
-//! Dimensions over the base dimensions angle, time, temperature and voltage.
+//! Dimensions over the base dimensions angle, time, temperature, voltage and length (the
+//! last only for accelerations: a gyro's g-sensitivity is per g).
 
 use std::fmt;
 use std::ops::{Div, Mul};
@@ -16,15 +17,18 @@ pub enum BaseDim {
     Temperature = 2,
     /// Voltage (V).
     Voltage = 3,
+    /// Length (m).
+    Length = 4,
 }
 
 impl BaseDim {
     /// Every base dimension, in exponent order.
-    pub const ALL: [BaseDim; 4] = [
+    pub const ALL: [BaseDim; 5] = [
         BaseDim::Angle,
         BaseDim::Time,
         BaseDim::Temperature,
         BaseDim::Voltage,
+        BaseDim::Length,
     ];
 
     /// The name used in messages (`angle`, `time`, ...).
@@ -34,6 +38,7 @@ impl BaseDim {
             BaseDim::Time => "time",
             BaseDim::Temperature => "temperature",
             BaseDim::Voltage => "voltage",
+            BaseDim::Length => "length",
         }
     }
 
@@ -44,6 +49,7 @@ impl BaseDim {
             BaseDim::Time => "s",
             BaseDim::Temperature => "K",
             BaseDim::Voltage => "V",
+            BaseDim::Length => "m",
         }
     }
 }
@@ -52,11 +58,11 @@ impl BaseDim {
 ///
 /// `Display` prints e.g. `angle/time^(1/2)`; [`Dimension::si_unit`] prints `rad/s^(1/2)`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub struct Dimension([Rational; 4]);
+pub struct Dimension([Rational; 5]);
 
 impl Dimension {
     /// A pure number.
-    pub const DIMENSIONLESS: Dimension = Dimension([Rational::ZERO; 4]);
+    pub const DIMENSIONLESS: Dimension = Dimension([Rational::ZERO; 5]);
     /// rad.
     pub const ANGLE: Dimension = Dimension::from_ints(1, 0, 0, 0);
     /// s.
@@ -71,24 +77,42 @@ impl Dimension {
     pub const ANGULAR_RATE: Dimension = Dimension::from_ints(1, -1, 0, 0);
     /// temperature/time: `Tdot`.
     pub const TEMPERATURE_RATE: Dimension = Dimension::from_ints(0, -1, 1, 0);
+    /// m.
+    pub const LENGTH: Dimension = Dimension([
+        Rational::ZERO,
+        Rational::ZERO,
+        Rational::ZERO,
+        Rational::ZERO,
+        Rational::ONE,
+    ]);
+    /// length/time², an acceleration (`g`).
+    pub const ACCELERATION: Dimension = Dimension([
+        Rational::ZERO,
+        Rational::integer(-2),
+        Rational::ZERO,
+        Rational::ZERO,
+        Rational::ONE,
+    ]);
 
-    /// Exponents of angle, time, temperature and voltage.
+    /// Exponents of angle, time, temperature, voltage and length.
     pub const fn new(
         angle: Rational,
         time: Rational,
         temperature: Rational,
         voltage: Rational,
+        length: Rational,
     ) -> Self {
-        Dimension([angle, time, temperature, voltage])
+        Dimension([angle, time, temperature, voltage, length])
     }
 
-    /// Integer exponents of angle, time, temperature and voltage.
+    /// Integer exponents of angle, time, temperature and voltage (length 0).
     pub const fn from_ints(angle: i32, time: i32, temperature: i32, voltage: i32) -> Self {
         Dimension([
             Rational::integer(angle),
             Rational::integer(time),
             Rational::integer(temperature),
             Rational::integer(voltage),
+            Rational::ZERO,
         ])
     }
 
@@ -104,7 +128,7 @@ impl Dimension {
 
     /// The product's dimension, `None` on exponent overflow.
     pub fn checked_mul(&self, o: &Dimension) -> Option<Dimension> {
-        let mut out = [Rational::ZERO; 4];
+        let mut out = [Rational::ZERO; 5];
         for (i, e) in out.iter_mut().enumerate() {
             *e = self.0[i].checked_add(o.0[i])?;
         }
@@ -113,7 +137,7 @@ impl Dimension {
 
     /// The quotient's dimension, `None` on exponent overflow.
     pub fn checked_div(&self, o: &Dimension) -> Option<Dimension> {
-        let mut out = [Rational::ZERO; 4];
+        let mut out = [Rational::ZERO; 5];
         for (i, e) in out.iter_mut().enumerate() {
             *e = self.0[i].checked_sub(o.0[i])?;
         }
@@ -122,7 +146,7 @@ impl Dimension {
 
     /// The dimension raised to `p`, `None` on exponent overflow.
     pub fn checked_pow(&self, p: Rational) -> Option<Dimension> {
-        let mut out = [Rational::ZERO; 4];
+        let mut out = [Rational::ZERO; 5];
         for (i, e) in out.iter_mut().enumerate() {
             *e = self.0[i].checked_mul(p)?;
         }

@@ -3,7 +3,7 @@
 
 use super::dimension::*;
 
-/// An SI prefix, allowed only on the SI-style units (s, Hz, V, rad, K).
+/// An SI prefix, allowed only on the SI-style units (s, Hz, V, rad, K, m) and deg, dps.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Prefix {
     /// No prefix.
@@ -84,9 +84,10 @@ pub(super) const fn def(
 pub(super) const PI: f64 = std::f64::consts::PI;
 
 /// The unit table, in canonical print order.
-pub static UNITS: [UnitDef; 14] = [
+pub static UNITS: [UnitDef; 19] = [
     def("rad", 1.0, Dimension::ANGLE, true),
-    def("deg", PI / 180.0, Dimension::ANGLE, false),
+    // Prefixed on datasheets: `mdeg`, `µdeg`.
+    def("deg", PI / 180.0, Dimension::ANGLE, true),
     def("arcmin", PI / 10_800.0, Dimension::ANGLE, false),
     def("arcsec", PI / 648_000.0, Dimension::ANGLE, false),
     def("s", 1.0, Dimension::TIME, true),
@@ -105,6 +106,15 @@ pub static UNITS: [UnitDef; 14] = [
     def("%", 1e-2, Dimension::DIMENSIONLESS, false),
     def("ppm", 1e-6, Dimension::DIMENSIONLESS, false),
     def("ppb", 1e-9, Dimension::DIMENSIONLESS, false),
+    // Datasheet shorthands for deg/s and deg/h (`14 mdps/sqrt(Hz)`, `0.01 dph`).
+    def("dps", PI / 180.0, Dimension::ANGULAR_RATE, true),
+    def("dph", PI / 648_000.0, Dimension::ANGULAR_RATE, false),
+    // One count of a digital output: a dimensionless 1 (`20 LSB/(deg/s)`, `0.05 deg/s/LSB`).
+    def("LSB", 1.0, Dimension::DIMENSIONLESS, false),
+    // Length exists for accelerations only (`deg/h/g`, `m/s^2`).
+    def("m", 1.0, Dimension::LENGTH, true),
+    // Standard gravity (exact by definition, CGPM 1901); no prefixes: `mg` would read as milligram.
+    def("g", 9.806_65, Dimension::ACCELERATION, false),
 ];
 
 /// Alternative spellings users write, mapped to the canonical symbol.
@@ -210,8 +220,7 @@ pub(super) fn suggest(name: &str) -> Option<String> {
     // Names users write for things the table spells differently.
     match name {
         "C" | "degc" | "celsius" | "Celsius" => return Some("degC".into()),
-        "dps" => return Some("deg/s".into()),
-        "dph" => return Some("deg/h".into()),
+        "rtHZ" | "rthz" | "rtHz." => return Some("rtHz".into()),
         _ => {}
     }
     let mut candidates: Vec<String> = Atom::all().iter().map(Atom::symbol).collect();
