@@ -6,7 +6,7 @@ mod scene;
 
 use std::fmt::Write as _;
 
-use sagnac_compiler::ir::{Datasheet, Ir, Output, Thermal};
+use sagnac_compiler::ir::{BiasConvention, Datasheet, Ir, Output, Thermal};
 
 use crate::number::{si5, sig6};
 use format::{Units, eng, interval_temp, opt, poly_rows, rate, rel, row, temp, time};
@@ -37,32 +37,51 @@ pub fn summary(ir: &Ir) -> String {
 
 fn datasheet(o: &mut String, d: &Datasheet) {
     let _ = writeln!(o, "datasheet");
+    // How a value was written (`±`, `typ`, `max`, `min`, `1σ`) is shown around it.
+    let w = |key: &str, value: String| written(d, key, value);
     row(
         o,
         2,
         "range",
-        &format!("±{}", eng(d.range.si, "deg/s", "deg/s", "rad/s")),
+        &written(
+            d,
+            "range",
+            format!("±{}", eng(d.range.si, "deg/s", "deg/s", "rad/s")),
+        )
+        .replacen("±±", "±", 1),
     );
     row(
         o,
         2,
         "scale factor S0",
-        &eng(d.scale_factor.si, "mV/(deg/s)", "mV/(deg/s)", "V/(rad/s)"),
+        &w(
+            "scale_factor",
+            eng(d.scale_factor.si, "mV/(deg/s)", "mV/(deg/s)", "V/(rad/s)"),
+        ),
     );
+    let ow = |key: &str, q: &Option<_>, f: &dyn Fn(f64) -> String| match q {
+        Some(_) => w(key, opt(q, f)),
+        None => "—".to_owned(),
+    };
     row(
         o,
         2,
         "bandwidth",
-        &opt(&d.bandwidth, |x| format!("{} Hz", sig6(x))),
+        &ow("bandwidth", &d.bandwidth, &|x| format!("{} Hz", sig6(x))),
     );
     row(
         o,
         2,
         "ARW",
-        &opt(&d.arw, |x| eng(x, "deg/sqrt(h)", "deg/√h", "rad/√s")),
+        &ow("arw", &d.arw, &|x| eng(x, "deg/sqrt(h)", "deg/√h", "rad/√s")),
     );
-    row(o, 2, "bias drift (1σ)", &opt(&d.bias_drift, rate));
-    row(o, 2, "SF stability (1σ)", &opt(&d.sf_stability, rel));
+    row(o, 2, "bias drift (1σ)", &ow("bias_drift", &d.bias_drift, &rate));
+    row(
+        o,
+        2,
+        "SF stability (1σ)",
+        &ow("sf_stability", &d.sf_stability, &rel),
+    );
     row(
         o,
         2,
@@ -71,6 +90,45 @@ fn datasheet(o: &mut String, d: &Datasheet) {
             .as_ref()
             .map_or("—".into(), interval_temp),
     );
+    // The datasheet vocabulary of digital and MEMS gyros: rows only when given.
+    if let Some(b) = &d.bias_instability {
+        let stated = w("bias_instability", rate(b.stated.si));
+        let value = match b.convention {
+            BiasConvention::AllanMinimum => format!(
+                "Allan minimum {stated}, B = min/0.6643 = {} deg/h",
+                sig6(b.b.to_degrees() * 3600.0)
+            ),
+            BiasConvention::Floor => format!("floor B = {stated}"),
+        };
+        row(o, 2, "bias instability", &value);
+    }
+    let given: [(&str, &str, &Option<_>, &dyn Fn(f64) -> String); 4] = [
+        ("bias repeatability", "bias_repeatability", &d.bias_repeatability, &rate),
+        ("SF nonlinearity", "sf_nonlinearity", &d.sf_nonlinearity, &rel),
+        ("output data rate", "output_data_rate", &d.output_data_rate, &|x| {
+            format!("{} Hz", sig6(x))
+        }),
+        ("g-sensitivity", "g_sensitivity", &d.g_sensitivity, &|x| {
+            eng(x, "deg/h/g", "deg/h/g", "rad/s/(m/s²)")
+        }),
+    ];
+    for (label, key, q, f) in given {
+        if q.is_some() {
+            row(o, 2, label, &ow(key, q, f));
+        }
+    }
+}
+
+/// `value` with the `±` and qualifier the datasheet wrote around it.
+fn written(d: &Datasheet, key: &str, value: String) -> String {
+    match d.notation.iter().find(|(k, _)| k == key) {
+        Some((_, w)) => {
+            let pm = if w.plus_minus { "±" } else { "" };
+            let q = w.qualifier.map_or(String::new(), |q| format!(" {}", q.text()));
+            format!("{pm}{value}{q}")
+        }
+        None => value,
+    }
 }
 
 fn model(o: &mut String, ir: &Ir) {

@@ -3,7 +3,7 @@
 //! against the range.
 
 use super::reader::Ctx;
-use crate::ir::{AmbientProfile, Interval, Ir, Poly, Quantity, RateProfile};
+use crate::ir::{AmbientProfile, BiasConvention, Interval, Ir, Poly, Quantity, RateProfile};
 
 /// Largest |Ṫ| over which the ΔS_Ṫ term is checked: 10 K/min (a fast climatic chamber; an INS
 /// on a vehicle rarely sees more than a few K/min).
@@ -144,6 +144,40 @@ fn compare(
 fn datasheet_vs_model(ctx: &mut Ctx, ir: &Ir) {
     let (d, m) = (&ir.datasheet, &ir.model);
     compare(ctx, "ARW", &d.arw, m.noise.arw.as_ref(), "model.noise.arw");
+    // The datasheet's B (σmin / 0.6643 for an Allan minimum) against the model's B.
+    if let Some(bi) = &d.bias_instability {
+        let b_dph = bi.b.to_degrees() * 3600.0;
+        let note = match bi.convention {
+            BiasConvention::AllanMinimum => format!(
+                "the datasheet's B = Allan minimum / 0.6643 = `{}` / 0.6643 = {b_dph:.4} deg/h (IEEE 952)",
+                bi.stated.text
+            ),
+            BiasConvention::Floor => format!("the datasheet's B = {b_dph:.4} deg/h"),
+        };
+        let model_b = m.noise.bias_instability.as_ref().map(|b| &b.value);
+        if rel_diff(bi.b, model_b.map_or(0.0, |q| q.si)) > DATASHEET_TOLERANCE {
+            let (span, found) = match model_b {
+                Some(q) => (q.span.clone(), format!("`{}`", q.text)),
+                None => (bi.stated.span.clone(), "absent (0)".to_owned()),
+            };
+            ctx.warning(
+                span,
+                format!(
+                    "the model's bias instability (model.noise.bias_instability: {found}) differs from the datasheet's by more than 10 %"
+                ),
+            )
+            .label(bi.stated.span.clone(), "datasheet value")
+            .notes
+            .push(note);
+        }
+    }
+    compare(
+        ctx,
+        "turn-on bias",
+        &d.bias_repeatability,
+        m.turn_on.bias.as_ref(),
+        "model.turn_on.bias",
+    );
     compare(
         ctx,
         "turn-on bias",
@@ -163,6 +197,19 @@ fn datasheet_vs_model(ctx: &mut Ctx, ir: &Ir) {
 fn scenes(ctx: &mut Ctx, ir: &Ir) {
     let range = ir.datasheet.range.si;
     for s in &ir.scenes {
+        // A digital gyro delivers samples at its output data rate and no faster.
+        if let Some(odr) = &ir.datasheet.output_data_rate
+            && s.sample_rate.si > odr.si * (1.0 + 1e-12)
+        {
+            ctx.warning(
+                s.sample_rate.span.clone(),
+                format!(
+                    "scene `{}` samples at {}, faster than the datasheet's output data rate `{}`",
+                    s.name, s.sample_rate.text, odr.text
+                ),
+            )
+            .label(odr.span.clone(), "output data rate");
+        }
         if let Some(filter) = &ir.model.output.filter
             && s.sample_rate.si < 2.0 * filter.si
         {

@@ -4,7 +4,7 @@
 use std::fmt::{self, Write as _};
 
 use super::{
-    AmbientProfile, Datasheet, Interval, Ir, Model, Poly, Quantity, RateProfile, Scene, Table,
+    AmbientProfile, BiasConvention, Datasheet, Interval, Ir, Model, Poly, Quantity, RateProfile, Scene, Table,
 };
 
 fn num(x: f64) -> String {
@@ -134,6 +134,32 @@ impl Out {
         match &d.operating_temperature {
             Some(r) => o.interval(1, "operating_temperature", r, "K"),
             None => o.line(1, "operating_temperature = none"),
+        }
+        // Keys added with format 1's datasheet vocabulary print only when given.
+        if let Some(b) = &d.bias_instability {
+            let key = match b.convention {
+                BiasConvention::AllanMinimum => "bias_instability.allan_minimum",
+                BiasConvention::Floor => "bias_instability.floor",
+            };
+            o.q(1, key, &b.stated, "rad/s");
+            o.line(2, &format!("B = {} rad/s", num(b.b)));
+        }
+        for (key, q, unit) in [
+            ("bias_repeatability", &d.bias_repeatability, "rad/s"),
+            ("sf_nonlinearity", &d.sf_nonlinearity, ""),
+            ("output_data_rate", &d.output_data_rate, "Hz"),
+            ("g_sensitivity", &d.g_sensitivity, "rad/s/(m/s²)"),
+        ] {
+            if q.is_some() {
+                o.oq(1, key, q, unit);
+            }
+        }
+        for (key, w) in &d.notation {
+            let parts: Vec<&str> = [w.plus_minus.then_some("±"), w.qualifier.map(|q| q.text())]
+                .into_iter()
+                .flatten()
+                .collect();
+            o.line(1, &format!("written {key}: {}", parts.join(" ")));
         }
     }
 
