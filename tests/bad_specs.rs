@@ -56,14 +56,18 @@ const CASES: &[Case] = &[
     err("unknown_key_scene", &["11:3", "12:5"]), // sample_rate missing; `sampel_rate` unknown
     // units and the expression language
     err("unknown_unit", &["9:24"]),             // `arcsek`
-    err("unknown_unit_dph", &["7:18"]),         // `dph`
-    err("bad_prefix", &["9:23"]),               // `mdeg`
+    err("unknown_unit_hour", &["7:22"]),        // `hour`
+    err("bad_prefix", &["11:41"]),              // `kh`
     err("fahrenheit", &["7:30"]),               // the first `degF`
     err("decimal_comma", &["7:9"]),             // the `,`
     err("unbalanced_open", &["6:22"]),          // the unclosed `(`
     err("unbalanced_close", &["9:26"]),         // the extra `)`
-    err("degc_compound", &["12:18"]),           // `degC` in ppm/degC
-    err("degc_rate", &["12:50"]),               // `degC` in degC/min
+    err("degc_arithmetic", &["11:16"]),         // the absolute `20 degC` in a sum
+    err("plus_minus_degc", &["7:26"]),          // `±40 degC`
+    err("plus_minus_signed", &["11:54"]),       // `±90 deg/s` as a signed rate
+    err("qualifier_outside_datasheet", &["10:28"]), // `max` after a model value
+    err("qualifier_3sigma", &["7:23"]),         // `3σ`
+    err("bias_instability_plain", &["8:21"]),   // no allan_minimum/floor
     err("non_finite", &["7:15"]),               // `1e999`
     err("missing_multiply", &["12:20"]),        // `dT` after the coefficient
     // dimensions, signs, ranges
@@ -95,6 +99,8 @@ const CASES: &[Case] = &[
     // warnings only
     warn("warn_undersampled_filter", &["15:18"]),
     warn("warn_datasheet_arw", &["10:10"]),
+    warn("warn_datasheet_bias_instability", &["11:23"]),
+    warn("warn_output_data_rate", &["12:23"]),
 ];
 
 fn workspace() -> PathBuf {
@@ -210,14 +216,18 @@ corpus!(
     unknown_key_no_match,
     unknown_key_scene,
     unknown_unit,
-    unknown_unit_dph,
+    unknown_unit_hour,
     bad_prefix,
     fahrenheit,
     decimal_comma,
     unbalanced_open,
     unbalanced_close,
-    degc_compound,
-    degc_rate,
+    degc_arithmetic,
+    plus_minus_degc,
+    plus_minus_signed,
+    qualifier_outside_datasheet,
+    qualifier_3sigma,
+    bias_instability_plain,
     non_finite,
     missing_multiply,
     arw_as_bias,
@@ -244,4 +254,6 @@ corpus!(
     many_errors,
     warn_undersampled_filter,
     warn_datasheet_arw,
+    warn_datasheet_bias_instability,
+    warn_output_data_rate,
 );

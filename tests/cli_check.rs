@@ -122,3 +122,130 @@ fn help_teaches() {
     assert!(s.contains("sagnac check spec/vg910q.yaml"), "{s}");
     assert!(s.contains("Exit status"), "{s}");
 }
+
+// ---------------------------------------------------------------------------------------
+// Issue 11, the datasheet's own words: one spec per row of the issue's table, `sagnac check`
+// on it pinned by a snapshot (the refused rows are in tests/bad, see bad_specs.rs).
+
+/// `sagnac check` on a spec made of `datasheet` lines and `model` lines: exit 0 required;
+/// the datasheet section, the `model` lines named in `show`, and stderr, for a snapshot.
+fn notation_row(name: &str, datasheet: &str, model: &str, show: &[&str]) -> String {
+    let spec = format!(
+        "sagnac: 1\ngyro: ROW\ndatasheet:\n  scale_factor: 7 mV/(deg/s)\n{datasheet}\nmodel:\n{model}\n"
+    );
+    let p = scratch(&format!("notation_{name}.yaml"), &spec);
+    let out = sagnac()
+        .args(["check", "--color", "never"])
+        .arg(&p)
+        .output()
+        .unwrap();
+    let (stdout, stderr) = (
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr),
+    );
+    assert_eq!(out.status.code(), Some(0), "{spec}\n{stderr}");
+    let lines: Vec<&str> = stdout.lines().collect();
+    let start = lines.iter().position(|l| *l == "datasheet").unwrap();
+    let end = lines.iter().position(|l| *l == "model").unwrap();
+    let mut text = lines[start..end].join("\n");
+    for l in &lines[end..] {
+        if show.iter().any(|s| l.trim_start().starts_with(s)) {
+            text.push('\n');
+            text.push_str(l);
+        }
+    }
+    format!(
+        "{spec}---\n{text}\n---\n{}",
+        stderr.replace(&p.display().to_string(), "SPEC")
+    )
+}
+
+#[test]
+fn notation_plus_minus_range() {
+    let out = notation_row("pm", "  range: ±490 deg/s", "  noise: {arw: 1 deg/√h}", &[]);
+    assert!(out.contains("±490 deg/s (8.5521e0 rad/s)"), "{out}");
+    insta::assert_snapshot!(out);
+}
+
+#[test]
+fn notation_root_sign() {
+    // 2 deg/√h = 120 deg/h/√Hz: the two spellings agree, so no datasheet warning.
+    let out = notation_row(
+        "root",
+        "  range: 150 deg/s\n  arw: 2 deg/√h",
+        "  noise: {arw: 120 deg/h/√Hz, rrw: 0.1 deg/h/√h}",
+        &["ARW N", "RRW K"],
+    );
+    insta::assert_snapshot!(out);
+}
+
+#[test]
+fn notation_unit_group_after_the_number() {
+    let out = notation_row(
+        "group",
+        "  range: 150 deg/s\n  arw: 0.05 (deg/s)/sqrt(Hz)",
+        "  noise: {arw: 0.05 deg/s/sqrt(Hz)}",
+        &["ARW N"],
+    );
+    insta::assert_snapshot!(out);
+}
+
+#[test]
+fn notation_mems_units() {
+    let out = notation_row(
+        "mems",
+        "  range: 300 dps\n  arw: 14 mdps/sqrt(Hz)",
+        "  noise: {arw: 0.014 deg/s/rtHz, quantization: 0.5 mdeg}",
+        &["ARW N", "quantization Q"],
+    );
+    insta::assert_snapshot!(out);
+}
+
+#[test]
+fn notation_degc_in_coefficients() {
+    let out = notation_row(
+        "degc",
+        "  range: 150 deg/s",
+        "  thermal:\n    warmup_time_constant: 600 s\n    reference: 25 degC\n    calibrated_range: -40 degC .. 60 degC\n    bias_t: 0.01 deg/s/degC*dT\n    sf_t: 40 ppm/degC*dT\n    bias_tdot: 1 deg/h/(degC/min)*Tdot",
+        &["bias b_", "SF ΔS_T", "c1·"],
+    );
+    insta::assert_snapshot!(out);
+}
+
+#[test]
+fn notation_bias_instability_allan_minimum() {
+    // B = 0.007 deg/s / 0.66428 = 37.936 deg/h: the model's 38 deg/h agrees, 25.2 would not
+    // (tests/bad/warn_datasheet_bias_instability.yaml).
+    let out = notation_row(
+        "bi",
+        "  range: 300 deg/s\n  bias_instability: {allan_minimum: 0.007 deg/s}",
+        "  noise: {bias_instability: 38 deg/h}",
+        &["bias instability B"],
+    );
+    assert!(out.contains("B = min/0.6643 = 37.9357 deg/h"), "{out}");
+    insta::assert_snapshot!(out);
+}
+
+#[test]
+fn notation_qualifiers() {
+    let out = notation_row(
+        "qualifiers",
+        "  range: ±150 deg/s max\n  arw: 0.012 deg/sqrt(h) max\n  bias_drift: 2 deg/h 1sigma\n  sf_stability: 100 ppm typ",
+        "  noise: {arw: 0.012 deg/sqrt(h)}\n  turn_on: {bias: 2 deg/h, scale_factor: 100 ppm}",
+        &[],
+    );
+    assert!(out.contains("0.012 deg/√h (3.4907e-6 rad/√s) max"), "{out}");
+    assert!(out.contains("2 deg/h (9.6963e-6 rad/s) 1σ"), "{out}");
+    insta::assert_snapshot!(out);
+}
+
+#[test]
+fn notation_datasheet_keys() {
+    let out = notation_row(
+        "keys",
+        "  range: ±490 deg/s\n  bias_instability: {floor: 0.05 deg/h}\n  bias_repeatability: 0.5 deg/h 1σ\n  sf_nonlinearity: 100 ppm max\n  output_data_rate: 1 kHz\n  g_sensitivity: 1 deg/h/g",
+        "  noise: {bias_instability: 0.05 deg/h}\n  turn_on: {bias: 0.5 deg/h}",
+        &[],
+    );
+    insta::assert_snapshot!(out);
+}

@@ -2,7 +2,9 @@
 
 use proptest::prelude::*;
 use sagnac_compiler::convert::convert_to;
-use sagnac_compiler::expr::{Polynomial, Value, Var, parse_unit, parse_value};
+use sagnac_compiler::expr::{
+    Polynomial, Value, Var, parse_datasheet_value, parse_unit, parse_value,
+};
 use sagnac_compiler::units::{Atom, Dimension, Rational, Unit};
 
 /// Non-affine atoms of the table, with every allowed prefix.
@@ -63,7 +65,15 @@ fn render(fs: &[Factor]) -> (String, Vec<(Atom, Rational)>) {
         }
         let name = spell(a, *variant);
         if *sqrt && *e == Rational::HALF {
-            src.push_str(&format!("sqrt({name})"));
+            // Both spellings of a square root: `sqrt(h)` and `√h`.
+            if variant % 2 == 0 {
+                src.push_str(&format!("sqrt({name})"));
+            } else {
+                src.push_str(&format!("√{name}"));
+            }
+        } else if *e == Rational::ONE && *variant == 2 {
+            // A parenthesised group, also as the first factor after a number.
+            src.push_str(&format!("({name})"));
         } else if *e == Rational::ONE {
             src.push_str(&name);
         } else if e.is_integer() {
@@ -111,6 +121,20 @@ proptest! {
         let printed = v.to_string();
         let back = parse_value(&printed).map_err(|e| TestCaseError::fail(format!("{printed}: {e:?}")))?;
         prop_assert_eq!(back, v, "{} -> {}", src, printed);
+    }
+
+    #[test]
+    fn plus_minus_and_qualifiers_keep_the_value(fs in factors(), x in value(), k in 0usize..6) {
+        let (unit, _) = render(&fs);
+        let plain = parse_value(&format!("{:e} {unit}", x.abs())).unwrap();
+        let Value::Quantity(q) = plain.clone() else {
+            return Err(TestCaseError::fail(format!("{unit}: {plain:?}")));
+        };
+        prop_assert_eq!(parse_value(&format!("±{:e} {unit}", x.abs())).unwrap(), Value::Symmetric(q));
+        let word = ["typ", "typical", "max", "min", "1σ", "1sigma"][k];
+        let d = parse_datasheet_value(&format!("{:e} {unit} {word}", x.abs())).unwrap();
+        prop_assert_eq!(d.value, plain);
+        prop_assert!(d.qualifier.is_some());
     }
 
     #[test]

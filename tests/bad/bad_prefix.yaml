@@ -1,4 +1,4 @@
-# Bad unit: `deg` takes no SI prefix (mdeg is not a unit; write 1e-3 deg or mrad).
+# Bad unit: `h` takes no SI prefix (kh is not a unit; write 1000 h or 3.6e6 s).
 sagnac: 1
 gyro: BAD-PREFIX
 datasheet:
@@ -6,4 +6,6 @@ datasheet:
   scale_factor: 7 mV/(deg/s)
 model:
   noise:
-    quantization: 0.7 mdeg
+    arw: 0.04 deg/sqrt(h)
+scenes:
+  long: {sample_rate: 1 Hz, duration: 2 kh}

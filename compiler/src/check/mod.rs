@@ -6,6 +6,8 @@
 
 mod csv;
 mod datasheet;
+#[cfg(test)]
+mod datasheet_tests;
 mod reader;
 mod rules;
 mod runs;

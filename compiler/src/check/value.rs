@@ -85,6 +85,7 @@ const KNOWN: &[(&str, &str, &str)] = &[
     ("V", "a voltage", "1 mV"),
     ("V/(rad/s)", "a scale factor", "7 mV/(deg/s)"),
     ("1", "a plain number or ratio", "0.1 %"),
+    ("rad/s/(m/s^2)", "a g-sensitivity", "1 deg/h/g"),
 ];
 
 /// The dimension of an SI unit string (a programming error if it does not parse).
@@ -550,6 +551,7 @@ pub(crate) fn dim_text(d: &Dim) -> String {
         ("1/K", "1/temperature"),
         ("1/(K/s)", "1/(temperature/time)"),
         ("rad/s/(K/s)", "(angle/time)/(temperature/time)"),
+        ("rad/s/(m/s^2)", "(angle/time)/acceleration"),
     ];
     if let Some((_, text)) = READABLE.iter().find(|(u, _)| dim_of(u) == *d) {
         return (*text).to_owned();

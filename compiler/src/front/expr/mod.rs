@@ -17,6 +17,8 @@ use pest::Parser as _;
 use crate::front::units::{Dimension, Unit};
 
 mod eval;
+#[cfg(test)]
+mod notation_tests;
 mod parse;
 #[cfg(test)]
 mod tests;

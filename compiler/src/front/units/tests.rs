@@ -58,8 +58,10 @@ fn lookup_prefixes_and_aliases() {
     assert_eq!(f("°"), Ok(PI / 180.0));
     assert_eq!(Atom::lookup("°C").map(|a| a.is_affine()), Ok(true));
     assert_eq!(Atom::lookup("µV").map(|a| a.symbol()), Ok("µV".to_string()));
-    // Prefixes only on SI-style units.
-    assert!(Atom::lookup("mdeg").is_err());
+    // Prefixes only on SI-style units, deg and dps (`mdeg`, `mdps`); not on g (milligram?).
+    assert_eq!(f("mdeg"), Ok(1e-3 * PI / 180.0));
+    assert_eq!(f("mdps"), Ok(1e-3 * PI / 180.0));
+    assert!(Atom::lookup("mg").is_err());
     assert!(Atom::lookup("kh").is_err());
     assert!(Atom::lookup("mdegC").is_err());
 }

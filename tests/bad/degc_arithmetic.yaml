@@ -1,4 +1,5 @@
-# degC inside a compound unit: a temperature coefficient is per K, not per degC.
+# An absolute temperature in arithmetic: degC alone is affine (a difference is K, or degC
+# inside a compound unit such as `ppm/degC`).
 sagnac: 1
 gyro: BAD-DEGC
 datasheet:
@@ -7,6 +8,6 @@ datasheet:
 model:
   thermal:
     warmup_time_constant: 600 s
-    reference: 25 degC
+    reference: 20 degC + 5 K
     calibrated_range: -40 degC .. 60 degC
     sf_t: 50 ppm/degC*dT

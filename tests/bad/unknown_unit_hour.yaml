@@ -1,10 +1,10 @@
-# A datasheet shorthand that is not a unit: `dph` (write deg/h).
+# A spelling that is not a unit: `hour` (write h or hr).
 sagnac: 1
 gyro: BAD-UNIT
 datasheet:
   range: 150 deg/s
   scale_factor: 7 mV/(deg/s)
-  bias_drift: 10 dph
+  bias_drift: 10 deg/hour
 model:
   noise:
     arw: 0.04 deg/sqrt(h)
