@@ -84,7 +84,9 @@ fn every_yaml_block_checks_without_warnings() {
 const EVERY_SECTION: &str = r#"sagnac: 1
 gyro: KEYS
 zz_unknown: 1
-datasheet: {range: 150 deg/s, scale_factor: 7 mV/(deg/s), zz_unknown: 1}
+datasheet:
+  {range: 150 deg/s, scale_factor: 7 mV/(deg/s), zz_unknown: 1,
+   bias_instability: {floor: 1 deg/h, zz_unknown: 1}}
 model:
   zz_unknown: 1
   noise:

@@ -73,9 +73,16 @@ fn datasheet(o: &mut String, d: &Datasheet) {
         o,
         2,
         "ARW",
-        &ow("arw", &d.arw, &|x| eng(x, "deg/sqrt(h)", "deg/√h", "rad/√s")),
+        &ow("arw", &d.arw, &|x| {
+            eng(x, "deg/sqrt(h)", "deg/√h", "rad/√s")
+        }),
     );
-    row(o, 2, "bias drift (1σ)", &ow("bias_drift", &d.bias_drift, &rate));
+    row(
+        o,
+        2,
+        "bias drift (1σ)",
+        &ow("bias_drift", &d.bias_drift, &rate),
+    );
     row(
         o,
         2,
@@ -103,11 +110,24 @@ fn datasheet(o: &mut String, d: &Datasheet) {
         row(o, 2, "bias instability", &value);
     }
     let given: [(&str, &str, &Option<_>, &dyn Fn(f64) -> String); 4] = [
-        ("bias repeatability", "bias_repeatability", &d.bias_repeatability, &rate),
-        ("SF nonlinearity", "sf_nonlinearity", &d.sf_nonlinearity, &rel),
-        ("output data rate", "output_data_rate", &d.output_data_rate, &|x| {
-            format!("{} Hz", sig6(x))
-        }),
+        (
+            "bias repeatability",
+            "bias_repeatability",
+            &d.bias_repeatability,
+            &rate,
+        ),
+        (
+            "SF nonlinearity",
+            "sf_nonlinearity",
+            &d.sf_nonlinearity,
+            &rel,
+        ),
+        (
+            "output data rate",
+            "output_data_rate",
+            &d.output_data_rate,
+            &|x| format!("{} Hz", sig6(x)),
+        ),
         ("g-sensitivity", "g_sensitivity", &d.g_sensitivity, &|x| {
             eng(x, "deg/h/g", "deg/h/g", "rad/s/(m/s²)")
         }),
@@ -124,7 +144,9 @@ fn written(d: &Datasheet, key: &str, value: String) -> String {
     match d.notation.iter().find(|(k, _)| k == key) {
         Some((_, w)) => {
             let pm = if w.plus_minus { "±" } else { "" };
-            let q = w.qualifier.map_or(String::new(), |q| format!(" {}", q.text()));
+            let q = w
+                .qualifier
+                .map_or(String::new(), |q| format!(" {}", q.text()));
             format!("{pm}{value}{q}")
         }
         None => value,

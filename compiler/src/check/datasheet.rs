@@ -47,14 +47,19 @@ const G_SENSITIVITY: Expect =
 /// The two ways a datasheet states its bias instability.
 const BI_CONVENTIONS: &[&str] = &["allan_minimum", "floor"];
 
-pub(crate) fn check_datasheet(ctx: &mut Ctx, node: &Node, owner: Range<usize>) -> Option<Datasheet> {
+pub(crate) fn check_datasheet(
+    ctx: &mut Ctx,
+    node: &Node,
+    owner: Range<usize>,
+) -> Option<Datasheet> {
     let f = Fields::read(ctx, node, "datasheet", owner, DATASHEET_KEYS)?;
     let mut r = Reader {
         f: &f,
         notation: Vec::new(),
         ok: true,
     };
-    let mut read = |ctx: &mut Ctx, key: &str, ex: &Expect, required: bool| r.read(ctx, key, ex, required);
+    let mut read =
+        |ctx: &mut Ctx, key: &str, ex: &Expect, required: bool| r.read(ctx, key, ex, required);
     let range = read(ctx, "range", &RATE_RANGE, true);
     let scale_factor = read(ctx, "scale_factor", &SCALE_FACTOR, true);
     let bandwidth = read(ctx, "bandwidth", &BANDWIDTH, false);
@@ -149,7 +154,12 @@ fn bias_instability(
 ) -> Option<(DatasheetBiasInstability, Written)> {
     const PATH: &str = "datasheet.bias_instability";
     if !matches!(node.kind, Kind::Map(_)) {
-        let text = ctx.src.get(node.span.clone()).unwrap_or("").trim().to_owned();
+        let text = ctx
+            .src
+            .get(node.span.clone())
+            .unwrap_or("")
+            .trim()
+            .to_owned();
         let d = ctx.error(
             node.span.clone(),
             format!("`{PATH}` must say which figure it is: the Allan deviation's minimum or the coefficient B"),

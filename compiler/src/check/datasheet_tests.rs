@@ -51,14 +51,21 @@ fn the_allan_minimum_entered_as_b_warns() {
     );
     assert!(ir.is_some());
     let text = d.render_plain();
-    assert!(text.contains("warning: the model's bias instability"), "{text}");
+    assert!(
+        text.contains("warning: the model's bias instability"),
+        "{text}"
+    );
     assert!(text.contains("= 37.9357 deg/h"), "{text}");
     // Absent from the model: also a warning (the datasheet says there is one).
     let (_, d) = run(
         "  range: 300 deg/s\n  bias_instability: {floor: 1 deg/h}",
         "  noise: {arw: 0.1 deg/√h}",
     );
-    assert!(d.render_plain().contains("absent (0)"), "{}", d.render_plain());
+    assert!(
+        d.render_plain().contains("absent (0)"),
+        "{}",
+        d.render_plain()
+    );
 }
 
 #[test]
@@ -75,7 +82,11 @@ fn bias_instability_needs_exactly_one_convention() {
             "  noise: {arw: 0.1 deg/√h}",
         );
         assert!(ir.is_none(), "{bi}");
-        assert!(d.render_plain().contains(want), "{bi}: {}", d.render_plain());
+        assert!(
+            d.render_plain().contains(want),
+            "{bi}: {}",
+            d.render_plain()
+        );
     }
 }
 
@@ -100,7 +111,10 @@ fn new_keys_in_si_with_their_notation() {
         ds.notation,
         vec![
             ("range".to_owned(), w(true, Qualifier::Max)),
-            ("bias_repeatability".to_owned(), w(true, Qualifier::OneSigma)),
+            (
+                "bias_repeatability".to_owned(),
+                w(true, Qualifier::OneSigma)
+            ),
             ("sf_nonlinearity".to_owned(), w(false, Qualifier::Typical)),
         ]
     );
@@ -110,7 +124,10 @@ fn new_keys_in_si_with_their_notation() {
 fn new_keys_are_checked_like_the_others() {
     for (line, want) in [
         ("  output_data_rate: 0 Hz", "must be positive"),
-        ("  g_sensitivity: 1 deg/h", "expects (angle/time)/acceleration"),
+        (
+            "  g_sensitivity: 1 deg/h",
+            "expects (angle/time)/acceleration",
+        ),
         ("  sf_nonlinearity: -1 %", "must not be negative"),
         ("  bias_repeatability: 1 deg/h 2σ", "a 2σ figure"),
     ] {
@@ -119,7 +136,11 @@ fn new_keys_are_checked_like_the_others() {
             "  noise: {arw: 0.1 deg/√h}",
         );
         assert!(ir.is_none(), "{line}");
-        assert!(d.render_plain().contains(want), "{line}: {}", d.render_plain());
+        assert!(
+            d.render_plain().contains(want),
+            "{line}: {}",
+            d.render_plain()
+        );
     }
 }
 

@@ -348,14 +348,20 @@ pub(crate) fn interval(ctx: &mut Ctx, node: &Node, path: &str, ex: &Expect) -> O
     let (lo, hi) = match parsed {
         Parsed::Range(lo, hi) => (lo, hi),
         // `±x` is the range -x .. x.
-        Parsed::Symmetric(q) => (Qv { value: -q.value, ..q }, q),
+        Parsed::Symmetric(q) => (
+            Qv {
+                value: -q.value,
+                ..q
+            },
+            q,
+        ),
         _ => {
-        ctx.error(
-            node.span.clone(),
-            format!("`{path}` expects a range `lo .. hi`"),
-        )
-        .help
-        .push(format!("write e.g. `{}`", ex.example));
+            ctx.error(
+                node.span.clone(),
+                format!("`{path}` expects a range `lo .. hi`"),
+            )
+            .help
+            .push(format!("write e.g. `{}`", ex.example));
             return None;
         }
     };

@@ -4,7 +4,8 @@
 use std::fmt::{self, Write as _};
 
 use super::{
-    AmbientProfile, BiasConvention, Datasheet, Interval, Ir, Model, Poly, Quantity, RateProfile, Scene, Table,
+    AmbientProfile, BiasConvention, Datasheet, Interval, Ir, Model, Poly, Quantity, RateProfile,
+    Scene, Table,
 };
 
 fn num(x: f64) -> String {

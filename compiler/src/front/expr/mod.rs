@@ -31,8 +31,8 @@ use unit::eval_unit;
 use value::{err, err_hint};
 
 pub use value::{
-    CoefficientError, DatasheetValue, ExprError, MAX_DEPTH, MAX_POLY_DEGREE, Polynomial,
-    Qualifier, Quantity, Value, Var,
+    CoefficientError, DatasheetValue, ExprError, MAX_DEPTH, MAX_POLY_DEGREE, Polynomial, Qualifier,
+    Quantity, Value, Var,
 };
 
 /// Parses a quantity, a range, a `±` value or a polynomial.
@@ -43,10 +43,8 @@ pub fn parse_value(src: &str) -> Result<Value, ExprError> {
 /// Parses a datasheet value: [`parse_value`]'s language, optionally followed by a qualifier
 /// (`typ`, `typical`, `max`, `min`, `1σ`, `1sigma`; `3σ` is read and left to the caller).
 pub fn parse_datasheet_value(src: &str) -> Result<DatasheetValue, ExprError> {
-    parse_top(src, Rule::datasheet_top).map(|(value, qualifier)| DatasheetValue {
-        value,
-        qualifier,
-    })
+    parse_top(src, Rule::datasheet_top)
+        .map(|(value, qualifier)| DatasheetValue { value, qualifier })
 }
 
 fn parse_top(
@@ -129,7 +127,11 @@ fn qualifier_of(p: &pest::iterators::Pair<'_, Rule>) -> Qualifier {
     let body = p.clone().into_inner().next();
     match body {
         Some(b) if b.as_rule() == Rule::q_sigma => {
-            let digits: String = b.as_str().chars().take_while(char::is_ascii_digit).collect();
+            let digits: String = b
+                .as_str()
+                .chars()
+                .take_while(char::is_ascii_digit)
+                .collect();
             Qualifier::Sigma(digits.parse().unwrap_or(u32::MAX))
         }
         Some(b) => match b.as_str() {

@@ -20,7 +20,12 @@ fn same(a: &str, b: &str) {
     let (x, y) = (q(a), q(b));
     assert_eq!(x.dim, y.dim, "{a} vs {b}");
     let tol = 4.0 * f64::EPSILON * x.value.abs().max(y.value.abs());
-    assert!((x.value - y.value).abs() <= tol, "{a} = {} vs {b} = {}", x.value, y.value);
+    assert!(
+        (x.value - y.value).abs() <= tol,
+        "{a} = {} vs {b} = {}",
+        x.value,
+        y.value
+    );
 }
 
 fn e(src: &str) -> ExprError {
@@ -52,7 +57,10 @@ fn unit_groups_after_a_number() {
     for src in ["2 (1 + dT)", "50 ppm/K (dT)", "2 (3, 4)"] {
         let x = e(src);
         assert_eq!(x.span.start, src.find('(').unwrap(), "{src}: {x:?}");
-        assert!(x.hint.as_deref().unwrap_or("").contains("`*`"), "{src}: {x:?}");
+        assert!(
+            x.hint.as_deref().unwrap_or("").contains("`*`"),
+            "{src}: {x:?}"
+        );
     }
     // Still a polynomial with its `*`.
     let p = parse_value("2 (K)^-1 * dT").unwrap();

@@ -138,7 +138,10 @@ pub(super) fn eval_unit(p: Pair<'_, Rule>, src: &str, top: bool) -> Result<Unit,
         // `(degC)` alone is still the absolute temperature.
         if let [group] = parts.as_slice()
             && group.as_rule() == Rule::unit_group
-            && let Some(inner) = group.clone().into_inner().find(|r| r.as_rule() == Rule::unit)
+            && let Some(inner) = group
+                .clone()
+                .into_inner()
+                .find(|r| r.as_rule() == Rule::unit)
         {
             return eval_unit(inner, src, true);
         }
@@ -232,7 +235,9 @@ fn compound_name(q: &Pair<'_, Rule>) -> Result<Unit, ExprError> {
     }
     let a = lookup(q)?;
     if a.is_affine() {
-        return Ok(Unit::from_atom(Atom::lookup("K").expect("K is in the table")));
+        return Ok(Unit::from_atom(
+            Atom::lookup("K").expect("K is in the table"),
+        ));
     }
     Ok(Unit::from_atom(a))
 }
