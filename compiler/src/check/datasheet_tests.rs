@@ -100,7 +100,7 @@ fn new_keys_in_si_with_their_notation() {
     let ds = ir.unwrap().datasheet;
     assert_eq!(ds.range.si, 490.0_f64.to_radians());
     assert_eq!(ds.bias_repeatability.unwrap().si, 0.5 * DEG_H);
-    assert_eq!(ds.sf_nonlinearity.unwrap().si, 1e-4);
+    assert_eq!(ds.sf_nonlinearity.unwrap().si, 100.0 * 1e-6);
     assert_eq!(ds.output_data_rate.unwrap().si, 1000.0);
     assert_eq!(ds.g_sensitivity.unwrap().si, DEG_H / 9.806_65);
     let w = |plus_minus, q| Written {

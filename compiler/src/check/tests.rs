@@ -206,9 +206,16 @@ fn degc_inside_a_compound_unit() {
         "duration: 1 h",
         "duration: 1 h\n    ambient: {ramp: {from: 20 degC, to: 30 degC, rate: 1 degC/min}}",
     );
-    let (m, _, help) = one_error(&src);
-    assert!(m.contains("`scenes.s.ambient.ramp.rate`"), "{m}");
-    assert!(help.contains("K/min"), "{help}");
+    // A temperature difference inside a compound unit: degC/min is K/min (issue 11).
+    let (ir, d) = run(&src);
+    assert!(d.is_empty(), "{}", d.render_plain());
+    let over = |ir: Ir| match &ir.scenes[0].ambient {
+        crate::ir::AmbientProfile::Ramp { over, .. } => over.si,
+        other => panic!("{other:?}"),
+    };
+    let k = run(&src.replace("1 degC/min", "1 K/min")).0.unwrap();
+    // 10 K at 1 K/min: 600 s either way.
+    assert_eq!(over(ir.unwrap()), over(k));
 }
 
 #[test]

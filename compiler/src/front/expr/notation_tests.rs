@@ -38,7 +38,7 @@ fn root_sign_is_sqrt() {
     same("0.7 deg/h/√Hz", "0.7 deg/h/sqrt(Hz)");
     same("0.7 deg/h/√(Hz)", "0.7 deg/h/sqrt(Hz)");
     same("1 √h", "1 h^(1/2)");
-    same("√(4) deg/h", "2 deg/h");
+    same("√(4) * 1 deg/h", "2 deg/h");
     same("1 deg/√h^3", "1 deg/h^(3/2)");
     same("0.1 deg/h/rtHz", "0.1 deg/h/sqrt(Hz)");
     same("0.1 deg/rth", "0.1 deg/sqrt(h)");

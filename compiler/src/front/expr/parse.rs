@@ -123,6 +123,10 @@ fn expected_kinds(
                 | Rule::bare_unit
                 | Rule::neg
                 | Rule::pos
+                | Rule::plus_minus
+                // An empty input reports only the top rule.
+                | Rule::value_top
+                | Rule::datasheet_top
                 | Rule::expr => usize::from(unit_mode),
                 Rule::unit
                 | Rule::unit_factor

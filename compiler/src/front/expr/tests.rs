@@ -229,17 +229,15 @@ fn dimension_mismatch_names_both() {
 
 #[test]
 fn degc_is_affine() {
-    for (src, span) in [
-        ("1 degC/min", 2..6),
-        ("50 ppm/degC", 7..11),
-        ("1 deg/h/degC", 8..12),
-        ("2 degC^2", 2..6),
-        ("1 K/(degC)", 5..9),
+    // Alone it is absolute; inside a compound unit it is a difference, equal to K.
+    for (src, same) in [
+        ("1 degC/min", "1 K/min"),
+        ("50 ppm/degC", "50 ppm/K"),
+        ("1 deg/h/degC", "1 deg/h/K"),
+        ("2 degC^2", "2 K^2"),
+        ("1 K/(degC)", "1"),
     ] {
-        let x = e(src);
-        assert_eq!(x.span, span, "{src}");
-        assert!(x.message.contains("compound unit"), "{src}: {x:?}");
-        assert!(x.hint.as_deref().unwrap().contains("1 K/min"), "{src}");
+        assert_eq!(q(src), q(same), "{src}");
     }
     assert!(parse_value("1 K/min").is_ok());
     let x = e("20 degC * 2");
@@ -384,7 +382,11 @@ fn parse_unit_forms() {
     assert_eq!(parse_unit("1").unwrap(), Unit::one());
     assert_eq!(parse_unit("uV").unwrap(), parse_unit("µV").unwrap());
     assert_eq!(parse_unit("degC").unwrap().offset(), CELSIUS_OFFSET);
-    assert!(parse_unit("degC/min").is_err());
+    // Inside a compound unit degC is a difference: degC/min = K/min.
+    assert_eq!(
+        parse_unit("degC/min").unwrap(),
+        parse_unit("K/min").unwrap()
+    );
     assert!(parse_unit("deg/h/dT").is_err());
     assert!(parse_unit("2 s").is_err());
     for si in ["rad/s^(1/2)", "s·V/rad", "s^-1", "K^-1", "rad/s^(3/2)"] {
