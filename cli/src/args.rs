@@ -3,7 +3,7 @@
 
 use sagnac_runtime::analysis::TauSet;
 
-pub use crate::io::recording::ColumnSel;
+pub use crate::io::recording::{ColumnSel, Gaps};
 
 /// 180/π: degrees per radian.
 pub const DEG: f64 = 180.0 / std::f64::consts::PI;
@@ -24,6 +24,11 @@ pub struct SampledColumn {
     /// Multiply every sample by X first (a number or a fraction such as 1/0.007).
     #[arg(long, default_value = "1", value_parser = parse_scale)]
     pub scale: f64,
+    /// Time gaps (steps of several periods in the time column): `refuse` names the first;
+    /// `skip` computes every deviation over the contiguous segments, leaving out the
+    /// differences that straddle a gap (counts, EDF and intervals follow).
+    #[arg(long, value_enum, default_value_t = Gaps::Refuse)]
+    pub gaps: Gaps,
 }
 
 /// Time and output columns of a loop recording (calibrate, compensate, compare).

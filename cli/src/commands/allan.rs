@@ -62,8 +62,10 @@ for 7 mV per deg/s).
 
 Input: CSV with a header (a column named t_s gives the rate) or one number per line, `#` lines \
 skipped; or .npy (1-D, or 2-D with one row per sample, column 0 taken as t_s when --rate is \
-absent; f64, f32 or integer — integers take the exact i64 path). NaN, inf and time gaps are \
-errors naming the sample.
+absent; f64, f32 or integer — integers take the exact i64 path). NaN and inf are errors naming \
+the sample; a time gap is one too, unless --gaps skip analyses the segments between gaps:
+
+  sagnac allan day.csv --gaps skip --format csv
 
 Exit codes: 0 ok, 1 bad input, 2 usage, 3 I/O failure.")]
 pub struct Args {
@@ -113,18 +115,20 @@ struct Analysis {
 }
 
 /// `--taus` as averaging factors, with the time estimate and its refusal for every τ set
-/// (`--force` skips it; `all` under `--force` is every m up to the estimator's limit).
+/// (`--force` skips it; `all` under `--force` is every m up to the estimator's limit). τ is
+/// bounded by the longest segment of a gapped record.
 fn resolve(
     args: &Args,
-    n_rate: usize,
-    dt: f64,
+    theta: &analysis::Theta,
     kind: Kind,
 ) -> Result<Vec<usize>, analysis::AnalysisError> {
+    let n_rate = theta.len_rate();
+    let longest = theta.longest_segment();
     let set = match (&args.taus, args.force) {
-        (TauSet::All, true) => TauSet::Factors((1..=analysis::max_m(kind, n_rate)).collect()),
+        (TauSet::All, true) => TauSet::Factors((1..=analysis::max_m(kind, longest)).collect()),
         (s, _) => s.clone(),
     };
-    let ms = analysis::resolve_taus(&set, n_rate, dt, kind)?;
+    let ms = analysis::resolve_taus_for(&set, theta, kind)?;
     if !args.force {
         analysis::check_time(kind, n_rate, &ms)?;
     }
@@ -143,7 +147,7 @@ fn analyse(args: &Args, rec: &Loaded) -> Result<Analysis> {
     };
     let kind: Kind = args.kind.into();
     let n_rate = rec.theta.len_rate();
-    let ms = resolve(args, n_rate, rec.dt, kind).map_err(input)?;
+    let ms = resolve(args, &rec.theta, kind).map_err(input)?;
     let compute = |ms: &[usize]| match args.stride {
         Some(s) => analysis::deviations_strided(&rec.theta, kind, ms, args.threads, s),
         None => analysis::deviations(&rec.theta, kind, ms, args.threads),
@@ -151,7 +155,7 @@ fn analyse(args: &Args, rec: &Loaded) -> Result<Analysis> {
     // EDF, interval and bias correction; with --stride the EDF of the strided estimator.
     let finish = |raw: &[analysis::RawPoint], alphas: &[i32], bias: bool| {
         let mut pts =
-            analysis::finish_points(raw, alphas, kind, n_rate, args.ci, bias).map_err(input)?;
+            analysis::finish_points(raw, alphas, kind, &rec.theta, args.ci, bias).map_err(input)?;
         if let Some(s) = args.stride {
             for p in &mut pts {
                 p.edf = analysis::edf_strided(kind, p.alpha, p.m, n_rate, s);
@@ -169,7 +173,7 @@ fn analyse(args: &Args, rec: &Loaded) -> Result<Analysis> {
         return Ok(Analysis { points, fit: None });
     }
     // Fit on octave-spaced points with m ≤ N/4, whatever τ set is displayed.
-    let fit_ms = analysis::resolve_taus(&TauSet::Octave, n_rate, rec.dt, kind).map_err(input)?;
+    let fit_ms = analysis::resolve_taus_for(&TauSet::Octave, &rec.theta, kind).map_err(input)?;
     let fit_raw = if fit_ms == ms {
         raw.clone()
     } else {
@@ -198,6 +202,7 @@ pub fn run(args: Args) -> Result<()> {
             column: args.sampled.column.clone(),
             rate: args.sampled.rate,
             scale: args.sampled.scale,
+            gaps: args.sampled.gaps,
         },
     )?;
     let kind: Kind = args.kind.into();

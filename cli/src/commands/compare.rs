@@ -14,7 +14,8 @@ use std::path::PathBuf;
 
 use crate::args::{DEG_H, OutputColumns};
 use crate::error::{Error, Result};
-use crate::io::columns::{load_columns, load_columns_at_rate};
+use crate::args::Gaps;
+use crate::io::columns::{load_columns_at_rate, load_columns_gapped};
 use crate::io::stdout;
 use crate::number::fmt4;
 use crate::spec::{load_spec, not_an_input};
@@ -50,6 +51,10 @@ pub struct Args {
     /// Sample rate in Hz, for a recording without a time column (--time is then not read).
     #[arg(long, value_parser = crate::args::parse_rate)]
     rate: Option<f64>,
+    /// Time gaps in the recording: `refuse` names the first; `skip` computes the recording's
+    /// OADEV over the contiguous segments, leaving out the differences that straddle a gap.
+    #[arg(long, value_enum, default_value_t = Gaps::Refuse)]
+    gaps: Gaps,
     /// Two-sided level of the intervals and the verdict.
     #[arg(long, default_value_t = 0.95, value_parser = crate::args::parse_level)]
     ci: f64,
@@ -94,7 +99,7 @@ pub fn run(args: Args) -> Result<()> {
     let wanted = [("output", &args.columns.output)];
     let data = match args.rate {
         Some(hz) => load_columns_at_rate(&args.recording, hz, &wanted)?,
-        None => load_columns(&args.recording, &args.columns.time, &wanted)?,
+        None => load_columns_gapped(&args.recording, &args.columns.time, &wanted, args.gaps)?,
     };
     let n = data.t.len();
     let duration = n as f64 * data.dt;
@@ -130,6 +135,7 @@ pub fn run(args: Args) -> Result<()> {
     ))?;
     let c = compare_rates(
         &rec,
+        &data.gaps,
         &sim,
         data.dt,
         args.ci,

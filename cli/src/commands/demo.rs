@@ -379,6 +379,7 @@ fn compare_static(
     drop(rec_static);
     let c = compare_rates(
         rec_rate,
+        &[],
         &sim_rate,
         day.dt,
         0.95,

@@ -88,6 +88,7 @@ pub fn run(args: Args) -> Result<()> {
             column: args.sampled.column.clone(),
             rate: args.sampled.rate,
             scale: effective_scale(&args, s0)?,
+            gaps: args.sampled.gaps,
         },
     )?;
     let shown = args.recording.display().to_string();

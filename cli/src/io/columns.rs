@@ -4,7 +4,9 @@
 use std::path::Path;
 
 use crate::error::Error;
-use crate::io::recording::{ColumnSel, Table, irregular, read_table, regular_step};
+use crate::io::recording::{
+    ColumnSel, Gaps, StepCheck, Table, TimeSpan, irregular, read_table, regular_step,
+};
 
 /// Selected columns of a recording, checked.
 #[derive(Debug, Clone, PartialEq)]
@@ -15,6 +17,8 @@ pub struct Columns {
     pub cols: Vec<Vec<f64>>,
     /// Mean sample period, s.
     pub dt: f64,
+    /// Rows that follow a gap in the time column (only with [`Gaps::Skip`]).
+    pub gaps: Vec<usize>,
 }
 
 /// Where row `i` is, for messages: `file:line` for CSV, `file: row i` for .npy.
@@ -31,8 +35,34 @@ pub fn load_columns(
     time: &ColumnSel,
     wanted: &[(&str, &ColumnSel)],
 ) -> Result<Columns, Error> {
+    load_columns_gapped(path, time, wanted, Gaps::Refuse)
+}
+
+/// [`load_columns`] that, with [`Gaps::Skip`], accepts gaps in the time column (steps of
+/// whole sample periods) and lists the rows after each.
+pub fn load_columns_gapped(
+    path: &Path,
+    time: &ColumnSel,
+    wanted: &[(&str, &ColumnSel)],
+    gaps: Gaps,
+) -> Result<Columns, Error> {
     let shown = path.display().to_string();
-    columns_of(&shown, &read_table(path)?, time, wanted)
+    let table = read_table(path)?;
+    if gaps == Gaps::Refuse {
+        return columns_of(&shown, &table, time, wanted);
+    }
+    // The same checks (finite, increasing), then the steps against the shortest one.
+    let mut c = columns_of_checked(&shown, &table, time, wanted, |_, _, _| Ok(()))?;
+    let mut span = TimeSpan::default();
+    c.t.iter().for_each(|&t| span.push(t));
+    let mut steps = StepCheck::new(span.base_dt(gaps), gaps);
+    for (i, &t) in c.t.iter().enumerate() {
+        if steps.step(t, || at(&shown, &table, i))? {
+            c.gaps.push(i);
+        }
+    }
+    c.dt = steps.period(&span);
+    Ok(c)
 }
 
 /// [`load_columns`] on a table in memory; `shown` names it in messages.
@@ -41,6 +71,26 @@ pub fn columns_of(
     table: &Table,
     time: &ColumnSel,
     wanted: &[(&str, &ColumnSel)],
+) -> Result<Columns, Error> {
+    // Every step within 1 % of the mean period.
+    let uniform = |i: usize, step: f64, dt: f64| {
+        if regular_step(step, dt) {
+            Ok(())
+        } else {
+            Err(irregular(&at(shown, table, i), step, dt))
+        }
+    };
+    columns_of_checked(shown, table, time, wanted, uniform)
+}
+
+/// [`columns_of`] with `steps(row, step, mean period)` checking each time step.
+
+fn columns_of_checked(
+    shown: &str,
+    table: &Table,
+    time: &ColumnSel,
+    wanted: &[(&str, &ColumnSel)],
+    steps: impl Fn(usize, f64, f64) -> Result<(), Error>,
 ) -> Result<Columns, Error> {
     if table.rows() == 0 {
         return Err(Error::Input(format!("{shown}: no data rows")));
@@ -66,9 +116,14 @@ pub fn columns_of(
         }
     }
     let t = table.columns[tc].clone();
-    let dt = uniform_period(shown, table, &t)?;
+    let dt = uniform_period(shown, table, &t, steps)?;
     let cols = idx.iter().map(|(_, c)| table.columns[*c].clone()).collect();
-    Ok(Columns { t, cols, dt })
+    Ok(Columns {
+        t,
+        cols,
+        dt,
+        gaps: Vec::new(),
+    })
 }
 
 /// [`load_columns`] for a recording without a time column, sampled at `rate_hz`
@@ -105,11 +160,21 @@ pub fn load_columns_at_rate(
     }
     let dt = 1.0 / rate_hz;
     let t = (0..table.rows()).map(|i| i as f64 * dt).collect();
-    Ok(Columns { t, cols, dt })
+    Ok(Columns {
+        t,
+        cols,
+        dt,
+        gaps: Vec::new(),
+    })
 }
 
-/// The mean period of a strictly increasing time column whose steps stay within 1 %.
-fn uniform_period(shown: &str, table: &Table, t: &[f64]) -> Result<f64, Error> {
+/// The mean period of a strictly increasing time column whose steps pass `steps`.
+fn uniform_period(
+    shown: &str,
+    table: &Table,
+    t: &[f64],
+    steps: impl Fn(usize, f64, f64) -> Result<(), Error>,
+) -> Result<f64, Error> {
     for i in 1..t.len() {
         if t[i] == t[i - 1] {
             return Err(Error::Input(format!(
@@ -134,10 +199,7 @@ fn uniform_period(shown: &str, table: &Table, t: &[f64]) -> Result<f64, Error> {
     }
     let dt = (t[t.len() - 1] - t[0]) / (t.len() - 1) as f64;
     for i in 1..t.len() {
-        let step = t[i] - t[i - 1];
-        if !regular_step(step, dt) {
-            return Err(irregular(&at(shown, table, i), step, dt));
-        }
+        steps(i, t[i] - t[i - 1], dt)?;
     }
     Ok(dt)
 }

@@ -112,9 +112,12 @@ pub fn table(c: &RateComparison, level: f64, labels: (&str, &str)) -> String {
     s
 }
 
-/// Compare two rate records (same dt; deg/h), write the plots, return the table.
+/// Compare two rate records (same dt; deg/h; the first with gaps before the samples
+/// `rec_gaps`), write the plots, return the table.
+#[allow(clippy::too_many_arguments)]
 pub fn compare_rates(
     rec: &[f64],
+    rec_gaps: &[usize],
     sim: &[f64],
     dt: f64,
     level: f64,
@@ -123,7 +126,7 @@ pub fn compare_rates(
     series_plot: Option<&Path>,
 ) -> Result<Comparison, Error> {
     let windows = WINDOWS.map(|(w, _)| w);
-    let c = compare::compare_rates(rec, sim, dt, level, &windows)
+    let c = compare::compare_rates_gapped(rec, rec_gaps, sim, dt, level, &windows)
         .map_err(|e| Error::Input(e.to_string()))?;
     if let Some(p) = plot {
         let svg = plot::allan_pair_svg(&c.a, &c.b, labels).map_err(Error::Io)?;
@@ -148,7 +151,7 @@ mod tests {
     #[test]
     fn table_of_a_record_against_itself() {
         let y = crate::testing::white(20_000, 3);
-        let c = compare_rates(&y, &y, 0.1, 0.95, ("a", "b"), None, None).unwrap();
+        let c = compare_rates(&y, &[], &y, 0.1, 0.95, ("a", "b"), None, None).unwrap();
         assert_eq!(c.inside, c.octaves);
         assert!(c.text.starts_with("averages of u/S0 [deg/h]"));
         assert!(c.text.contains("1 s        2000 "), "{}", c.text);

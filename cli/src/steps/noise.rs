@@ -35,13 +35,13 @@ pub fn identify_theta(theta: &Theta, threads: usize) -> Result<NoiseFit, String>
     let kind = Kind::Oadev;
     let n = theta.len_rate();
     let err = |e: analysis::AnalysisError| e.to_string();
-    let ms = analysis::resolve_taus(&TauSet::Octave, n, theta.dt(), kind).map_err(err)?;
+    let ms = analysis::resolve_taus_for(&TauSet::Octave, theta, kind).map_err(err)?;
     let raw = analysis::deviations(theta, kind, &ms, threads).map_err(err)?;
     let auto = analysis::noise_alphas(theta, &raw, &NoiseSpec::Auto);
-    let pts = analysis::finish_points(&raw, &auto, kind, n, ONE_SIGMA, false).map_err(err)?;
+    let pts = analysis::finish_points(&raw, &auto, kind, theta, ONE_SIGMA, false).map_err(err)?;
     let first = analysis::identify(&analysis::fit_points(&pts, n), kind).map_err(err)?;
     let alphas = analysis::noise_alphas(theta, &raw, &NoiseSpec::Model(Box::new(first)));
-    let pts = analysis::finish_points(&raw, &alphas, kind, n, ONE_SIGMA, false).map_err(err)?;
+    let pts = analysis::finish_points(&raw, &alphas, kind, theta, ONE_SIGMA, false).map_err(err)?;
     analysis::identify(&analysis::fit_points(&pts, n), kind).map_err(err)
 }
 

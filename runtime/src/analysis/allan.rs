@@ -3,13 +3,13 @@
 use std::boxed::Box;
 use std::vec::Vec;
 
-use super::edf::edf;
+use super::edf::EdfSpan;
 use super::error::AnalysisError;
 use super::estimators::{Kind, RawPoint, deviations};
 use super::identify::NoiseFit;
 use super::noise_id::lag1_alpha;
 use super::point::{AllanPoint, Alpha};
-use super::taus::{TauSet, resolve_taus};
+use super::taus::{TauSet, resolve_taus_for};
 use super::theta::Theta;
 use crate::math::chi2::chi2_quantile;
 
@@ -61,14 +61,14 @@ impl Default for AllanOptions {
 
 /// Compute the deviations of `opts.kind` at `opts.taus`, with confidence intervals.
 pub fn allan(theta: &Theta, opts: &AllanOptions) -> Result<Vec<AllanPoint>, AnalysisError> {
-    let ms = resolve_taus(&opts.taus, theta.len_rate(), theta.dt(), opts.kind)?;
+    let ms = resolve_taus_for(&opts.taus, theta, opts.kind)?;
     let raw = deviations(theta, opts.kind, &ms, opts.threads)?;
     let alphas = noise_alphas(theta, &raw, &opts.noise);
     finish_points(
         &raw,
         &alphas,
         opts.kind,
-        theta.len_rate(),
+        theta,
         opts.ci_level,
         opts.totdev_bias_correction,
     )
@@ -101,12 +101,14 @@ fn carry_alphas(ids: &[Option<Alpha>]) -> Vec<Alpha> {
         .collect()
 }
 
-/// Attach EDF, confidence interval and (TOTDEV) bias correction to raw estimates.
+/// Attach EDF, confidence interval and (TOTDEV) bias correction to raw estimates. `span` is
+/// the record length N or, better, the [`Theta`] the estimates came from (a gapped record's
+/// EDF is the sum over its segments).
 pub fn finish_points(
     raw: &[RawPoint],
     alphas: &[Alpha],
     kind: Kind,
-    n_rate: usize,
+    span: impl EdfSpan,
     ci_level: f64,
     totdev_bias_correction: bool,
 ) -> Result<Vec<AllanPoint>, AnalysisError> {
@@ -123,6 +125,7 @@ pub fn finish_points(
         )));
     }
     let p = 1.0 - ci_level;
+    let n_rate = span.n_rate();
     Ok(raw
         .iter()
         .zip(alphas)
@@ -132,7 +135,7 @@ pub fn finish_points(
                 var /= totdev_bias_factor(alpha, r.m, n_rate);
             }
             let dev = var.max(0.0).sqrt();
-            let nu = edf(kind, alpha, r.m, n_rate);
+            let nu = span.edf(kind, alpha, r.m);
             let (lo, hi) = ci_factors(nu, p);
             AllanPoint {
                 tau: r.tau,

@@ -10,20 +10,31 @@
 
 use super::{
     AllanPoint, AnalysisError, Kind, NoiseSpec, TauSet, Theta, chi2_quantile, deviations,
-    finish_points, noise_alphas, resolve_taus,
+    finish_points, noise_alphas, resolve_taus_for,
 };
 
 /// OADEV of the rate samples `y` at octave τ with `4·m ≤ N` (as for identification), with
 /// two-sided intervals at `level` and EDFs from lag-1 noise identification.
 pub fn oadev_octaves(y: &[f64], dt: f64, level: f64) -> Result<Vec<AllanPoint>, AnalysisError> {
-    let theta = Theta::from_rate(y, dt)?;
+    oadev_octaves_gapped(y, &[], dt, level)
+}
+
+/// [`oadev_octaves`] of a record with gaps before the samples `gaps` (see
+/// [`Theta::with_gaps`]): no difference straddles a gap, τ as [`resolve_taus_for`] bounds it.
+pub fn oadev_octaves_gapped(
+    y: &[f64],
+    gaps: &[usize],
+    dt: f64,
+    level: f64,
+) -> Result<Vec<AllanPoint>, AnalysisError> {
+    let theta = Theta::from_rate(y, dt)?.with_gaps(gaps.to_vec())?;
     let kind = Kind::Oadev;
     let n = theta.len_rate();
-    let ms = resolve_taus(&TauSet::Octave, n, dt, kind)?;
+    let ms = resolve_taus_for(&TauSet::Octave, &theta, kind)?;
     let ms: Vec<usize> = ms.into_iter().filter(|&m| 4 * m <= n).collect();
     let raw = deviations(&theta, kind, &ms, 0)?;
     let alphas = noise_alphas(&theta, &raw, &NoiseSpec::Auto);
-    finish_points(&raw, &alphas, kind, n, level, false)
+    finish_points(&raw, &alphas, kind, &theta, level, false)
 }
 
 /// Two-sided standard normal quantile: `P(|Z| ≤ z) = level` ⇔ `P(χ²₁ ≤ z²) = level`.
@@ -154,6 +165,20 @@ pub fn compare_rates(
     level: f64,
     windows_s: &[f64],
 ) -> Result<RateComparison, AnalysisError> {
+    compare_rates_gapped(a, &[], b, dt, level, windows_s)
+}
+
+/// [`compare_rates`] with gaps in the first record before the samples `a_gaps`: its OADEV
+/// leaves out the differences that straddle a gap ([`oadev_octaves_gapped`]); the block means
+/// are of the samples as they come.
+pub fn compare_rates_gapped(
+    a: &[f64],
+    a_gaps: &[usize],
+    b: &[f64],
+    dt: f64,
+    level: f64,
+    windows_s: &[f64],
+) -> Result<RateComparison, AnalysisError> {
     // Two octaves (m = 1, 2 with 4·m ≤ N) at least.
     const MIN_SAMPLES: usize = 8;
     if a.len().min(b.len()) < MIN_SAMPLES {
@@ -173,7 +198,7 @@ pub fn compare_rates(
             }
         })
         .collect();
-    let pa = oadev_octaves(a, dt, level)?;
+    let pa = oadev_octaves_gapped(a, a_gaps, dt, level)?;
     let pb = oadev_octaves(b, dt, level)?;
     let z = z_of_level(level);
     let verdicts = pa

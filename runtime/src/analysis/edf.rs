@@ -7,8 +7,46 @@
 //!
 //! N in the formulas below is the number of phase points, Nx = N_rate + 1.
 
-use super::estimators::Kind;
+use super::estimators::{Kind, terms};
 use super::point::Alpha;
+use super::theta::Theta;
+
+/// What the EDF of an estimate depends on besides the noise type: the record length, or a
+/// [`Theta`] (whose gaps, if any, split it into independent segments).
+pub trait EdfSpan {
+    /// EDF of `kind` at averaging factor m.
+    fn edf(&self, kind: Kind, alpha: Alpha, m: usize) -> f64;
+    /// Rate samples in the record (all segments).
+    fn n_rate(&self) -> usize;
+}
+
+impl EdfSpan for usize {
+    fn edf(&self, kind: Kind, alpha: Alpha, m: usize) -> f64 {
+        edf(kind, alpha, m, *self)
+    }
+    fn n_rate(&self) -> usize {
+        *self
+    }
+}
+
+/// A gapped record: the sum of the segments' EDFs over the segments that hold at least one
+/// difference at m. The segments share no difference, so their variance estimates are
+/// independent for white noise and nearly so otherwise (the correlation across a gap of the
+/// slow noise types is neglected, which makes ν slightly optimistic there).
+impl EdfSpan for &Theta {
+    fn edf(&self, kind: Kind, alpha: Alpha, m: usize) -> f64 {
+        if self.gaps().is_empty() {
+            return edf(kind, alpha, m, self.len_rate());
+        }
+        self.segments()
+            .filter(|r| terms(kind, r.len() + 1, m) > 0)
+            .map(|r| edf(kind, alpha, m, r.len()))
+            .sum()
+    }
+    fn n_rate(&self) -> usize {
+        self.len_rate()
+    }
+}
 
 /// EDF of `kind` at averaging factor m for N rate samples and noise exponent α (clamped to the
 /// domain the formula supports).

@@ -6,6 +6,7 @@
 use std::vec::Vec;
 
 use super::error::AnalysisError;
+use super::multi::multi_ssq;
 use super::theta::{Phase, Theta};
 
 /// Which deviation.
@@ -147,10 +148,10 @@ impl Ph for i64 {
 
 /// Terms per chunk of the parallel sums (fixed: the summation order must not depend on
 /// the thread count).
-const CHUNK: usize = 1 << 18;
+pub(crate) const CHUNK: usize = 1 << 18;
 
 /// Σ over k in 0..n of term(k)², chunked and combined in order.
-fn chunked_sum<F>(n: usize, threads: usize, f: F) -> f64
+pub(crate) fn chunked_sum<F>(n: usize, threads: usize, f: F) -> f64
 where
     F: Fn(usize, usize) -> f64 + Sync,
 {
@@ -200,7 +201,7 @@ fn ssq4(len: usize, f: impl Fn(usize) -> f64) -> f64 {
 
 /// Sum of squares of the overlapping second differences with lag m, k in lo..hi.
 #[inline(never)]
-fn ssq_d2<T: Ph>(x: &[T], m: usize, lo: usize, hi: usize) -> f64 {
+pub(crate) fn ssq_d2<T: Ph>(x: &[T], m: usize, lo: usize, hi: usize) -> f64 {
     let a = &x[lo..hi];
     let b = &x[lo + m..hi + m];
     let c = &x[lo + 2 * m..hi + 2 * m];
@@ -209,7 +210,7 @@ fn ssq_d2<T: Ph>(x: &[T], m: usize, lo: usize, hi: usize) -> f64 {
 
 /// Sum of squares of the overlapping third differences with lag m, k in lo..hi.
 #[inline(never)]
-fn ssq_d3<T: Ph>(x: &[T], m: usize, lo: usize, hi: usize) -> f64 {
+pub(crate) fn ssq_d3<T: Ph>(x: &[T], m: usize, lo: usize, hi: usize) -> f64 {
     let a = &x[lo..hi];
     let b = &x[lo + m..hi + m];
     let c = &x[lo + 2 * m..hi + 2 * m];
@@ -317,6 +318,43 @@ fn totdev_sum<T: Ph>(x: &[T], m: usize) -> f64 {
     (acc[0] + acc[1]) + (acc[2] + acc[3]) + mid
 }
 
+/// Terms `kind` sums at averaging factor m over `nx` angle points (0: none fit), as
+/// [`sum_for`] counts them.
+pub(crate) fn terms(kind: Kind, nx: usize, m: usize) -> usize {
+    match kind {
+        Kind::Oadev => nx.saturating_sub(2 * m),
+        Kind::Ohdev => nx.saturating_sub(3 * m),
+        Kind::Adev => ((nx.saturating_sub(1)) / m).saturating_sub(1),
+        Kind::Mdev => (nx + 1).saturating_sub(3 * m),
+        Kind::Totdev => nx.saturating_sub(2),
+    }
+}
+
+/// [`sum_for`] over the contiguous segments of a gapped record: each segment's θ slice is
+/// summed as a record of its own (so no difference straddles a gap), the sums and term counts
+/// added in segment order (deterministic), segments too short for m left out.
+fn segment_sums<T: Ph>(
+    x: &[T],
+    theta: &Theta,
+    kind: Kind,
+    m: usize,
+    threads: usize,
+) -> (f64, usize, f64) {
+    let (mut s, mut n) = (0.0, 0usize);
+    let mut denom = 0.0;
+    for r in theta.segments() {
+        let seg = &x[r.start..=r.end];
+        if terms(kind, seg.len(), m) == 0 {
+            continue;
+        }
+        let (ss, sn, d) = sum_for(seg, kind, m, threads);
+        s += ss;
+        n += sn;
+        denom = d;
+    }
+    (s, n, denom)
+}
+
 /// Strided overlapping sum: second (d = 2) or third (d = 3) differences at k = 0, s, 2s, ….
 fn strided_sum<T: Ph>(x: &[T], m: usize, n_full: usize, s: usize, d: usize) -> (f64, usize) {
     let mut acc = [0.0f64; 4];
@@ -351,6 +389,11 @@ pub fn deviations_strided(
     }
     if !matches!(kind, Kind::Oadev | Kind::Ohdev) {
         return deviations(theta, kind, ms, threads);
+    }
+    if !theta.gaps().is_empty() {
+        return Err(AnalysisError::BadOption(
+            "the strided estimator is not implemented for a record with gaps".into(),
+        ));
     }
     let limit = max_m(kind, theta.len_rate());
     let scale2 = theta.scale() * theta.scale();
@@ -408,10 +451,53 @@ pub fn deviations(
         threads
     };
     let scale2 = theta.scale() * theta.scale();
-    let mut out = Vec::with_capacity(ms.len());
+    let gapped = !theta.gaps().is_empty();
+    if gapped && kind == Kind::Totdev {
+        return Err(AnalysisError::BadOption(
+            "TOTDEV reflects the record at its ends and is not defined on a record with gaps"
+                .into(),
+        ));
+    }
+    let limit = if gapped {
+        max_m(kind, theta.longest_segment())
+    } else {
+        limit
+    };
     for &m in ms {
         check_m(theta, m, limit)?;
+    }
+    if !gapped && matches!(kind, Kind::Oadev | Kind::Ohdev) {
+        // Every τ in one cache-blocked pass (the same sums as the per-τ code below).
+        let (d, c) = if kind == Kind::Oadev {
+            (2, 2.0)
+        } else {
+            (3, 6.0)
+        };
+        let sums = match theta.phase() {
+            Phase::F64(x) => multi_ssq(x, d, ms, threads),
+            Phase::I64(x) => multi_ssq(x, d, ms, threads),
+        };
+        let nx = n_rate + 1;
+        return Ok(ms
+            .iter()
+            .zip(sums)
+            .map(|(&m, s)| {
+                let mf = m as f64;
+                let n = nx - d * m;
+                RawPoint {
+                    tau: mf * theta.dt(),
+                    m,
+                    n,
+                    var: scale2 * s / (c * mf * mf * n as f64),
+                }
+            })
+            .collect());
+    }
+    let mut out = Vec::with_capacity(ms.len());
+    for &m in ms {
         let (s, n, denom) = match theta.phase() {
+            Phase::F64(x) if gapped => segment_sums(x, theta, kind, m, threads),
+            Phase::I64(x) if gapped => segment_sums(x, theta, kind, m, threads),
             Phase::F64(x) => sum_for(x, kind, m, threads),
             Phase::I64(x) => sum_for(x, kind, m, threads),
         };

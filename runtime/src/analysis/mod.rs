@@ -14,6 +14,7 @@ mod edf;
 mod error;
 mod estimators;
 mod identify;
+mod multi;
 mod noise_id;
 mod point;
 mod taus;
@@ -25,11 +26,13 @@ pub use allan::{
     AllanOptions, NoiseSpec, ONE_SIGMA, allan, ci_factors, finish_points, noise_alphas,
     totdev_bias_factor,
 };
-pub use edf::{edf, edf_greenhall, edf_simple, edf_strided, edf_table5_oadev, edf_totdev};
+pub use edf::{EdfSpan, edf, edf_greenhall, edf_simple, edf_strided, edf_table5_oadev, edf_totdev};
 pub use error::AnalysisError;
 pub use estimators::{Kind, RawPoint, deviations, deviations_strided, max_m};
 pub use identify::{FitPoint, NoiseFit, Term, fit_points, identify};
 pub use noise_id::lag1_alpha;
 pub use point::{AllanPoint, Alpha};
-pub use taus::{ALL_TAUS_LIMIT_S, TauSet, check_time, estimated_seconds, resolve_taus};
+pub use taus::{ALL_TAUS_LIMIT_S, TauSet, check_time, estimated_seconds, resolve_taus,
+    resolve_taus_for,
+};
 pub use theta::{Phase, RateMean, Theta, ThetaBuilder, rounded_mean};

@@ -3,7 +3,8 @@
 use std::vec::Vec;
 
 use super::error::AnalysisError;
-use super::estimators::{Kind, max_m};
+use super::estimators::{Kind, max_m, terms};
+use super::theta::Theta;
 
 /// Refuse a τ set whose estimated run time exceeds this (seconds).
 pub const ALL_TAUS_LIMIT_S: f64 = 60.0;
@@ -179,6 +180,32 @@ pub fn resolve_taus(
     ms.sort_unstable();
     ms.dedup();
     Ok(ms)
+}
+
+/// [`resolve_taus`] for a record that may have gaps: τ is bounded by the longest contiguous
+/// segment, and the generated sets (octave, decade, all) stop before the first τ at which
+/// fewer than half of the differences of a gap-free record of the same length survive (there
+/// the estimate rests on a few segments; an explicit list still gets it).
+pub fn resolve_taus_for(
+    set: &TauSet,
+    theta: &Theta,
+    kind: Kind,
+) -> Result<Vec<usize>, AnalysisError> {
+    let ms = resolve_taus(set, theta.longest_segment(), theta.dt(), kind)?;
+    if theta.gaps().is_empty() || matches!(set, TauSet::Seconds(_) | TauSet::Factors(_)) {
+        return Ok(ms);
+    }
+    let nx = theta.len_rate() + 1;
+    let kept = |m: usize| -> usize {
+        theta
+            .segments()
+            .map(|r| terms(kind, r.len() + 1, m))
+            .sum()
+    };
+    Ok(ms
+        .into_iter()
+        .take_while(|&m| 2 * kept(m) >= terms(kind, nx, m))
+        .collect())
 }
 
 #[cfg(test)]

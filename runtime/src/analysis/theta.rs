@@ -30,6 +30,11 @@ pub struct Theta {
     phase: Phase,
     dt: f64,
     scale: f64,
+    /// Sample indices where a new contiguous segment starts (a gap in the recording before
+    /// that sample), strictly increasing in 1..N; empty for a gap-free record. Segment s holds
+    /// the samples `breaks[s-1]..breaks[s]` and the θ points `breaks[s-1]..=breaks[s]`, so a
+    /// difference inside one segment is formed exactly as in a record of that segment alone.
+    breaks: Vec<usize>,
 }
 
 fn check_dt(dt: f64) -> Result<(), AnalysisError> {
@@ -50,10 +55,16 @@ fn check_scale(scale: f64) -> Result<(), AnalysisError> {
     }
 }
 
-/// Streaming mean of f64 samples (Neumaier-compensated) that also rejects NaN/inf with
-/// the sample index. First pass of a two-pass θ build.
+/// Samples per block of [`RateMean`]: four lanes inside a block, blocks Neumaier-added.
+const MEAN_BLOCK: usize = 4096;
+
+/// Streaming mean of f64 samples that also rejects NaN/inf with the sample index. First pass
+/// of a two-pass θ build. Sample i goes to lane i mod 4 of its block of [`MEAN_BLOCK`]; the
+/// block totals are added with Neumaier compensation. [`RateMean::push`] and
+/// [`RateMean::push_slice`] give the same bits for the same samples, however they are split.
 #[derive(Debug, Clone, Default)]
 pub struct RateMean {
+    lanes: [f64; 4],
     sum: f64,
     comp: f64,
     n: usize,
@@ -72,6 +83,51 @@ impl RateMean {
                 value: y,
             });
         }
+        self.lanes[self.n % 4] += y;
+        self.n += 1;
+        if self.n % MEAN_BLOCK == 0 {
+            self.fold();
+        }
+        Ok(())
+    }
+    /// Add a run of samples (vectorised inside whole blocks).
+    pub fn push_slice(&mut self, ys: &[f64]) -> Result<(), AnalysisError> {
+        let mut rest = ys;
+        while !rest.is_empty() {
+            let at = self.n % MEAN_BLOCK;
+            if at != 0 || rest.len() < MEAN_BLOCK {
+                let take = (MEAN_BLOCK - at).min(rest.len());
+                for &y in &rest[..take] {
+                    self.push(y)?;
+                }
+                rest = &rest[take..];
+                continue;
+            }
+            let (block, tail) = rest.split_at(MEAN_BLOCK);
+            let mut l = [0.0f64; 4];
+            for c in block.chunks_exact(4) {
+                for (a, &b) in l.iter_mut().zip(c) {
+                    *a += b;
+                }
+            }
+            if !l.iter().all(|v| v.is_finite()) {
+                if let Some(i) = block.iter().position(|v| !v.is_finite()) {
+                    return Err(AnalysisError::NonFinite {
+                        index: self.n + i,
+                        value: block[i],
+                    });
+                }
+            }
+            self.lanes = l;
+            self.n += MEAN_BLOCK;
+            self.fold();
+            rest = tail;
+        }
+        Ok(())
+    }
+    fn fold(&mut self) {
+        let l = self.lanes;
+        let y = (l[0] + l[1]) + (l[2] + l[3]);
         let t = self.sum + y;
         if self.sum.abs() >= y.abs() {
             self.comp += (self.sum - t) + y;
@@ -79,8 +135,7 @@ impl RateMean {
             self.comp += (y - t) + self.sum;
         }
         self.sum = t;
-        self.n += 1;
-        Ok(())
+        self.lanes = [0.0; 4];
     }
     /// Samples pushed so far.
     pub fn count(&self) -> usize {
@@ -89,10 +144,13 @@ impl RateMean {
     /// Mean of the pushed samples (0 when empty).
     pub fn mean(&self) -> f64 {
         if self.n == 0 {
-            0.0
-        } else {
-            (self.sum + self.comp) / self.n as f64
+            return 0.0;
         }
+        let mut m = self.clone();
+        if m.n % MEAN_BLOCK != 0 {
+            m.fold();
+        }
+        (m.sum + m.comp) / m.n as f64
     }
 }
 
@@ -107,6 +165,7 @@ pub struct ThetaBuilder {
     acc_i: i64,
     dt: f64,
     scale: f64,
+    breaks: Vec<usize>,
 }
 
 impl ThetaBuilder {
@@ -130,6 +189,7 @@ impl ThetaBuilder {
             acc_i: 0,
             dt,
             scale,
+            breaks: Vec::new(),
         })
     }
 
@@ -147,6 +207,7 @@ impl ThetaBuilder {
             acc_i: 0,
             dt,
             scale,
+            breaks: Vec::new(),
         })
     }
 
@@ -203,6 +264,54 @@ impl ThetaBuilder {
         }
     }
 
+    /// Append a run of f64 rate samples: [`ThetaBuilder::push`] for each, in one tight loop
+    /// on the f64 path (the same bits).
+    pub fn extend_f64(&mut self, ys: &[f64]) -> Result<(), AnalysisError> {
+        let Phase::F64(v) = &mut self.phase else {
+            return ys.iter().try_for_each(|&y| self.push(y));
+        };
+        let start = v.len() - 1;
+        if let Some(i) = ys.iter().position(|y| !y.is_finite()) {
+            return Err(AnalysisError::NonFinite {
+                index: start + i,
+                value: ys[i],
+            });
+        }
+        let (off, mut acc) = (self.offset_f, self.acc_f);
+        v.reserve(ys.len());
+        v.extend(ys.iter().map(|&y| {
+            acc += y - off;
+            acc
+        }));
+        self.acc_f = acc;
+        Ok(())
+    }
+
+    /// Append a run of integer codes ([`ThetaBuilder::push_i64`] for each).
+    pub fn extend_i64(&mut self, codes: &[i64]) -> Result<(), AnalysisError> {
+        if let Phase::I64(v) = &mut self.phase {
+            v.reserve(codes.len());
+        }
+        codes.iter().try_for_each(|&c| self.push_i64(c))
+    }
+
+    /// Mark a gap before the next sample: the differences of the estimators never straddle
+    /// it. A gap before the first sample, or two in a row, is no new segment.
+    pub fn gap(&mut self) {
+        let at = self.count();
+        if at > 0 && self.breaks.last() != Some(&at) {
+            self.breaks.push(at);
+        }
+    }
+
+    /// Replace the sample period (a gapped record learns its period from the time column
+    /// only after the last step).
+    pub fn set_dt(&mut self, dt: f64) -> Result<(), AnalysisError> {
+        check_dt(dt)?;
+        self.dt = dt;
+        Ok(())
+    }
+
     /// The integrated angle of everything pushed.
     pub fn finish(self) -> Result<Theta, AnalysisError> {
         let n = self.count();
@@ -213,6 +322,7 @@ impl ThetaBuilder {
             phase: self.phase,
             dt: self.dt,
             scale: self.scale,
+            breaks: self.breaks,
         })
     }
 }
@@ -242,23 +352,15 @@ impl Theta {
     ) -> Result<Self, AnalysisError> {
         check_dt(dt)?;
         check_scale(scale)?;
-        // Pass 1: the mean from blocked four-accumulator sums. A NaN or inf anywhere makes
-        // the total non-finite; only then search for the first offending index.
-        let mut total = 0.0;
-        for block in y.chunks(4096) {
-            let mut a = [0.0f64; 4];
-            for (i, &v) in block.iter().enumerate() {
-                a[i % 4] += f(v);
+        // Pass 1: the mean, as the streaming [`RateMean`] forms it (same bits as a file read
+        // through it), vectorised over whole blocks.
+        let mut acc = RateMean::new();
+        let mut buf = [0.0f64; MEAN_BLOCK];
+        for block in y.chunks(MEAN_BLOCK) {
+            for (b, &v) in buf.iter_mut().zip(block) {
+                *b = f(v);
             }
-            total += (a[0] + a[1]) + (a[2] + a[3]);
-        }
-        if !total.is_finite() {
-            if let Some((index, &v)) = y.iter().enumerate().find(|(_, v)| !f(**v).is_finite()) {
-                return Err(AnalysisError::NonFinite { index, value: f(v) });
-            }
-            return Err(AnalysisError::BadOption(
-                "the sample sum overflows f64; rescale the data".into(),
-            ));
+            acc.push_slice(&buf[..block.len()])?;
         }
         if y.len() < 2 {
             return Err(AnalysisError::TooShort {
@@ -266,7 +368,12 @@ impl Theta {
                 needed: 2,
             });
         }
-        let mean = total / y.len() as f64;
+        let mean = acc.mean();
+        if !mean.is_finite() {
+            return Err(AnalysisError::BadOption(
+                "the sample sum overflows f64; rescale the data".into(),
+            ));
+        }
         // Pass 2: cumulative sum of the centred samples.
         let mut theta = Vec::with_capacity(y.len() + 1);
         theta.push(0.0);
@@ -279,6 +386,7 @@ impl Theta {
             phase: Phase::F64(theta),
             dt,
             scale,
+            breaks: Vec::new(),
         })
     }
 
@@ -313,6 +421,39 @@ impl Theta {
     /// True for the exact integer path.
     pub fn is_exact(&self) -> bool {
         matches!(self.phase, Phase::I64(_))
+    }
+
+    /// The same record with gaps before the samples `breaks` (sorted, distinct, in 1..N):
+    /// the samples on either side were not adjacent in time, so no difference may span them.
+    pub fn with_gaps(mut self, mut breaks: Vec<usize>) -> Result<Self, AnalysisError> {
+        breaks.sort_unstable();
+        breaks.dedup();
+        let n = self.len_rate();
+        if let Some(&b) = breaks.iter().find(|&&b| b == 0 || b >= n) {
+            return Err(AnalysisError::BadOption(format!(
+                "gap before sample {b} is outside 1..{n}"
+            )));
+        }
+        self.breaks = breaks;
+        Ok(self)
+    }
+
+    /// Sample indices where a segment starts after a gap (empty: no gaps).
+    pub fn gaps(&self) -> &[usize] {
+        &self.breaks
+    }
+
+    /// The contiguous segments as ranges of rate-sample indices (one range without gaps).
+    pub fn segments(&self) -> impl Iterator<Item = core::ops::Range<usize>> + '_ {
+        let n = self.len_rate();
+        let starts = core::iter::once(0).chain(self.breaks.iter().copied());
+        let ends = self.breaks.iter().copied().chain(core::iter::once(n));
+        starts.zip(ends).map(|(a, b)| a..b)
+    }
+
+    /// Samples in the longest contiguous segment (N without gaps): what bounds τ.
+    pub fn longest_segment(&self) -> usize {
+        self.segments().map(|r| r.len()).max().unwrap_or(0)
     }
 }
 

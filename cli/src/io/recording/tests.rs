@@ -66,6 +66,7 @@ fn theta_from_a_bare_column() {
         column: None,
         rate: Some(10.0),
         scale: 2.0,
+        gaps: Gaps::Refuse,
     };
     let l = load_theta(&p, &opts).unwrap();
     assert_eq!((l.samples, l.dt, l.column.as_str()), (4, 0.1, "0"));
