@@ -360,3 +360,78 @@ fn make_24h_npy() {
     }
     w.flush().unwrap();
 }
+
+/// `--gaps skip` (issue 17 item 8): a CSV whose t_s column jumps over dropped samples is
+/// analysed over its segments — the counts are those of the differences that straddle no gap
+/// (counted directly from the time stamps) — and gives the same as the same rows in a 2-D
+/// .npy; without the flag the first gap is refused with its line and the way out.
+#[test]
+fn gaps_are_skipped_on_request() {
+    let y = samples(3000);
+    // Drop rows 500..520, 1400..1401 and 2200..2290 (times keep their original stamps).
+    let kept: Vec<usize> = (0..3000)
+        .filter(|i| !(500..520).contains(i) && *i != 1400 && !(2200..2290).contains(i))
+        .collect();
+    let mut text = String::from("t_s,rate\n");
+    let mut rows = Vec::new();
+    for &i in &kept {
+        let t = i as f64 * 0.01;
+        text.push_str(&format!("{t},{}\n", y[i]));
+        rows.extend_from_slice(&t.to_le_bytes());
+        rows.extend_from_slice(&(y[i] as f64).to_le_bytes());
+    }
+    let csv = tmp("gaps.csv");
+    std::fs::write(&csv, &text).unwrap();
+    let npy = tmp("gaps.npy");
+    write_npy(&npy, "<f8", &[kept.len(), 2], &rows);
+    let refused = sagnac()
+        .args(["allan", csv.to_str().unwrap(), "--format", "csv"])
+        .output()
+        .unwrap();
+    assert_eq!(refused.status.code(), Some(1));
+    let msg = String::from_utf8_lossy(&refused.stderr);
+    // Row 500 (the first after the gap) is file line 502 (header, 1-based).
+    assert!(
+        msg.contains("gaps.csv:502:") && msg.contains("--gaps skip"),
+        "{msg}"
+    );
+    let a = parse_csv(&run_ok(&[
+        "allan",
+        csv.to_str().unwrap(),
+        "--gaps",
+        "skip",
+        "--format",
+        "csv",
+    ]));
+    let b = parse_csv(&run_ok(&[
+        "allan",
+        npy.to_str().unwrap(),
+        "--gaps",
+        "skip",
+        "--format",
+        "csv",
+    ]));
+    assert_eq!(a, b);
+    assert!(a.len() >= 6);
+    for p in &a {
+        let m = p[1] as usize;
+        assert!(
+            (p[0] - m as f64 * 0.01).abs() < 1e-12,
+            "τ = m·dt with dt 0.01"
+        );
+        // OADEV at m: windows of 2m consecutive kept rows whose stamps are consecutive.
+        let direct = (0..kept.len().saturating_sub(2 * m - 1))
+            .filter(|&k| kept[k + 2 * m - 1] - kept[k] == 2 * m - 1)
+            .count();
+        assert_eq!(p[2] as usize, direct, "m = {m}");
+    }
+    let id = sagnac()
+        .args(["identify", csv.to_str().unwrap(), "--gaps", "skip"])
+        .output()
+        .unwrap();
+    assert!(
+        id.status.success(),
+        "{}",
+        String::from_utf8_lossy(&id.stderr)
+    );
+}

@@ -168,7 +168,11 @@ fn inside_whole(seed: u64, n: usize) -> Option<(u64, usize)> {
     assert!(gapped.len() >= whole.len() - 5 && gapped.len() >= 8);
     for g in &gapped {
         let w = whole.iter().find(|w| w.m == g.m).unwrap();
-        assert!(g.n < w.n && g.edf < w.edf, "m={}: fewer terms, less EDF", g.m);
+        assert!(
+            g.n < w.n && g.edf < w.edf,
+            "m={}: fewer terms, less EDF",
+            g.m
+        );
         if !(w.dev_lo <= g.dev && g.dev <= w.dev_hi) {
             return Some((seed, g.m));
         }
@@ -195,5 +199,10 @@ fn edges() {
     assert!(deviations(&g, Kind::Totdev, &ms, 1).is_err());
     assert!(deviations(&g, Kind::Oadev, &[349], 1).is_ok());
     assert!(deviations(&g, Kind::Oadev, &[350], 1).is_err());
-    assert!(Theta::from_rate(&y, 1.0).unwrap().with_gaps(vec![1000]).is_err());
+    assert!(
+        Theta::from_rate(&y, 1.0)
+            .unwrap()
+            .with_gaps(vec![1000])
+            .is_err()
+    );
 }

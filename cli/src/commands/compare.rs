@@ -12,9 +12,9 @@
 
 use std::path::PathBuf;
 
+use crate::args::Gaps;
 use crate::args::{DEG_H, OutputColumns};
 use crate::error::{Error, Result};
-use crate::args::Gaps;
 use crate::io::columns::{load_columns_at_rate, load_columns_gapped};
 use crate::io::stdout;
 use crate::number::fmt4;

@@ -32,7 +32,7 @@ pub use estimators::{Kind, RawPoint, deviations, deviations_strided, max_m};
 pub use identify::{FitPoint, NoiseFit, Term, fit_points, identify};
 pub use noise_id::lag1_alpha;
 pub use point::{AllanPoint, Alpha};
-pub use taus::{ALL_TAUS_LIMIT_S, TauSet, check_time, estimated_seconds, resolve_taus,
-    resolve_taus_for,
+pub use taus::{
+    ALL_TAUS_LIMIT_S, TauSet, check_time, estimated_seconds, resolve_taus, resolve_taus_for,
 };
 pub use theta::{Phase, RateMean, Theta, ThetaBuilder, rounded_mean};

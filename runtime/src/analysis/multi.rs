@@ -27,7 +27,11 @@ fn block_ssq<T: Ph, const D: usize>(x: &[T], m: usize, lo: usize, hi: usize, acc
     let a = &x[lo..hi];
     let b = &x[lo + m..hi + m];
     let c = &x[lo + 2 * m..hi + 2 * m];
-    let d3 = if D == 3 { &x[lo + 3 * m..hi + 3 * m] } else { a };
+    let d3 = if D == 3 {
+        &x[lo + 3 * m..hi + 3 * m]
+    } else {
+        a
+    };
     let term = |k: usize| {
         if D == 2 {
             T::d2(a[k], b[k], c[k])
@@ -140,7 +144,9 @@ mod tests {
         let mut s = 1u64;
         let y: Vec<f64> = (0..n)
             .scan(0.0, |acc, _| {
-                s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                s = s
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
                 *acc += (s >> 11) as f64 / (1u64 << 53) as f64 - 0.5;
                 Some(*acc)
             })

@@ -196,12 +196,7 @@ pub fn resolve_taus_for(
         return Ok(ms);
     }
     let nx = theta.len_rate() + 1;
-    let kept = |m: usize| -> usize {
-        theta
-            .segments()
-            .map(|r| terms(kind, r.len() + 1, m))
-            .sum()
-    };
+    let kept = |m: usize| -> usize { theta.segments().map(|r| terms(kind, r.len() + 1, m)).sum() };
     Ok(ms
         .into_iter()
         .take_while(|&m| 2 * kept(m) >= terms(kind, nx, m))

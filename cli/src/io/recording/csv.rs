@@ -14,7 +14,7 @@ use super::{
 use crate::error::Error;
 
 /// Longest CSV line read (bytes): a bound on what one line may cost.
-const MAX_LINE_BYTES: usize = 1 << 20;
+pub(super) const MAX_LINE_BYTES: usize = 1 << 20;
 
 /// Bytes read at a time.
 const READ_BYTES: usize = 1 << 20;
@@ -39,7 +39,7 @@ impl<'a> Fields<'a> {
 }
 
 /// Parse one field as f64 (fast-float2: the correctly rounded value, as `str::parse`).
-fn number(f: &str) -> Option<f64> {
+pub(super) fn number(f: &str) -> Option<f64> {
     fast_float2::parse::<f64, _>(f.as_bytes()).ok()
 }
 
@@ -100,8 +100,8 @@ pub(super) fn csv_lines(
                 text,
                 ranges: &ranges,
             };
-            let skip = fields.len() == 1 && fields.get(0).is_empty()
-                || fields.get(0).starts_with('#');
+            let skip =
+                fields.len() == 1 && fields.get(0).is_empty() || fields.get(0).starts_with('#');
             if !skip {
                 f(lineno, &fields)?;
             }
@@ -121,7 +121,11 @@ pub(super) fn csv_lines(
 }
 
 /// The header's names when a line is one (some field is no number), refusing repeats.
-fn header_names(shown: &str, lineno: usize, fields: &Fields<'_>) -> Result<Option<Vec<String>>, Error> {
+fn header_names(
+    shown: &str,
+    lineno: usize,
+    fields: &Fields<'_>,
+) -> Result<Option<Vec<String>>, Error> {
     if fields.iter().all(|f| f.parse::<f64>().is_ok()) {
         return Ok(None);
     }
@@ -187,18 +191,46 @@ pub(super) fn read_csv(path: &Path) -> Result<Table, Error> {
 
 /// The header of a CSV recording (None: bare numbers) and the number of its columns, from
 /// its first data line.
-fn csv_header(path: &Path) -> Result<(Option<Vec<String>>, usize), Error> {
+fn csv_header(path: &Path) -> Result<(Option<Vec<String>>, usize, usize), Error> {
     let shown = path.display().to_string();
-    let mut first: Option<(Option<Vec<String>>, usize)> = None;
+    let mut first: Option<(Option<Vec<String>>, usize, usize)> = None;
     let stop = Error::Io(String::new());
     let r = csv_lines(path, |lineno, fields| {
-        first = Some((header_names(&shown, lineno, fields)?, fields.len()));
+        first = Some((header_names(&shown, lineno, fields)?, fields.len(), lineno));
         Err(stop.clone())
     });
     match r {
         Err(e) if e != stop => Err(e),
         _ => first.ok_or_else(|| Error::Input(format!("{shown}: no data"))),
     }
+}
+
+/// The byte offset just after line `lineno` (1-based).
+fn offset_after_line(path: &Path, lineno: usize) -> Result<u64, Error> {
+    let shown = path.display();
+    let mut f = std::io::BufReader::new(open(path)?);
+    let mut buf = Vec::new();
+    let mut off = 0u64;
+    for _ in 0..lineno {
+        buf.clear();
+        let n = std::io::BufRead::read_until(&mut f, b'\n', &mut buf)
+            .map_err(|e| Error::Io(format!("{shown}: {e}")))?;
+        off += n as u64;
+    }
+    Ok(off)
+}
+
+/// 3 when the file starts with a UTF-8 byte-order mark, else 0.
+fn bom_len(path: &Path) -> Result<u64, Error> {
+    let mut b = [0u8; 3];
+    let n = open(path)?
+        .read(&mut b)
+        .map_err(|e| Error::Io(format!("{}: {e}", path.display())))?;
+    Ok(if n == 3 && b == *b"\xef\xbb\xbf" {
+        3
+    } else {
+        0
+    })
 }
 
 /// The file line of data row `row` (0-based, header excluded): found again only for a
@@ -228,7 +260,7 @@ fn line_of_row(path: &Path, header: bool, row: usize) -> Option<usize> {
 /// same values would be — the same θ, bit for bit.
 pub(super) fn load_csv(path: &Path, opts: &ReadOptions) -> Result<Loaded, Error> {
     let shown = path.display().to_string();
-    let (header, ncols) = csv_header(path)?;
+    let (header, ncols, header_line) = csv_header(path)?;
     let names: Vec<String> = header
         .clone()
         .unwrap_or_else(|| (0..ncols).map(|c| c.to_string()).collect());
@@ -260,49 +292,21 @@ pub(super) fn load_csv(path: &Path, opts: &ReadOptions) -> Result<Loaded, Error>
             "{shown}: no time column (t_s); give the sample rate with --rate HZ"
         )));
     }
-    // The one pass: every field parses, the column is finite; keep it (and the time).
-    let mut values: Vec<f64> = Vec::new();
-    let mut times: Vec<f64> = Vec::new();
-    let mut seen_header = header.is_none();
-    let mut line_of_first = 0usize;
-    csv_lines(path, |lineno, fields| {
-        if !seen_header {
-            seen_header = true;
-            return Ok(());
-        }
-        if fields.len() != ncols {
-            return Err(Error::Input(format!(
-                "{shown}:{lineno}: {} fields, expected {ncols}",
-                fields.len()
-            )));
-        }
-        let (mut y, mut t) = (0.0, 0.0);
-        for (c, f) in fields.iter().enumerate() {
-            let v = number(f)
-                .ok_or_else(|| Error::Input(format!("{shown}:{lineno}: `{f}` is not a number")))?;
-            if c == col {
-                y = v;
-            }
-            if Some(c) == time {
-                t = v;
-            }
-        }
-        if !y.is_finite() {
-            let e = AnalysisError::NonFinite {
-                index: values.len(),
-                value: y,
-            };
-            return Err(analysis_err(&shown, e, |_| Some(lineno)));
-        }
-        if values.is_empty() {
-            line_of_first = lineno;
-        }
-        push_checked(&mut values, y, &shown)?;
-        if time.is_some() {
-            push_checked(&mut times, t, &shown)?;
-        }
-        Ok(())
-    })?;
+    // The one pass (parallel): every field parses, the column is finite; keep it and the time.
+    let (start, line0) = if header.is_some() {
+        (offset_after_line(path, header_line)?, header_line)
+    } else {
+        (bom_len(path)?, 0)
+    };
+    let want = super::csv_fast::Want { ncols, col, time };
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let nonfinite = |line: usize, index: usize, value: f64| {
+        analysis_err(&shown, AnalysisError::NonFinite { index, value }, |_| {
+            Some(line)
+        })
+    };
+    let (values, times) =
+        super::csv_fast::data_pass(path, start, line0, &want, threads, nonfinite)?;
     let count = values.len();
     if count < 2 {
         return Err(Error::Input(format!(
@@ -318,7 +322,8 @@ pub(super) fn load_csv(path: &Path, opts: &ReadOptions) -> Result<Loaded, Error>
             let base = span.base_dt(opts.gaps);
             if !(base.is_finite() && base > 0.0) {
                 return Err(Error::Input(format!(
-                    "{shown}:{line_of_first}: time column does not increase"
+                    "{shown}:{}: time column does not increase",
+                    line_of_row(path, header.is_some(), 0).unwrap_or(line0 + 1)
                 )));
             }
             let mut steps = StepCheck::new(base, opts.gaps);

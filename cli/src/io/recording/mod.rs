@@ -7,6 +7,7 @@
 //! data take the exact i64 path.
 
 mod csv;
+mod csv_fast;
 mod npy;
 
 use std::fs::File;
