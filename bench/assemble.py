@@ -157,6 +157,10 @@ MISSES = """### Where a goal is missed: by how much, why, what would close it
 def main():
     out, target = sys.argv[1], sys.argv[2]
     sec = {k: open(f"{out}/{k}.md").read() for k in ["1", "2", "4", "5", "6"]}
+    try:
+        sec["5b"] = open(f"{out}/5b.md").read()
+    except FileNotFoundError:
+        sec["5b"] = ""
     global LOAD6
     m = re.search(r"load average ([0-9.]+)", sec["6"])
     LOAD6 = m.group(1) if m else "?"
@@ -175,6 +179,16 @@ def main():
         goals.append(f"| OADEV ≥ 10× faster than allantools at ≤ 1e-9 relative, 1e7 samples "
                      f"| {r[4]} on 1 thread (CPU time), {r[6]} with 2 threads (wall, same load); "
                      f"max relative difference {r[8]} | {verdict} |")
+    r = cells(sec["5b"], "1e7 f64 .npy")
+    if r:
+        goals.append(f"| `sagnac allan` whole process on 1e7 samples ≥ 30× allantools in-process "
+                     f"(load + oadev), ≤ 1e-9 relative | {r[5]} ({r[2]} s vs {r[4]} s wall); max "
+                     f"relative difference {r[6]} | {'met' if num(r[5]) >= 30 else 'missed'} |")
+    r = cells(sec["5b"], "ADIS16405 CSV")
+    if r:
+        goals.append(f"| ADIS16405 CSV within 2× of the same data as .npy | CSV ÷ .npy = "
+                     f"{1 / num(r[5]):.3g} ({r[2]} s vs {r[4]} s wall) "
+                     f"| {'met' if 1 / num(r[5]) <= 2 else 'missed'} |")
     r = cells(sec["6"], "| 24h | pruned")
     if r:
         total = num(r[10])
@@ -199,7 +213,9 @@ def main():
         f.write(MISSES)
         import os
         links = plots(sec, os.path.dirname(os.path.abspath(target)))
-        for k in ["1", "2", "4", "5", "6"]:
+        for k in ["1", "2", "4", "5", "5b", "6"]:
+            if not sec[k]:
+                continue
             f.write(sec[k].rstrip() + "\n\n")
             if k in links:
                 f.write(links[k] + "\n")

@@ -29,6 +29,9 @@ if [ ! -x "$VENV/bin/python" ]; then
 fi
 "$VENV/bin/pip" install -q -r bench/allantools/requirements.txt
 "$VENV/bin/python" bench/allantools/compare.py "$BIN" "$OUT/5.md"
+echo "bench: whole-process sagnac allan against allantools; CSV against .npy" >&2
+cargo build --release -p sagnac-cli
+"$VENV/bin/python" bench/allantools/whole.py "$CARGO_TARGET_DIR/release/sagnac" "$OUT/5b.md"
 
 echo "bench: scaling" >&2
 row() { # label variant reps

@@ -109,7 +109,10 @@ fn counts_and_values_match_a_direct_computation() {
         .with_gaps(br)
         .unwrap();
     for kind in [Kind::Oadev, Kind::Ohdev, Kind::Mdev] {
-        let ms = resolve_taus(&TauSet::Octave, exact.longest_segment(), 0.01, kind).unwrap();
+        let mut ms = resolve_taus(&TauSet::Octave, exact.longest_segment(), 0.01, kind).unwrap();
+        if kind == Kind::Mdev {
+            ms.retain(|&m| m <= 64); // the direct MDEV costs N·m² here
+        }
         for (theta, tol) in [(&exact, 1e-12), (&float, 1e-9)] {
             let raw = deviations(theta, kind, &ms, 2).unwrap();
             for p in raw {

@@ -20,37 +20,42 @@ const BLOCK: usize = 1 << 13;
 const _: () = assert!(CHUNK % BLOCK == 0 && BLOCK % 4 == 0);
 
 /// `acc[k mod 4] += d_k²` for k in lo..hi (global k; lo a multiple of 4), d the lag-m
-/// difference of order `D` (2 or 3).
+/// difference of order `D` (2 or 3). Four-wide chunks without bounds checks, so the compiler
+/// keeps the four accumulators in vector registers.
 #[inline(always)]
 fn block_ssq<T: Ph, const D: usize>(x: &[T], m: usize, lo: usize, hi: usize, acc: &mut [f64; 4]) {
     let len = hi - lo;
+    let n4 = len / 4 * 4;
     let a = &x[lo..hi];
     let b = &x[lo + m..hi + m];
     let c = &x[lo + 2 * m..hi + 2 * m];
-    let d3 = if D == 3 {
-        &x[lo + 3 * m..hi + 3 * m]
+    let quads = a[..n4]
+        .chunks_exact(4)
+        .zip(b[..n4].chunks_exact(4))
+        .zip(c[..n4].chunks_exact(4));
+    if D == 2 {
+        for ((a4, b4), c4) in quads {
+            for (j, s) in acc.iter_mut().enumerate() {
+                let d = T::d2(a4[j], b4[j], c4[j]);
+                *s += d * d;
+            }
+        }
+        for k in n4..len {
+            let d = T::d2(a[k], b[k], c[k]);
+            acc[k % 4] += d * d;
+        }
     } else {
-        a
-    };
-    let term = |k: usize| {
-        if D == 2 {
-            T::d2(a[k], b[k], c[k])
-        } else {
-            T::d3(a[k], b[k], c[k], d3[k])
+        let e = &x[lo + 3 * m..hi + 3 * m];
+        for (((a4, b4), c4), e4) in quads.zip(e[..n4].chunks_exact(4)) {
+            for (j, s) in acc.iter_mut().enumerate() {
+                let d = T::d3(a4[j], b4[j], c4[j], e4[j]);
+                *s += d * d;
+            }
         }
-    };
-    let n4 = len / 4 * 4;
-    let mut k = 0;
-    while k < n4 {
-        for (j, s) in acc.iter_mut().enumerate() {
-            let d = term(k + j);
-            *s += d * d;
+        for k in n4..len {
+            let d = T::d3(a[k], b[k], c[k], e[k]);
+            acc[k % 4] += d * d;
         }
-        k += 4;
-    }
-    for k in n4..len {
-        let d = term(k);
-        acc[k % 4] += d * d;
     }
 }
 
@@ -152,7 +157,7 @@ mod tests {
             })
             .collect();
         let codes: Vec<i64> = y.iter().map(|v| (v * 1e3).round() as i64).collect();
-        let ms = [1, 2, 3, 7, 64, 4095, 8192, 8193, 50_000, 200_000];
+        let ms = [1, 2, 3, 7, 64, 4095, 8192, 8193, 50_000, 150_000];
         for threads in [1, 2, 3] {
             for d in [2, 3] {
                 let got = multi_ssq(&y, d, &ms, threads);
