@@ -180,6 +180,7 @@ mod tests {
             // Output of a perfect gyro at 1 deg/s, temperature at the reference.
             cols: vec![vec![s0 / DEG; n], truth_dps],
             dt: 1.0,
+            gaps: Vec::new(),
         };
         let temp = vec![25.0 + crate::args::C0; n];
         let mut comp = compensator(&model, data.dt, 120).unwrap();
