@@ -137,9 +137,11 @@ fn finite(v: &[f64], dt: f64, label: &str) -> Result<(), Error> {
     }
 }
 
-/// Compare two rate records (same dt; deg/h), write the plots, return the table.
+/// Compare two rate records (same dt; deg/h; the first with gaps before the samples
+/// `rec_gaps`), write the plots, return the table.
 pub fn compare_rates(
     rec: &[f64],
+    rec_gaps: &[usize],
     sim: &[f64],
     dt: f64,
     level: f64,
@@ -149,7 +151,7 @@ pub fn compare_rates(
     finite(rec, dt, labels.0)?;
     finite(sim, dt, labels.1)?;
     let windows = WINDOWS.map(|(w, _)| w);
-    let c = compare::compare_rates(rec, sim, dt, level, &windows)
+    let c = compare::compare_rates_gapped(rec, rec_gaps, sim, dt, level, &windows)
         .map_err(|e| Error::Input(e.to_string()))?;
     if let Some(p) = plots.allan {
         // The first record's noise terms, as `allan --fit` draws them (none if it cannot be fitted).
@@ -182,6 +184,7 @@ mod tests {
         sim[1234] = f64::INFINITY;
         let e = compare_rates(
             &y,
+            &[],
             &sim,
             0.1,
             0.95,
@@ -200,7 +203,7 @@ mod tests {
     #[test]
     fn table_of_a_record_against_itself() {
         let y = crate::testing::white(20_000, 3);
-        let c = compare_rates(&y, &y, 0.1, 0.95, ("a", "b"), Plots::default()).unwrap();
+        let c = compare_rates(&y, &[], &y, 0.1, 0.95, ("a", "b"), Plots::default()).unwrap();
         assert_eq!(c.inside, c.octaves);
         assert!(c.text.starts_with("averages of u/S0 [deg/h]"));
         assert!(c.text.contains("1 s        2000 "), "{}", c.text);
