@@ -566,7 +566,7 @@ mod tests {
         assert!(svg.contains("bars: 95.0 % χ² interval"), "no level");
         assert!(svg.contains("OADEV [deg/h]") && svg.contains("OADEV of r.csv"));
         assert!(
-            svg.contains(">10⁻¹<") && svg.contains(">10⁰<"),
+            svg.contains("\n10⁻¹\n") && svg.contains("\n10⁰\n"),
             "no 10ⁿ labels"
         );
         // A bar and its two caps per point, plus the legend's bar glyph.
