@@ -152,13 +152,11 @@ fn legend<'a, 'b: 'a, CT: CoordTranslate>(
         .map_err(plot_err)
 }
 
+/// A legend entry, its colour and its points.
+type Line = (String, RGBColor, Vec<(f64, f64)>);
+
 /// Each fitted term's deviation line and their sum over `grid` (only where inside `y`).
-fn fit_lines(
-    fit: &NoiseFit,
-    grid: &[f64],
-    y: (f64, f64),
-    prefix: &str,
-) -> Vec<(String, RGBColor, Vec<(f64, f64)>)> {
+fn fit_lines(fit: &NoiseFit, grid: &[f64], y: (f64, f64), prefix: &str) -> Vec<Line> {
     let inside = |&(_, d): &(f64, f64)| d >= y.0 && d <= y.1;
     let mut lines = Vec::new();
     for (j, name) in TERM_NAMES.iter().enumerate() {
