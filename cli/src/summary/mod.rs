@@ -6,7 +6,7 @@ mod scene;
 
 use std::fmt::Write as _;
 
-use sagnac_compiler::ir::{BiasConvention, Datasheet, Ir, Output, Thermal};
+use sagnac_compiler::ir::{BiasConvention, Datasheet, Ir, Output, Quantity, Thermal};
 
 use crate::number::{si5, sig6};
 use format::{Units, eng, interval_temp, opt, poly_rows, rate, rel, row, temp, time};
@@ -109,7 +109,7 @@ fn datasheet(o: &mut String, d: &Datasheet) {
         };
         row(o, 2, "bias instability", &value);
     }
-    let given: [(&str, &str, &Option<_>, &dyn Fn(f64) -> String); 4] = [
+    let given: [OptionalRow; 4] = [
         (
             "bias repeatability",
             "bias_repeatability",
@@ -138,6 +138,14 @@ fn datasheet(o: &mut String, d: &Datasheet) {
         }
     }
 }
+
+/// A datasheet row shown only when given: label, key, value, how to print it.
+type OptionalRow<'a> = (
+    &'a str,
+    &'a str,
+    &'a Option<Quantity>,
+    &'a dyn Fn(f64) -> String,
+);
 
 /// `value` with the `±` and qualifier the datasheet wrote around it.
 fn written(d: &Datasheet, key: &str, value: String) -> String {

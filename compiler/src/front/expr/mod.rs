@@ -37,20 +37,16 @@ pub use value::{
 
 /// Parses a quantity, a range, a `±` value or a polynomial.
 pub fn parse_value(src: &str) -> Result<Value, ExprError> {
-    parse_top(src, Rule::value_top).map(|(v, _)| v)
+    parse_top(src, Rule::value_top).map(|d| d.value)
 }
 
 /// Parses a datasheet value: [`parse_value`]'s language, optionally followed by a qualifier
 /// (`typ`, `typical`, `max`, `min`, `1σ`, `1sigma`; `3σ` is read and left to the caller).
 pub fn parse_datasheet_value(src: &str) -> Result<DatasheetValue, ExprError> {
     parse_top(src, Rule::datasheet_top)
-        .map(|(value, qualifier)| DatasheetValue { value, qualifier })
 }
 
-fn parse_top(
-    src: &str,
-    rule: Rule,
-) -> Result<(Value, Option<(Qualifier, std::ops::Range<usize>)>), ExprError> {
+fn parse_top(src: &str, rule: Rule) -> Result<DatasheetValue, ExprError> {
     prescan(src)?;
     let top = ExprParser::parse(rule, src)
         .map_err(|e| syntax_error(src, &e, false))?
@@ -96,7 +92,10 @@ fn parse_top(
             _ => {}
         }
     }
-    Ok((value.unwrap_or_else(|| finish(lo)), qualifier))
+    Ok(DatasheetValue {
+        value: value.unwrap_or_else(|| finish(lo)),
+        qualifier,
+    })
 }
 
 /// `±x`: x must be a plain non-negative quantity (not a polynomial, not an absolute degC).
