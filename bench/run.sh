@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerates BENCHMARKS.md (issue 7: speed against error):
+# Regenerates BENCHMARKS.md (issue 7: speed against error; section 7 by bench/mc.sh):
 #
 #     bash bench/run.sh            # everything, ~10-20 min on the 2-core machine
 #     SKIP_7D=1 bash bench/run.sh  # without the 7-day scaling run (≈ 5 GB of θ, minutes)
@@ -71,4 +71,6 @@ row() { # label variant reps
 } > "$OUT/6.md"
 
 python3 bench/assemble.py "$OUT" BENCHMARKS.md
+# Section 7 (the Monte-Carlo campaign) times the sagnac binary; it appends itself.
+bash bench/mc.sh >&2
 echo "bench: wrote BENCHMARKS.md (sections in $OUT)" >&2

@@ -462,7 +462,9 @@ fn cli_commands_never_import_each_other() {
         }
     }
     assert_none("a command imports another command", bad);
-    for shared in ["io", "steps", "summary", "args", "error", "number", "spec"] {
+    for shared in [
+        "io", "steps", "summary", "args", "error", "number", "spec", "campaign",
+    ] {
         assert_none(
             "a shared part imports a command",
             edges_into("cli", shared, &["commands"]),

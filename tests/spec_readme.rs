@@ -100,6 +100,7 @@ model:
     zz_unknown: 1
     std_err: {zz_unknown: 1}
   output: {zz_unknown: 1}
+  spread: {zz_unknown: 1}
 scenes:
   a:
     sample_rate: 1 Hz

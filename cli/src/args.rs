@@ -166,6 +166,35 @@ pub fn parse_level(s: &str) -> Result<f64, String> {
     }
 }
 
+/// Parse a time in the spec language (`2h`, `10 min`, `7200 s`) for option `flag`; it must
+/// be positive and finite.
+pub fn parse_time(flag: &str, src: &str) -> Result<f64, String> {
+    let value =
+        sagnac_compiler::expr::parse_value(src).map_err(|e| format!("{flag} `{src}`: {e}"))?;
+    let q = value.as_quantity().ok_or_else(|| {
+        format!(
+            "{flag} `{src}`: expected a time such as `2 h`, found {}",
+            value.kind()
+        )
+    })?;
+    let time = sagnac_compiler::expr::dim_of("s").map_err(|e| e.to_string())?;
+    if q.dim != time {
+        return Err(format!(
+            "{flag} `{src}`: expected a time such as `2 h` or `7200 s`, found dimension {}",
+            q.dim
+        ));
+    }
+    if !(q.value > 0.0 && q.value.is_finite()) {
+        return Err(format!("{flag} `{src}`: must be positive"));
+    }
+    Ok(q.value)
+}
+
+/// A comma-separated list of times (`60s,10min,1h`), each as [`parse_time`].
+pub fn parse_times(flag: &str, src: &str) -> Result<Vec<f64>, String> {
+    src.split(',').map(|t| parse_time(flag, t.trim())).collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

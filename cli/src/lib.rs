@@ -3,12 +3,13 @@
 //! and can be tested without the binary.
 //!
 //! Layout: [`commands`] (one module per subcommand; they never import each other), and what
-//! they share: [`steps`] (the loop's steps and reports), [`summary`] (a checked spec in
+//! they share: [`campaign`] (the Monte-Carlo engine), [`steps`] (the loop's steps and reports), [`summary`] (a checked spec in
 //! engineering units), [`io`] (recordings, checked columns, atomic writes, plots), [`args`]
 //! (flattened argument groups), [`spec`] (loading specs, input guards), [`number`] (the
 //! number formatter) and [`error`].
 
 pub mod args;
+pub mod campaign;
 pub mod commands;
 pub mod error;
 pub mod io;
@@ -26,7 +27,7 @@ use clap::{Parser, Subcommand};
 pub use error::Error;
 
 use commands::{
-    allan, calibrate, check, compare, compensate, demo, gen_crate, identify, plan, sim,
+    allan, calibrate, check, compare, compensate, demo, gen_crate, identify, mc, plan, sim,
 };
 
 /// Exit codes: 0 success (warnings may be printed), 1 the input is wrong (a spec error,
@@ -71,6 +72,8 @@ pub enum Command {
     Demo(demo::Args),
     /// Plan a scene: which terms it needs, which fold or drop, and the predicted error.
     Plan(plan::Args),
+    /// A Monte-Carlo campaign over units and runs (all cores, shardable across machines).
+    Mc(mc::Args),
 }
 
 /// Run one command.
@@ -86,6 +89,7 @@ pub fn run(command: Command) -> error::Result<()> {
         Command::Compare(a) => compare::run(a),
         Command::Demo(a) => demo::run(a),
         Command::Plan(a) => plan::run(a),
+        Command::Mc(a) => mc::run(a),
     }
 }
 

@@ -10,5 +10,6 @@ pub mod compensate;
 pub mod demo;
 pub mod gen_crate;
 pub mod identify;
+pub mod mc;
 pub mod plan;
 pub mod sim;

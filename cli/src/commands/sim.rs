@@ -131,25 +131,7 @@ impl Sink<'_> {
 
 /// Parse `--duration` with the spec language; it must be a positive time.
 fn parse_duration(src: &str) -> Result<f64, String> {
-    let value =
-        sagnac_compiler::expr::parse_value(src).map_err(|e| format!("--duration `{src}`: {e}"))?;
-    let q = value.as_quantity().ok_or_else(|| {
-        format!(
-            "--duration `{src}`: expected a time such as `2 h`, found {}",
-            value.kind()
-        )
-    })?;
-    let time = sagnac_compiler::expr::dim_of("s").map_err(|e| e.to_string())?;
-    if q.dim != time {
-        return Err(format!(
-            "--duration `{src}`: expected a time such as `2 h` or `7200 s`, found dimension {}",
-            q.dim
-        ));
-    }
-    if !(q.value > 0.0 && q.value.is_finite()) {
-        return Err(format!("--duration `{src}`: must be positive"));
-    }
-    Ok(q.value)
+    crate::args::parse_time("--duration", src)
 }
 
 fn out_format(out: &Path) -> Result<Format> {

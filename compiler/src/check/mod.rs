@@ -9,6 +9,7 @@ mod reader;
 mod rules;
 mod runs;
 mod scenes;
+mod spread;
 mod value;
 
 use std::path::Path;
@@ -270,7 +271,7 @@ fn opt_q(ctx: &mut Ctx, f: &Fields, key: &str, ex: &Expect) -> Result<Option<Qua
     }
 }
 
-const MODEL_KEYS: &[&str] = &["noise", "turn_on", "thermal", "output"];
+const MODEL_KEYS: &[&str] = &["noise", "turn_on", "thermal", "output", "spread"];
 
 fn check_model(
     ctx: &mut Ctx,
@@ -302,11 +303,23 @@ fn check_model(
             filter: None,
         }),
     };
+    let spread = match f.opt("spread") {
+        Some(n) => spread::check_spread(
+            ctx,
+            n,
+            f.key_span("spread"),
+            noise.as_ref(),
+            thermal.as_ref().map(Option::as_ref),
+        )
+        .map(Some),
+        None => Some(None),
+    };
     Some(Model {
         noise: noise?,
         turn_on: turn_on?,
         thermal: thermal?,
         output: output?,
+        spread: spread?,
     })
 }
 
@@ -335,6 +348,7 @@ fn dummy_model() -> Model {
             adc_resolution: None,
             filter: None,
         },
+        spread: None,
     }
 }
 

@@ -184,6 +184,27 @@ impl Out {
         o.line(2, &format!("saturation = {}", m.output.saturation));
         o.oq(2, "adc_resolution", &m.output.adc_resolution, "V");
         o.oq(2, "filter", &m.output.filter, "Hz");
+        // Printed only when present, so specs without a spread keep their snapshots.
+        if let Some(sp) = &m.spread {
+            o.line(1, "spread");
+            o.oq(2, "quantization", &sp.quantization, "rad");
+            o.oq(2, "arw", &sp.arw, "rad/√s");
+            o.oq(2, "bias_instability", &sp.bias_instability, "rad/s");
+            o.oq(2, "rrw", &sp.rrw, "rad/s/√s");
+            o.oq(2, "rate_ramp", &sp.rate_ramp, "rad/s²");
+            let polys: [(&str, &Option<Poly>, &[&str]); 4] = [
+                ("bias_t", &sp.bias_t, &["rad/s", "rad/s/K", "rad/s/K²", "rad/s/K³"]),
+                ("bias_tdot", &sp.bias_tdot, &["rad/s", "rad/s/(K/s)"]),
+                ("sf_t", &sp.sf_t, &["", "1/K", "1/K²", "1/K³"]),
+                ("sf_tdot", &sp.sf_tdot, &["", "1/(K/s)"]),
+            ];
+            for (key, p, units) in polys {
+                match p {
+                    Some(p) => o.poly(2, key, p, units),
+                    None => o.line(2, &format!("{key} = none")),
+                }
+            }
+        }
     }
 
     fn scene(&mut self, s: &Scene) {

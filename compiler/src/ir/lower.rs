@@ -21,6 +21,26 @@ fn arr<const N: usize>(p: &Poly) -> [f64; N] {
 }
 
 impl Ir {
+    /// The unit-to-unit spread in SI (all zero without `model.spread`).
+    pub fn spread(&self) -> rt::Spread {
+        let Some(s) = &self.model.spread else {
+            return rt::Spread::default();
+        };
+        let p4 = |p: &Option<Poly>| p.as_ref().map_or([0.0; 4], arr);
+        let p2 = |p: &Option<Poly>| p.as_ref().map_or([0.0; 2], arr);
+        rt::Spread {
+            quantization_rad: q(&s.quantization),
+            arw_rad_per_sqrt_s: q(&s.arw),
+            bias_instability_rad_s: q(&s.bias_instability),
+            rrw_rad_per_s_sqrt_s: q(&s.rrw),
+            rate_ramp_rad_s2: q(&s.rate_ramp),
+            bias_t: p4(&s.bias_t),
+            bias_tdot: p2(&s.bias_tdot),
+            sf_t: p4(&s.sf_t),
+            sf_tdot: p2(&s.sf_tdot),
+        }
+    }
+
     /// The gyro model in SI, as the runtime's generic model and code generation consume it.
     pub fn model(&self) -> rt::GyroModel {
         let m = &self.model;

@@ -126,6 +126,31 @@ pub struct Model {
     pub thermal: Option<Thermal>,
     /// The output chain.
     pub output: Output,
+    /// Unit-to-unit spread (`model.spread`), if the spec states one.
+    pub spread: Option<Spread>,
+}
+
+/// Unit-to-unit 1σ of coefficients, each in its coefficient's SI unit (`None`: no spread).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Spread {
+    /// Q, rad.
+    pub quantization: Option<Quantity>,
+    /// N, rad/√s.
+    pub arw: Option<Quantity>,
+    /// B, rad/s.
+    pub bias_instability: Option<Quantity>,
+    /// K, rad/s/√s.
+    pub rrw: Option<Quantity>,
+    /// R, rad/s².
+    pub rate_ramp: Option<Quantity>,
+    /// b_T coefficients' 1σ, rad/s per K^i.
+    pub bias_t: Option<Poly>,
+    /// b_Ṫ coefficients' 1σ.
+    pub bias_tdot: Option<Poly>,
+    /// ΔS_T coefficients' 1σ.
+    pub sf_t: Option<Poly>,
+    /// ΔS_Ṫ coefficients' 1σ.
+    pub sf_tdot: Option<Poly>,
 }
 
 /// Noise terms (IEEE 952); an absent term is `None` and lowers to 0.

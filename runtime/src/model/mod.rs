@@ -9,10 +9,12 @@
 mod bias_instability;
 mod from_model;
 pub mod profile;
+mod spread;
 mod types;
 mod validate;
 
 pub use bias_instability::{bi_correlation_times, bi_section_sigma};
+pub use spread::Spread;
 pub use types::{
     AmbientProfile, BiGenerator, GaussMarkov, GyroModel, Noise, OutputChain, RateProfile, Scene,
     SineComponent, Thermal, TurnOn,
