@@ -85,8 +85,8 @@ fn theta_sd(c: &Campaign, j: usize) -> (f64, usize) {
 /// A 99.9 % two-sided χ² interval for σ from a sample sd of n values: (n−1)s²/σ² ~ χ²(n−1).
 fn sigma_interval(sd: f64, n: usize) -> (f64, f64) {
     let k = (n - 1) as f64;
-    let lo = (k * sd * sd / chi2_quantile(0.9995, k)).sqrt();
-    let hi = (k * sd * sd / chi2_quantile(0.0005, k)).sqrt();
+    let lo = (k * sd * sd / chi2_quantile(k, 0.9995)).sqrt();
+    let hi = (k * sd * sd / chi2_quantile(k, 0.0005)).sqrt();
     (lo, hi)
 }
 
