@@ -90,11 +90,14 @@ const CASES: &[Case] = &[
     err("profile_two_kinds", &["13:7"]),       // the second kind, the first labelled
     err("bad_csv", &["12:19", "bad_profile.csv:3:3", "bad_profile.csv:5:1"]),
     err("missing_csv", &["12:19"]),
+    // unit-to-unit spread: dimension, nominal term, sign, thermal section
+    err("spread_problems", &["11:10", "12:10", "13:13", "14:11"]),
     // several errors at once
     err("many_errors", &["7:14", "10:10", "11:5", "13:11", "16:18"]),
     // warnings only
     warn("warn_undersampled_filter", &["15:18"]),
     warn("warn_datasheet_arw", &["10:10"]),
+    warn("warn_spread_large", &["11:10"]),
 ];
 
 fn workspace() -> PathBuf {
@@ -241,7 +244,9 @@ corpus!(
     profile_two_kinds,
     bad_csv,
     missing_csv,
+    spread_problems,
     many_errors,
     warn_undersampled_filter,
     warn_datasheet_arw,
+    warn_spread_large,
 );

@@ -5,7 +5,12 @@ use std::path::Path;
 
 use sagnac_tests::sagnac;
 
-const FILES: [&str; 4] = ["runs.csv", "runs.parquet", "summary.json", "theta_bands.svg"];
+const FILES: [&str; 4] = [
+    "runs.csv",
+    "runs.parquet",
+    "summary.json",
+    "theta_bands.svg",
+];
 
 /// A small campaign of the fleet spec (3 units × 2 runs of 30 s).
 fn mc(extra: &[&str]) -> std::process::Output {
@@ -73,11 +78,16 @@ fn four_shard_processes_merge_into_the_single_process_files() {
     for f in FILES {
         let a = std::fs::read(one.join(f)).unwrap();
         let b = std::fs::read(merged.join(f)).unwrap();
-        assert!(a == b, "{f} differs between one process and the merged shards");
+        assert!(
+            a == b,
+            "{f} differs between one process and the merged shards"
+        );
     }
     let csv = std::fs::read_to_string(one.join("runs.csv")).unwrap();
     assert_eq!(csv.lines().count(), 1 + 6);
-    assert!(csv.starts_with("unit,run,run_seed,bias_turn_on_dph,sf_turn_on_ppm,theta_10s_deg,theta_30s_deg,"));
+    assert!(csv.starts_with(
+        "unit,run,run_seed,bias_turn_on_dph,sf_turn_on_ppm,theta_10s_deg,theta_30s_deg,"
+    ));
     let summary = std::fs::read_to_string(one.join("summary.json")).unwrap();
     assert!(summary.contains("\"mean_se\"") && summary.contains("\"abs_theta_30s_deg\""));
 }
@@ -108,26 +118,58 @@ fn shards_of_different_campaigns_are_not_merged() {
     ok(&mc(&["--shard", "0/2", "--out", s(&a)]));
     ok(&mc(&["--shard", "1/2", "--seed", "8", "--out", s(&b)]));
     let out = sagnac()
-        .args(["mc", "merge", s(&a), s(&b), "--out", s(&dir.path().join("m"))])
+        .args([
+            "mc",
+            "merge",
+            s(&a),
+            s(&b),
+            "--out",
+            s(&dir.path().join("m")),
+        ])
         .output()
         .unwrap();
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{err}");
-    assert!(err.contains("another campaign") && err.contains("seed"), "{err}");
+    assert!(
+        err.contains("another campaign") && err.contains("seed"),
+        "{err}"
+    );
 
     // Another spec: the same settings on spec/vg910q.yaml's static_day.
     let c = dir.path().join("c");
     let out = sagnac()
         .args([
-            "mc", "spec/vg910q.yaml", "--scene", "static_day", "--duration", "30s", "--units", "3",
-            "--runs-per-unit", "2", "--at", "10s,30s", "--tau", "1s", "--shard", "1/2", "--out",
+            "mc",
+            "spec/vg910q.yaml",
+            "--scene",
+            "static_day",
+            "--duration",
+            "30s",
+            "--units",
+            "3",
+            "--runs-per-unit",
+            "2",
+            "--at",
+            "10s,30s",
+            "--tau",
+            "1s",
+            "--shard",
+            "1/2",
+            "--out",
             s(&c),
         ])
         .output()
         .unwrap();
     ok(&out);
     let out = sagnac()
-        .args(["mc", "merge", s(&a), s(&c), "--out", s(&dir.path().join("m"))])
+        .args([
+            "mc",
+            "merge",
+            s(&a),
+            s(&c),
+            "--out",
+            s(&dir.path().join("m")),
+        ])
         .output()
         .unwrap();
     let err = String::from_utf8_lossy(&out.stderr);

@@ -19,14 +19,33 @@ pub fn svg(s: &Summary) -> Result<String, String> {
     let e = plot_err;
     // Minutes up to two hours, else hours.
     let end = b.t_s.last().copied().unwrap_or(1.0);
-    let (scale, unit) = if end <= 7200.0 { (60.0, "min") } else { (3600.0, "h") };
+    let (scale, unit) = if end <= 7200.0 {
+        (60.0, "min")
+    } else {
+        (3600.0, "h")
+    };
     let mut t: Vec<f64> = vec![0.0];
     t.extend(b.t_s.iter().map(|x| x / scale));
-    let with0 = |v: &[f64]| std::iter::once(0.0).chain(v.iter().copied()).collect::<Vec<_>>();
-    let (p5, p50, p95, a99) = (with0(&b.p5_deg), with0(&b.p50_deg), with0(&b.p95_deg), with0(&b.abs_p99_deg));
+    let with0 = |v: &[f64]| {
+        std::iter::once(0.0)
+            .chain(v.iter().copied())
+            .collect::<Vec<_>>()
+    };
+    let (p5, p50, p95, a99) = (
+        with0(&b.p5_deg),
+        with0(&b.p50_deg),
+        with0(&b.p95_deg),
+        with0(&b.abs_p99_deg),
+    );
     let hi = a99.iter().chain(&p95).copied().fold(0.0f64, f64::max);
-    let lo = p5.iter().map(|v| -v.abs()).chain(a99.iter().map(|v| -v)).fold(0.0f64, f64::min);
+    let lo = p5
+        .iter()
+        .map(|v| -v.abs())
+        .chain(a99.iter().map(|v| -v))
+        .fold(0.0f64, f64::min);
     let pad = ((hi - lo) * 0.05).max(1e-12);
+    // Enough decimals to tell ticks apart (about ten over the span).
+    let decimals = (1.0 - (hi - lo).max(1e-12).log10()).ceil().clamp(0.0, 9.0) as usize;
     let id = &s.campaign;
     let title = format!(
         "θ(t) of {} × {} runs, {} `{}`",
@@ -47,7 +66,7 @@ pub fn svg(s: &Summary) -> Result<String, String> {
             .configure_mesh()
             .x_desc(format!("t [{unit}]"))
             .y_desc("θ = ∫(ω′ − ω) dt [deg]")
-            .y_label_formatter(&|v| format!("{v:.3}"))
+            .y_label_formatter(&|v| format!("{:.1$}", v, decimals))
             .draw()
             .map_err(e)?;
         let poly: Vec<(f64, f64)> = t

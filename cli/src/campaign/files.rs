@@ -25,6 +25,14 @@ const DEG_H: f64 = DEG * 3600.0;
 /// What a shard file says it is (checked before its rows are trusted).
 const SHARD_FORMAT: &str = "sagnac-mc-shard/1";
 
+/// The files of a campaign, as [`write_campaign`] writes them.
+pub const CAMPAIGN_FILES: [&str; 4] = [
+    "runs.csv",
+    "runs.parquet",
+    "summary.json",
+    "theta_bands.svg",
+];
+
 /// One cell: an integer column or a float column.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Value {
@@ -51,16 +59,35 @@ fn time_label(t: f64) -> String {
 
 /// The column names, in order.
 pub fn columns(id: &Identity) -> Vec<String> {
-    let mut c: Vec<String> = ["unit", "run", "run_seed", "bias_turn_on_dph", "sf_turn_on_ppm"]
-        .map(String::from)
-        .to_vec();
-    c.extend(id.at_s.iter().map(|&t| format!("theta_{}_deg", time_label(t))));
+    let mut c: Vec<String> = [
+        "unit",
+        "run",
+        "run_seed",
+        "bias_turn_on_dph",
+        "sf_turn_on_ppm",
+    ]
+    .map(String::from)
+    .to_vec();
+    c.extend(
+        id.at_s
+            .iter()
+            .map(|&t| format!("theta_{}_deg", time_label(t))),
+    );
     c.push("err_mean_dph".into());
     c.push("err_rms_dph".into());
-    c.extend(id.taus_s.iter().map(|&t| format!("oadev_{}_dph", time_label(t))));
     c.extend(
-        ["flags_out_of_range", "flags_saturated", "flags_sf_guard", "flags_tdot_warmup"]
-            .map(String::from),
+        id.taus_s
+            .iter()
+            .map(|&t| format!("oadev_{}_dph", time_label(t))),
+    );
+    c.extend(
+        [
+            "flags_out_of_range",
+            "flags_saturated",
+            "flags_sf_guard",
+            "flags_tdot_warmup",
+        ]
+        .map(String::from),
     );
     c
 }
@@ -100,7 +127,10 @@ fn csv_bytes(c: &Campaign) -> Vec<u8> {
 
 /// The Parquet file: one row group, plain encoding, uncompressed (no codec is compiled in;
 /// a campaign's rows are small next to its compute).
-fn write_parquet(file: &mut std::fs::File, c: &Campaign) -> Result<(), parquet::errors::ParquetError> {
+fn write_parquet(
+    file: &mut std::fs::File,
+    c: &Campaign,
+) -> Result<(), parquet::errors::ParquetError> {
     let cols = columns(&c.identity);
     let values: Vec<Vec<Value>> = c.rows.iter().map(row_values).collect();
     let proto: Vec<Value> = match values.first() {
@@ -132,10 +162,13 @@ fn write_parquet(file: &mut std::fs::File, c: &Campaign) -> Result<(), parquet::
         match proto[j] {
             Value::Int(_) => {
                 // u64 in an INT64 column marked unsigned: the bits, reinterpreted.
-                let v: Vec<i64> = values.iter().map(|r| match r[j] {
-                    Value::Int(i) => i as i64,
-                    Value::F(x) => x as i64,
-                }).collect();
+                let v: Vec<i64> = values
+                    .iter()
+                    .map(|r| match r[j] {
+                        Value::Int(i) => i as i64,
+                        Value::F(x) => x as i64,
+                    })
+                    .collect();
                 col.typed::<Int64Type>().write_batch(&v, None, None)?;
             }
             Value::F(_) => {
@@ -157,14 +190,13 @@ pub fn write_campaign(dir: &Path, c: &Campaign) -> Result<Vec<PathBuf>, String> 
     let summary = stats::summary(c);
     let json = serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())? + "\n";
     let svg = super::bands::svg(&summary)?;
-    let paths: Vec<PathBuf> = ["runs.csv", "runs.parquet", "summary.json", "theta_bands.svg"]
-        .iter()
-        .map(|f| dir.join(f))
-        .collect();
+    let paths: Vec<PathBuf> = CAMPAIGN_FILES.iter().map(|f| dir.join(f)).collect();
     let io = |p: &Path, e: std::io::Error| format!("writing {}: {e}", p.display());
     atomic::write(&paths[0], &csv_bytes(c)).map_err(|e| io(&paths[0], e))?;
-    atomic::write_with(&paths[1], |f| write_parquet(f, c).map_err(std::io::Error::other))
-        .map_err(|e| io(&paths[1], e))?;
+    atomic::write_with(&paths[1], |f| {
+        write_parquet(f, c).map_err(std::io::Error::other)
+    })
+    .map_err(|e| io(&paths[1], e))?;
     atomic::write(&paths[2], json.as_bytes()).map_err(|e| io(&paths[2], e))?;
     atomic::write(&paths[3], svg.as_bytes()).map_err(|e| io(&paths[3], e))?;
     Ok(paths)

@@ -21,7 +21,7 @@ use rayon::prelude::*;
 use sagnac_runtime::model::{GyroModel, Scene, Spread};
 use serde::{Deserialize, Serialize};
 
-pub use files::{read_shard, shard_file_name, write_campaign, write_shard};
+pub use files::{CAMPAIGN_FILES, read_shard, shard_file_name, write_campaign, write_shard};
 pub use run::{Row, run_one};
 pub use stats::{Metric, Summary, summary};
 
@@ -174,7 +174,10 @@ impl Setup {
                 ));
             }
         }
-        let max_m = sagnac_runtime::analysis::max_m(sagnac_runtime::analysis::Kind::Oadev, timing.len as usize);
+        let max_m = sagnac_runtime::analysis::max_m(
+            sagnac_runtime::analysis::Kind::Oadev,
+            timing.len as usize,
+        );
         for &tau in &id.taus_s {
             let m = (tau / timing.dt).round();
             if !(m >= 1.0 && m <= max_m as f64) {
@@ -205,7 +208,8 @@ impl Setup {
 
     /// The band grid: [`BAND_POINTS`] equally spaced times over the run, the last at its end.
     pub fn band_times(&self) -> Vec<f64> {
-        let end = (self.identity.duration_s * self.scene.sample_rate_hz).round() / self.scene.sample_rate_hz;
+        let end = (self.identity.duration_s * self.scene.sample_rate_hz).round()
+            / self.scene.sample_rate_hz;
         (1..=BAND_POINTS)
             .map(|j| end * j as f64 / BAND_POINTS as f64)
             .collect()
@@ -285,7 +289,10 @@ pub fn merge(mut shards: Vec<ShardResult>) -> Result<Campaign, String> {
         }
     }
     shards.sort_by_key(|s| s.shard.index);
-    if let Some(w) = shards.windows(2).find(|w| w[0].shard.index == w[1].shard.index) {
+    if let Some(w) = shards
+        .windows(2)
+        .find(|w| w[0].shard.index == w[1].shard.index)
+    {
         return Err(format!("shard {}/{count} is given twice", w[0].shard.index));
     }
     let have: std::collections::BTreeSet<u64> = shards.iter().map(|s| s.shard.index).collect();
@@ -298,16 +305,18 @@ pub fn merge(mut shards: Vec<ShardResult>) -> Result<Campaign, String> {
         return Err(format!(
             "shards missing of {count}: {}{}",
             missing.join(", "),
-            if count - have.len() as u64 > 10 { ", …" } else { "" }
+            if count - have.len() as u64 > 10 {
+                ", …"
+            } else {
+                ""
+            }
         ));
     }
     let total = id.total_runs();
     for s in &shards {
         let (a, b) = s.shard.runs(total);
         let expected = (a..b).map(|i| (i / id.runs_per_unit, i % id.runs_per_unit));
-        if s.rows.len() as u64 != b - a
-            || !s.rows.iter().map(|r| (r.unit, r.run)).eq(expected)
-        {
+        if s.rows.len() as u64 != b - a || !s.rows.iter().map(|r| (r.unit, r.run)).eq(expected) {
             return Err(format!(
                 "shard {}/{count} does not hold runs {a} .. {b} in order (a damaged shard file?)",
                 s.shard.index

@@ -3,8 +3,8 @@
 
 use sagnac_runtime::analysis::{Kind, Theta, deviations_strided};
 use sagnac_runtime::compensator::Flags;
-use sagnac_runtime::sim::fleet::{draw_unit, run_seed};
 use sagnac_runtime::scene::{Sample, SceneSim};
+use sagnac_runtime::sim::fleet::{draw_unit, run_seed};
 
 use super::Setup;
 
@@ -63,7 +63,8 @@ pub fn run_one(setup: &Setup, unit: u64, run: u64) -> Result<Row, String> {
     let mut sim = SceneSim::new(&model, &setup.scene, Some(seed), Some(id.duration_s))
         .map_err(|e| format!("unit {unit} run {run}: {e}"))?;
     let dt = sim.dt();
-    let mut comp = crate::steps::compensation::compensator(&setup.compensator, dt, id.tdot_window_s)?;
+    let mut comp =
+        crate::steps::compensation::compensator(&setup.compensator, dt, id.tdot_window_s)?;
     let len = sim.len() as usize;
     let (bias_turn_on, sf_turn_on) = sim.simulator().turn_on();
 
@@ -122,7 +123,11 @@ pub fn run_one(setup: &Setup, unit: u64, run: u64) -> Result<Row, String> {
         Vec::new()
     } else {
         let th = Theta::from_rate(&err, dt).map_err(|e| format!("unit {unit} run {run}: {e}"))?;
-        let ms: Vec<usize> = id.taus_s.iter().map(|&t| (t / dt).round() as usize).collect();
+        let ms: Vec<usize> = id
+            .taus_s
+            .iter()
+            .map(|&t| (t / dt).round() as usize)
+            .collect();
         deviations_strided(&th, Kind::Oadev, &ms, 1, OADEV_PER_TAU)
             .map_err(|e| format!("unit {unit} run {run}: {e}"))?
             .iter()

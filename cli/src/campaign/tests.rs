@@ -2,8 +2,7 @@
 
 use sagnac_runtime::analysis::chi2_quantile;
 use sagnac_runtime::model::{
-    AmbientProfile, BiGenerator, GyroModel, Noise, OutputChain, RateProfile, Scene, Spread,
-    TurnOn,
+    AmbientProfile, BiGenerator, GyroModel, Noise, OutputChain, RateProfile, Scene, Spread, TurnOn,
 };
 
 use super::*;
@@ -71,8 +70,14 @@ fn identity(units: u64, runs: u64, duration_s: f64, at_s: Vec<f64>) -> Identity 
 }
 
 fn setup(m: GyroModel, units: u64, runs: u64, at_s: Vec<f64>) -> Setup {
-    Setup::new(m.clone(), Spread::default(), m, scene(10.0, 100.0), identity(units, runs, 100.0, at_s))
-        .unwrap()
+    Setup::new(
+        m.clone(),
+        Spread::default(),
+        m,
+        scene(10.0, 100.0),
+        identity(units, runs, 100.0, at_s),
+    )
+    .unwrap()
 }
 
 /// Sample standard deviation of θ at `at` index `j`, with n.
@@ -99,11 +104,18 @@ fn angle_random_walk_spreads_theta_as_n_sqrt_t() {
         let (sd, count) = theta_sd(&c, j);
         let (lo, hi) = sigma_interval(sd, count);
         let expect = n * t.sqrt();
-        assert!(lo <= expect && expect <= hi, "t {t}: N√t {expect} outside [{lo}, {hi}]");
+        assert!(
+            lo <= expect && expect <= hi,
+            "t {t}: N√t {expect} outside [{lo}, {hi}]"
+        );
     }
     // The summary's mean carries its Monte-Carlo standard error: 0 within 3.29 SE (99.9 %).
     let sum = summary(&c);
-    let m = sum.metrics.iter().find(|m| m.name == "theta_100s_deg").unwrap();
+    let m = sum
+        .metrics
+        .iter()
+        .find(|m| m.name == "theta_100s_deg")
+        .unwrap();
     assert!(m.mean.abs() <= 3.29 * m.mean_se.unwrap(), "{m:?}");
 }
 
@@ -116,7 +128,11 @@ fn a_turn_on_bias_alone_integrates_to_b_t() {
         for (j, t) in [10.0, 100.0].into_iter().enumerate() {
             // θ(t) = b·t, up to the rounding of u = S0·b and of b·dt summed t/dt times.
             let want = r.bias_turn_on * t;
-            assert!((r.theta[j] - want).abs() <= 1e-12 * want.abs().max(1e-12), "{} vs {want}", r.theta[j]);
+            assert!(
+                (r.theta[j] - want).abs() <= 1e-12 * want.abs().max(1e-12),
+                "{} vs {want}",
+                r.theta[j]
+            );
         }
         assert!((r.err_mean - r.bias_turn_on).abs() <= 1e-15);
     }
@@ -124,7 +140,10 @@ fn a_turn_on_bias_alone_integrates_to_b_t() {
     let (sd, count) = theta_sd(&c, 1);
     let (lo, hi) = sigma_interval(sd, count);
     let expect = sigma_b * 100.0;
-    assert!(lo <= expect && expect <= hi, "σ_b·t {expect} outside [{lo}, {hi}]");
+    assert!(
+        lo <= expect && expect <= hi,
+        "σ_b·t {expect} outside [{lo}, {hi}]"
+    );
 }
 
 #[test]
@@ -170,14 +189,26 @@ fn shard_slices_partition_the_runs() {
     assert!(Shard::parse("5/4").unwrap_err().contains("below the count"));
     assert!(Shard::parse("0/0").is_err());
     assert!(Shard::parse("x").unwrap_err().contains("I/N"));
-    assert_eq!(Shard::parse("3/64").unwrap(), Shard { index: 3, count: 64 });
+    assert_eq!(
+        Shard::parse("3/64").unwrap(),
+        Shard {
+            index: 3,
+            count: 64
+        }
+    );
 }
 
 #[test]
 fn bad_settings_are_refused() {
     let m = model(1e-4, 0.0);
     let mk = |units, at: Vec<f64>| {
-        Setup::new(m.clone(), Spread::default(), m.clone(), scene(10.0, 100.0), identity(units, 1, 100.0, at))
+        Setup::new(
+            m.clone(),
+            Spread::default(),
+            m.clone(),
+            scene(10.0, 100.0),
+            identity(units, 1, 100.0, at),
+        )
     };
     assert!(mk(0, vec![10.0]).unwrap_err().contains("--units"));
     assert!(mk(1, vec![200.0]).unwrap_err().contains("--at"));
@@ -194,7 +225,9 @@ fn the_parquet_file_holds_the_csv_rows() {
     let r = SerializedFileReader::new(f).unwrap();
     assert_eq!(r.metadata().file_metadata().num_rows(), 6);
     let schema = r.metadata().file_metadata().schema_descr();
-    let names: Vec<String> = (0..schema.num_columns()).map(|i| schema.column(i).name().to_owned()).collect();
+    let names: Vec<String> = (0..schema.num_columns())
+        .map(|i| schema.column(i).name().to_owned())
+        .collect();
     let csv = std::fs::read_to_string(dir.path().join("runs.csv")).unwrap();
     assert_eq!(csv.lines().next().unwrap(), names.join(","));
     // Values: the CSV's cells, row by row (Display of f64 round-trips).

@@ -107,13 +107,25 @@ pub fn run(args: Args) -> Result<()> {
         Some(s) => Shard::parse(s).map_err(Error::Input)?,
         None => Shard::WHOLE,
     };
+    let mut inputs: Vec<&Path> = vec![&spec_path];
+    inputs.extend(args.compensate_with.as_deref());
+    let outputs: Vec<PathBuf> = if args.shard.is_some() {
+        vec![out.join(campaign::shard_file_name(shard))]
+    } else {
+        campaign::CAMPAIGN_FILES
+            .iter()
+            .map(|f| out.join(f))
+            .collect()
+    };
+    for o in &outputs {
+        spec::not_an_input(o, &inputs)?;
+    }
     let setup = setup(&args, &spec_path)?;
     let (first, end) = shard.runs(setup.identity.total_runs());
     let bar = progress(end - first);
     let result = campaign::run_shard(&setup, shard, &|| bar.inc(1)).map_err(Error::Input)?;
     bar.finish_and_clear();
     if args.shard.is_some() {
-        spec::not_an_input(&out.join(campaign::shard_file_name(shard)), &[&spec_path])?;
         let path = campaign::write_shard(&out, &result).map_err(Error::Io)?;
         println!(
             "shard {}/{}: runs {first} .. {end} of {} → {}",
@@ -242,13 +254,21 @@ fn finish(out: &Path, c: &campaign::Campaign) -> Result<()> {
         "{} runs ({} units × {}) of `{}` in {}:",
         s.runs, c.identity.units, c.identity.runs_per_unit, c.identity.scene, c.identity.spec
     );
-    for m in s.metrics.iter().filter(|m| m.name.starts_with("abs_theta_")) {
+    for m in s
+        .metrics
+        .iter()
+        .filter(|m| m.name.starts_with("abs_theta_"))
+    {
         let p: Vec<String> = m
             .percentiles
             .iter()
             .map(|p| format!("p{} {}", p.p, crate::number::fmt4(p.value)))
             .collect();
-        println!("  |θ| at {}: {} deg", &m.name["abs_theta_".len()..m.name.len() - 4], p.join(", "));
+        println!(
+            "  |θ| at {}: {} deg",
+            &m.name["abs_theta_".len()..m.name.len() - 4],
+            p.join(", ")
+        );
     }
     for p in paths {
         println!("  wrote {}", p.display());

@@ -143,6 +143,53 @@ fn model(o: &mut String, ir: &Ir) {
         &m.output,
         ir.datasheet.range.si * ir.datasheet.scale_factor.si,
     );
+    if let Some(sp) = &m.spread {
+        let _ = writeln!(
+            o,
+            "  spread (1σ unit to unit, drawn once per unit by `sagnac mc`)"
+        );
+        let q = |o: &mut String, label: &str, x: &Option<_>, (u, shown, si): Units| {
+            if x.is_some() {
+                row(o, 4, label, &opt(x, |v| eng(v, u, shown, si)));
+            }
+        };
+        q(
+            o,
+            "quantization Q",
+            &sp.quantization,
+            ("arcsec", "arcsec", "rad"),
+        );
+        q(o, "ARW N", &sp.arw, ("deg/sqrt(h)", "deg/√h", "rad/√s"));
+        q(
+            o,
+            "bias instability B",
+            &sp.bias_instability,
+            ("deg/h", "deg/h", "rad/s"),
+        );
+        q(
+            o,
+            "RRW K",
+            &sp.rrw,
+            ("deg/h/sqrt(h)", "deg/h/√h", "rad/s/√s"),
+        );
+        q(
+            o,
+            "rate ramp R",
+            &sp.rate_ramp,
+            ("deg/h^2", "deg/h²", "rad/s²"),
+        );
+        let polys: [(&str, &str, &Option<sagnac_compiler::ir::Poly>, &[Units]); 4] = [
+            ("bias b_T(dT)", "dT", &sp.bias_t, &BIAS_T),
+            ("bias b_Ṫ(Tdot)", "Tdot", &sp.bias_tdot, &BIAS_TDOT),
+            ("SF ΔS_T(dT)", "dT", &sp.sf_t, &SF_T),
+            ("SF ΔS_Ṫ(Tdot)", "Tdot", &sp.sf_tdot, &SF_TDOT),
+        ];
+        for (label, var, p, units) in polys {
+            if let Some(p) = p {
+                poly_rows(o, label, var, p, units);
+            }
+        }
+    }
 }
 
 const BIAS_T: [Units; 4] = [

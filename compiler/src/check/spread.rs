@@ -13,7 +13,9 @@ use crate::ir::{Noise, Poly, Quantity, Spread, Thermal};
 
 use super::reader::{Ctx, Fields};
 use super::value::{Expect, PolyExpect, poly, quantity};
-use super::{ARW, BIAS_INSTABILITY, BIAS_T, BIAS_TDOT, QUANTIZATION, RATE_RAMP, RRW, SF_T, SF_TDOT};
+use super::{
+    ARW, BIAS_INSTABILITY, BIAS_T, BIAS_TDOT, QUANTIZATION, RATE_RAMP, RRW, SF_T, SF_TDOT,
+};
 
 const SPREAD_KEYS: &[&str] = &[
     "quantization",
@@ -150,13 +152,18 @@ fn poly_plausible(ctx: &mut Ctx, s: &Poly, path: &str, thermal: Option<Option<&T
             format!("`{path}` has a negative coefficient (term {i}); a spread is a 1σ, ≥ 0"),
         )
         .help
-        .push("write each coefficient's 1σ as a positive value, e.g. `0.01 deg/h + 0.002 deg/h/K*dT`".into());
+        .push(
+            "write each coefficient's 1σ as a positive value, e.g. `0.01 deg/h + 0.002 deg/h/K*dT`"
+                .into(),
+        );
         return false;
     }
     if thermal == Some(None) && s.coeffs.iter().any(|&c| c != 0.0) {
         ctx.error(
             s.span.clone(),
-            format!("`{path}` spreads a thermal coefficient, but the model has no `thermal` section"),
+            format!(
+                "`{path}` spreads a thermal coefficient, but the model has no `thermal` section"
+            ),
         )
         .help
         .push("add `model.thermal` (with its `reference` and `calibrated_range`)".into());

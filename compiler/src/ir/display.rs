@@ -193,7 +193,11 @@ impl Out {
             o.oq(2, "rrw", &sp.rrw, "rad/s/√s");
             o.oq(2, "rate_ramp", &sp.rate_ramp, "rad/s²");
             let polys: [(&str, &Option<Poly>, &[&str]); 4] = [
-                ("bias_t", &sp.bias_t, &["rad/s", "rad/s/K", "rad/s/K²", "rad/s/K³"]),
+                (
+                    "bias_t",
+                    &sp.bias_t,
+                    &["rad/s", "rad/s/K", "rad/s/K²", "rad/s/K³"],
+                ),
                 ("bias_tdot", &sp.bias_tdot, &["rad/s", "rad/s/(K/s)"]),
                 ("sf_t", &sp.sf_t, &["", "1/K", "1/K²", "1/K³"]),
                 ("sf_tdot", &sp.sf_tdot, &["", "1/(K/s)"]),
