@@ -10,33 +10,34 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-$PWD/target}"
-cargo build --release -p sagnac-cli
-BIN="$CARGO_TARGET_DIR/release/sagnac"
+# SAGNAC_BIN: an already built binary (e.g. the test profile's, also opt-level 3).
+if [ -z "${SAGNAC_BIN:-}" ]; then
+    cargo build --release -p sagnac-cli
+fi
+BIN="${SAGNAC_BIN:-$CARGO_TARGET_DIR/release/sagnac}"
 OUT="$(mktemp -d /tmp/sagnac-mc-bench.XXXXXX)"
 CORES="$(nproc)"
 COMMON=(mc spec/vg910q.yaml --scene static_day --duration 1h --at 60s,10min,1h)
 
-wall() { # seconds of wall time of the command
-    local s e
-    s="$(date +%s.%N)"
-    "$@" > /dev/null
-    e="$(date +%s.%N)"
-    python3 -c "print(f'{$e - $s:.3f}')"
+timed() { # "wall cpu" seconds of the command (cpu = user + system, all threads)
+    /usr/bin/time -f "%e %U %S" -o "$OUT/time.txt" "$@" > /dev/null
+    awk '{printf "%s %.3f", $1, $2 + $3}' "$OUT/time.txt"
 }
 load() { cut -d' ' -f1 /proc/loadavg; }
 
 l0="$(load)"
-one10="$(RAYON_NUM_THREADS=1 wall "$BIN" "${COMMON[@]}" --units 10 --runs-per-unit 1 --out "$OUT/one")"
+one10="$(RAYON_NUM_THREADS=1 timed "$BIN" "${COMMON[@]}" --units 10 --runs-per-unit 1 --out "$OUT/one")"
 l1="$(load)"
-camp="$(wall "$BIN" "${COMMON[@]}" --units 100 --runs-per-unit 10 --out "$OUT/campaign")"
+camp="$(timed "$BIN" "${COMMON[@]}" --units 100 --runs-per-unit 10 --out "$OUT/campaign")"
 l2="$(load)"
-row="$(python3 - "$one10" "$camp" "$CORES" <<'PY'
+row="$(python3 - $one10 $camp "$CORES" <<'PY'
 import sys
-one10, camp, cores = float(sys.argv[1]), float(sys.argv[2]), int(sys.argv[3])
-one = one10 / 10
-ideal = 1000 * one / cores
-r = camp / ideal
-print(f"| {one:.3f} | {ideal:.1f} | {camp:.1f} | {r:.2f} | {'met' if r <= 1.25 else 'missed'} |")
+ow, oc, cw, cc, cores = map(float, sys.argv[1:6])
+ow, oc = ow / 10, oc / 10
+ideal = 1000 * ow / cores
+r = cw / ideal
+rc = cc / (1000 * oc)
+print(f"| {ow:.3f} | {oc:.3f} | {ideal:.1f} | {cw:.1f} | {cc:.1f} | {r:.2f} | {rc:.2f} | {'met' if r <= 1.25 else 'missed'} |")
 PY
 )"
 SECTION="$OUT/7.md"
@@ -44,13 +45,17 @@ SECTION="$OUT/7.md"
     echo "## 7. Monte-Carlo campaign: 1,000 runs against one run"
     echo
     echo "Machine: $CORES cores ($(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | xargs)); load average $l0 / $l1 / $l2 before / between / after."
-    echo "Command: \`bash bench/mc.sh\`: \`sagnac ${COMMON[*]}\` (release build), one run = wall time of"
+    echo "Command: \`bash bench/mc.sh\`: \`sagnac ${COMMON[*]}\` (target/$(basename "$(dirname "$BIN")")/sagnac), one run = the time of"
     echo "\`--units 10 --runs-per-unit 1\` with \`RAYON_NUM_THREADS=1\` ÷ 10, campaign = \`--units 100"
     echo "--runs-per-unit 10\` on all cores (simulate, compensate, θ at 3 times, OADEV at 1 s and 100 s, all"
     echo "four files written). Goal: campaign ≤ 1.25 × (1000 × one run) ÷ cores."
     echo
-    echo "| one run s | 1000 × one run ÷ cores s | campaign s | ratio | goal ≤ 1.25 |"
-    echo "|---|---|---|---|---|"
+    echo "Wall time is what the goal states; on the shared machine it mostly measures the other"
+    echo "processes, so the CPU columns (user + system of the process, all threads) give the"
+    echo "load-independent cost: campaign CPU ÷ (1000 × one run's CPU) is the machinery's overhead."
+    echo
+    echo "| one run wall s | one run CPU s | 1000 × one run wall ÷ cores s | campaign wall s | campaign CPU s | wall ratio (goal ≤ 1.25) | CPU ratio | goal |"
+    echo "|---|---|---|---|---|---|---|---|"
     echo "$row"
     echo
 } > "$SECTION"

@@ -168,9 +168,10 @@ impl Setup {
             .map_err(|e| format!("scene `{}`: {e}", scene.name))?;
         let end = timing.len as f64 * timing.dt;
         for &t in &id.at_s {
-            if !(t > 0.0 && (t / timing.dt).round() <= timing.len as f64) {
+            let n = (t / timing.dt).round();
+            if !(n >= 1.0 && n <= timing.len as f64) {
                 return Err(format!(
-                    "--at {t} s lies outside the run (0 s .. {end} s); shorten it or set --duration"
+                    "--at {t} s lies outside the run (one sample, {dt} s, .. {end} s); shorten it or set --duration", dt = timing.dt
                 ));
             }
         }
