@@ -15,6 +15,8 @@ if [ -z "${SAGNAC_BIN:-}" ]; then
     cargo build --release -p sagnac-cli
 fi
 BIN="${SAGNAC_BIN:-$CARGO_TARGET_DIR/release/sagnac}"
+LABEL="${SAGNAC_BIN:+the binary SAGNAC_BIN names}"
+LABEL="${LABEL:-release build}"
 OUT="$(mktemp -d /tmp/sagnac-mc-bench.XXXXXX)"
 CORES="$(nproc)"
 COMMON=(mc spec/vg910q.yaml --scene static_day --duration 1h --at 60s,10min,1h)
@@ -45,7 +47,7 @@ SECTION="$OUT/7.md"
     echo "## 7. Monte-Carlo campaign: 1,000 runs against one run"
     echo
     echo "Machine: $CORES cores ($(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | xargs)); load average $l0 / $l1 / $l2 before / between / after."
-    echo "Command: \`bash bench/mc.sh\`: \`sagnac ${COMMON[*]}\` (target/$(basename "$(dirname "$BIN")")/sagnac), one run = the time of"
+    echo "Command: \`bash bench/mc.sh\`: \`sagnac ${COMMON[*]}\` ($LABEL), one run = the time of"
     echo "\`--units 10 --runs-per-unit 1\` with \`RAYON_NUM_THREADS=1\` ÷ 10, campaign = \`--units 100"
     echo "--runs-per-unit 10\` on all cores (simulate, compensate, θ at 3 times, OADEV at 1 s and 100 s, all"
     echo "four files written). Goal: campaign ≤ 1.25 × (1000 × one run) ÷ cores."

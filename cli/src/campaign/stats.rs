@@ -117,7 +117,7 @@ pub fn metric(name: String, values: &[f64]) -> Metric {
 /// The summary of a campaign (a pure function of its rows: equal rows, equal summary).
 pub fn summary(c: &Campaign) -> Summary {
     let cols = columns(&c.identity);
-    let values: Vec<Vec<Value>> = c.rows.iter().map(|r| row_values(r)).collect();
+    let values: Vec<Vec<Value>> = c.rows.iter().map(row_values).collect();
     let mut metrics = Vec::new();
     // Columns 0..3 are unit, run, run_seed: labels, not statistics.
     for (j, col) in cols.iter().enumerate().skip(3) {
