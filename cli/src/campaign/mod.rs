@@ -13,6 +13,7 @@
 //! merge of the one shard `0/1`: the same rows through the same code give the same files.
 
 mod bands;
+mod columns;
 mod files;
 mod run;
 mod stats;
@@ -21,6 +22,7 @@ use rayon::prelude::*;
 use sagnac_runtime::model::{GyroModel, Scene, Spread};
 use serde::{Deserialize, Serialize};
 
+pub use columns::{Value, columns, row_values};
 pub use files::{CAMPAIGN_FILES, read_shard, shard_file_name, write_campaign, write_shard};
 pub use run::{Row, run_one};
 pub use stats::{Metric, Summary, summary};
@@ -171,7 +173,8 @@ impl Setup {
             let n = (t / timing.dt).round();
             if !(n >= 1.0 && n <= timing.len as f64) {
                 return Err(format!(
-                    "--at {t} s lies outside the run (one sample, {dt} s, .. {end} s); shorten it or set --duration", dt = timing.dt
+                    "--at {t} s lies outside the run (one sample, {dt} s, .. {end} s); shorten it or set --duration",
+                    dt = timing.dt
                 ));
             }
         }

@@ -3,7 +3,7 @@
 
 use serde::Serialize;
 
-use super::files::{Value, columns, row_values};
+use super::columns::{Value, columns, row_values};
 use super::{Campaign, Identity};
 
 /// The percentiles reported, %.
