@@ -96,18 +96,34 @@ fn four_shard_processes_merge_into_the_single_process_files() {
 fn bad_settings_exit_1_with_a_message() {
     let dir = tempfile::tempdir().unwrap();
     let out_dir = dir.path().join("x");
-    for (extra, want) in [
-        (vec!["--shard", "5/4"], "below the count"),
-        (vec!["--units", "0"], "--units must be at least 1"),
-        (vec!["--at", "2h"], "outside the run"),
-        (vec!["--at", "3 V"], "expected a time"),
+    for (units, shard, at, want) in [
+        ("3", "5/4", "10s", "below the count"),
+        ("0", "0/1", "10s", "--units must be at least 1"),
+        ("3", "0/1", "2h", "outside the run"),
+        ("3", "0/1", "3 V", "expected a time"),
     ] {
-        let mut args = extra.clone();
-        args.extend(["--out", s(&out_dir)]);
-        let out = mc(&args);
+        let out = sagnac()
+            .args([
+                "mc",
+                "spec/vg910q_fleet.yaml",
+                "--scene",
+                "static_hour",
+                "--duration",
+                "30s",
+                "--units",
+                units,
+                "--shard",
+                shard,
+                "--at",
+                at,
+                "--out",
+                s(&out_dir),
+            ])
+            .output()
+            .unwrap();
         let err = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(1), "{extra:?}: {err}");
-        assert!(err.contains(want), "{extra:?}: {err}");
+        assert_eq!(out.status.code(), Some(1), "{units} {shard} {at}: {err}");
+        assert!(err.contains(want), "{units} {shard} {at}: {err}");
     }
 }
 
