@@ -94,6 +94,8 @@ const CASES: &[Case] = &[
     err("profile_two_kinds", &["13:7"]),       // the second kind, the first labelled
     err("bad_csv", &["12:19", "bad_profile.csv:3:3", "bad_profile.csv:5:1"]),
     err("missing_csv", &["12:19"]),
+    // unit-to-unit spread: dimension, nominal term, sign, thermal section
+    err("spread_problems", &["11:10", "12:10", "13:13", "14:11"]),
     // several errors at once
     err("many_errors", &["7:14", "10:10", "11:5", "13:11", "16:18"]),
     // warnings only
@@ -101,6 +103,7 @@ const CASES: &[Case] = &[
     warn("warn_datasheet_arw", &["10:10"]),
     warn("warn_datasheet_bias_instability", &["11:23"]),
     warn("warn_output_data_rate", &["12:23"]),
+    warn("warn_spread_large", &["11:10"]),
 ];
 
 fn workspace() -> PathBuf {
@@ -251,9 +254,11 @@ corpus!(
     profile_two_kinds,
     bad_csv,
     missing_csv,
+    spread_problems,
     many_errors,
     warn_undersampled_filter,
     warn_datasheet_arw,
     warn_datasheet_bias_instability,
     warn_output_data_rate,
+    warn_spread_large,
 );
