@@ -109,6 +109,7 @@ fn block_means(run: &Run, cal: &Calibration, block_s: f64) -> (Vec<f64>, Vec<f64
         CompensatorParams {
             s0,
             u_max: s0 * run.model.range_rad_s,
+            delta_theta: false,
             thermal: Some((
                 ThermalCoeffs::new(th.t_ref_k, th.bias_t, th.bias_tdot, th.sf_t, th.sf_tdot),
                 th.calibrated_k,

@@ -25,6 +25,7 @@ fn params(window_blocks: usize, thermal: bool) -> CompensatorParams {
     CompensatorParams {
         s0: 0.401,
         u_max: 1.05,
+        delta_theta: false,
         thermal: thermal.then_some((th, (233.15, 333.15))),
         sf_guard: 0.05,
         tdot: TdotConfig {

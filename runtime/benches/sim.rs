@@ -46,6 +46,7 @@ fn vg910q_like(bi: bool) -> GyroModel {
             saturate: true,
             filter_hz: None,
             adc_lsb_v: None,
+            digital: None,
         },
     }
 }

@@ -32,7 +32,7 @@ pub mod calibrate;
 pub mod math;
 
 // Generated code and the compiler use these root paths (`rt::gm`, `rt::compensator`, ...).
-pub use kernel::{KernelError, compensator, gm, lag, output, poly, tdot, theory, thermal};
+pub use kernel::{KernelError, compensator, digital, gm, lag, output, poly, tdot, theory, thermal};
 // Generated code uses `rt::profile`.
 #[cfg(feature = "std")]
 pub use model::profile;

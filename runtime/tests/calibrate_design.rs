@@ -52,6 +52,7 @@ fn model(arw_deg_sqrt_h: f64) -> GyroModel {
             saturate: true,
             filter_hz: None,
             adc_lsb_v: None,
+            digital: None,
         },
     }
 }

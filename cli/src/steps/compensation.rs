@@ -10,6 +10,7 @@ use sagnac_runtime::thermal::ThermalCoeffs;
 /// The compensator of `model` (guard ε = 5 %, causal Ṫ over `window_s` 1 s blocks).
 pub fn compensator(model: &GyroModel, dt: f64, window_s: usize) -> Result<Compensator, String> {
     let s0 = model.scale_factor_v_per_rad_s;
+    let (u_max, delta_theta) = sagnac_runtime::model::output_range(model);
     let thermal = model.thermal.as_ref().map(|th| {
         (
             ThermalCoeffs::new(th.t_ref_k, th.bias_t, th.bias_tdot, th.sf_t, th.sf_tdot),
@@ -19,7 +20,8 @@ pub fn compensator(model: &GyroModel, dt: f64, window_s: usize) -> Result<Compen
     Compensator::new(
         CompensatorParams {
             s0,
-            u_max: s0.abs() * model.range_rad_s,
+            u_max,
+            delta_theta,
             thermal,
             sf_guard: 0.05,
             tdot: TdotConfig {

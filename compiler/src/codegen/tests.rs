@@ -35,6 +35,7 @@ fn bare() -> GyroModel {
             saturate: false,
             filter_hz: None,
             adc_lsb_v: None,
+            digital: None,
         },
     }
 }

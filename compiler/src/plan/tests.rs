@@ -32,6 +32,7 @@ fn model(noise: Noise) -> GyroModel {
             saturate: false,
             filter_hz: None,
             adc_lsb_v: None,
+            digital: None,
         },
     }
 }

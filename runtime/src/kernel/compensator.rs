@@ -11,6 +11,9 @@
 //! 3. `S′/S0` must lie in `[1 − ε, 1 + ε]`; otherwise it is clamped to that interval and
 //!    [`Flags::SF_GUARD`] set — never a division by ~0, ±inf or a sign flip.
 //! 4. `|u| ≥ u_max` sets [`Flags::SATURATED`]: the estimate of such a sample is not trusted.
+//!
+//! A digital gyro's counts go in as they are (S0 in counts per rad/s); a Δθ output's counts
+//! per sample are first divided by dt (`u = c / dt`, counts per second; S0 in counts per rad).
 
 use crate::kernel::error::KernelError;
 use crate::kernel::tdot::{TdotConfig, TdotEstimator};
@@ -51,8 +54,10 @@ impl Flags {
 pub struct CompensatorParams {
     /// Nominal scale factor S0, V per rad/s.
     pub s0: f64,
-    /// Output range in volts, `S0 · range`.
+    /// Output range in volts (or counts, counts per second), `S0 · range`.
     pub u_max: f64,
+    /// The input is a Δθ count per sample: `u = input / dt` before everything else.
+    pub delta_theta: bool,
     /// Thermal model and its calibrated range (min, max) in K; `None`: ω′ = u/S0.
     pub thermal: Option<(ThermalCoeffs, (f64, f64))>,
     /// Relative S′ guard ε (0.05 = 5 %).
@@ -74,6 +79,7 @@ pub struct Estimate {
 #[derive(Debug, Clone)]
 pub struct Compensator {
     p: CompensatorParams,
+    dt: f64,
     tdot: Option<TdotEstimator>,
     last_temp_k: f64,
 }
@@ -104,6 +110,7 @@ impl Compensator {
         };
         Ok(Self {
             p,
+            dt,
             tdot,
             last_temp_k,
         })
@@ -116,6 +123,11 @@ impl Compensator {
 
     /// Compensate one output sample `u_v` (V) with the measured gyro temperature (K).
     pub fn compensate(&mut self, u_v: f64, temp_measured_k: f64) -> Estimate {
+        let u_v = if self.p.delta_theta {
+            u_v / self.dt
+        } else {
+            u_v
+        };
         let mut flags = Flags::NONE;
         if !(u_v.abs() < self.p.u_max) {
             flags.insert(Flags::SATURATED);
@@ -177,6 +189,7 @@ mod tests {
         CompensatorParams {
             s0: 0.4,
             u_max: 1.05,
+            delta_theta: false,
             thermal: Some((th, (233.15, 333.15))),
             sf_guard: 0.05,
             tdot: TdotConfig {

@@ -5,6 +5,7 @@
 //! their arithmetic (order of operations, no FMA, `libm`) is part of the bit-identity contract.
 
 pub mod compensator;
+pub mod digital;
 mod error;
 pub mod gm;
 pub mod lag;

@@ -7,17 +7,20 @@
 //! Zero means "term absent" for every noise intensity.
 
 mod bias_instability;
+mod digital;
 mod from_model;
+pub use from_model::output_range;
 pub mod profile;
 mod types;
 mod validate;
 
 pub use bias_instability::{bi_correlation_times, bi_section_sigma};
+pub use digital::{MAX_DECIMATION, MAX_TAPS, decimation_factor};
 pub use types::{
-    AmbientProfile, BiGenerator, GaussMarkov, GyroModel, Noise, OutputChain, RateProfile, Scene,
-    SineComponent, Thermal, TurnOn,
+    AmbientProfile, BiGenerator, Decimation, Digital, DigitalQuantity, GaussMarkov, GyroModel,
+    Noise, OutputChain, RateProfile, Scene, SineComponent, Thermal, TurnOn,
 };
 pub use validate::{
-    MAX_AMBIENT_K, MAX_GAUSS_MARKOV_TERMS, SceneTiming, SimError, validate_scene,
+    MAX_AMBIENT_K, MAX_GAUSS_MARKOV_TERMS, SceneTiming, SimError, internal_dt, validate_scene,
     validate_simulator,
 };

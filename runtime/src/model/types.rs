@@ -91,15 +91,65 @@ pub struct Thermal {
     pub calibrated_k: (f64, f64),
 }
 
-/// The analog output chain after u = S·ω + S0·(b + n).
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// The output chain after u = S·ω + S0·(b + n).
+#[derive(Debug, Clone, PartialEq)]
 pub struct OutputChain {
     /// Clamp |u| to S0·range and flag the sample.
     pub saturate: bool,
     /// Optional first-order bandwidth filter, corner in Hz.
     pub filter_hz: Option<f64>,
-    /// Optional ADC resolution (LSB), V.
+    /// Optional ADC resolution (LSB), V (analog chain only).
     pub adc_lsb_v: Option<f64>,
+    /// `Some`: a digital output register instead of a voltage. Then S0 is in counts per
+    /// rad/s (rate output, `1/LSB`) or counts per rad (Δθ output, `1/LSB`), and `u` in
+    /// counts or counts per second.
+    pub digital: Option<Digital>,
+}
+
+/// A digital gyro's output: the register it writes, sampled at an internal rate and decimated
+/// to the output rate through an FIR filter ([`crate::kernel::digital`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Digital {
+    /// What each register sample holds.
+    pub quantity: DigitalQuantity,
+    /// Two's-complement register width; `None`: the counts are not clamped.
+    pub register_bits: Option<u32>,
+    /// Internal sampling rate, Hz; `None`: the output rate (nothing to decimate).
+    pub internal_rate_hz: Option<f64>,
+    /// The decimation filter at the internal rate; `None`: the last internal sample is taken.
+    pub decimation: Option<Decimation>,
+}
+
+/// What a digital output sample holds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DigitalQuantity {
+    /// The rate, in whole counts of the rate LSB.
+    Rate,
+    /// The angle increment over the sample, in whole counts of the angle LSB, remainder carried.
+    DeltaTheta,
+}
+
+/// A decimation filter at the internal rate, unit DC gain.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Decimation {
+    /// Mean of the last `length` internal samples.
+    MovingAverage {
+        /// Samples averaged.
+        length: u32,
+    },
+    /// A cascaded integrator-comb filter: `order` moving averages of `length` in series
+    /// (differential delay 1): `H(z) = ((1 − z^−L) / (L (1 − z^−1)))^order`.
+    Cic {
+        /// Number of integrator-comb stages.
+        order: u32,
+        /// Length of each stage, internal samples.
+        length: u32,
+    },
+    /// An FIR given by its taps, newest input first (`taps[0]` multiplies the newest sample).
+    Fir {
+        /// The taps; they sum to 1.
+        taps: Vec<f64>,
+    },
 }
 
 /// A simulation scene: what the gyro sees, for how long, how it is sampled.

@@ -6,8 +6,10 @@ use std::format;
 use std::string::String;
 
 use super::bias_instability::{bi_correlation_times, bi_section_sigma};
+use super::digital::decimation_factor;
 use super::types::{GyroModel, Scene};
 use crate::kernel::KernelError;
+use crate::kernel::digital::Register;
 use crate::kernel::gm::GmSection;
 use crate::kernel::lag::Lag;
 use crate::kernel::output::Bandwidth;
@@ -79,6 +81,8 @@ pub fn validate_simulator(model: &GyroModel, dt: f64) -> Result<(), SimError> {
             "sample period must be positive and finite, got {dt}"
         )));
     }
+    // The sensing chain runs at the internal rate: its kernels are checked at that period.
+    let (_, dt) = internal_dt(model, dt)?;
     let s0 = model.scale_factor_v_per_rad_s;
     if !(s0.is_finite() && s0 != 0.0) {
         return Err(SimError::Invalid(format!(
@@ -145,6 +149,26 @@ pub fn validate_simulator(model: &GyroModel, dt: f64) -> Result<(), SimError> {
             "ADC LSB must be positive and finite, got {lsb}"
         )));
     }
+    if let Some(d) = &out.digital {
+        if out.adc_lsb_v.is_some() {
+            return Err(SimError::Invalid(
+                "a digital output has no ADC: its LSB is the scale factor".into(),
+            ));
+        }
+        if let Some(bits) = d.register_bits {
+            Register::new(bits)?;
+        }
+        if let Some(f) = &d.decimation {
+            f.validate()?;
+        }
+        // Counts are rounded in f64: the output range must stay below 2^53 counts.
+        if !(s0.abs() * model.range_rad_s <= MAX_ADC_STEPS) {
+            return Err(SimError::Invalid(format!(
+                "the output range {:e} counts is beyond 2^53 (the LSB is too fine for f64)",
+                s0.abs() * model.range_rad_s
+            )));
+        }
+    }
     // u/LSB is rounded: finer than 2^-53 of the output range it is below f64 resolution, and
     // for tiny LSBs it overflows to ±inf.
     if let Some(lsb) = out.adc_lsb_v
@@ -156,6 +180,18 @@ pub fn validate_simulator(model: &GyroModel, dt: f64) -> Result<(), SimError> {
         )));
     }
     Ok(())
+}
+
+/// The decimation factor `R` and the internal sample period `dt / R` of a model sampled at
+/// output period `dt` (`R = 1`, `dt` itself, without a digital internal rate).
+pub fn internal_dt(model: &GyroModel, dt: f64) -> Result<(u32, f64), SimError> {
+    match &model.output.digital {
+        Some(d) => {
+            let r = decimation_factor(d, dt)?;
+            Ok((r, dt / f64::from(r)))
+        }
+        None => Ok((1, dt)),
+    }
 }
 
 /// The errors of `SceneSim::new(model, scene, seed, duration_s)` (any seed), in the same

@@ -21,6 +21,17 @@
 //!    `u_max = S0·range` ([`saturate`]; flagged, only if the model saturates), ADC rounding
 //!    ([`adc`]).
 //!
+//! # A digital output ([`crate::kernel::digital`])
+//!
+//! Steps 1–6 (without the ADC) run at the internal rate, `R` times per output sample
+//! ([`crate::model::internal_dt`]), with the true rate and the ambient temperature of the
+//! output sample held over its `R` internal samples, and `t = k_int · dt / R` for the ramp.
+//! Each internal `u` is pushed into the decimation filter ([`Fir::push`]); after the `R`-th,
+//! `y = Fir::output(taps)` (without a filter, `y` is the last internal `u`). Then the rate
+//! output is `rate_counts(y)`, the Δθ output `DeltaTheta::step(y · dt)`; then the register
+//! clamp ([`Register::clamp`]). The sample is flagged saturated when any of its internal
+//! samples or the register clamped. Temperatures are those of the last internal sample.
+//!
 //! # For generated code
 //!
 //! Build the same kernels with the same arguments (constants may be folded, but compute
@@ -38,10 +49,11 @@
 
 use std::vec::Vec;
 
+use crate::kernel::digital::{DeltaTheta, Fir, Register, rate_counts};
 use crate::kernel::lag::Lag;
 use crate::kernel::output::{Bandwidth, adc, saturate};
 use crate::kernel::thermal::{ThermalCoeffs, add};
-use crate::model::{GyroModel, validate_simulator};
+use crate::model::{DigitalQuantity, GyroModel, internal_dt, validate_simulator};
 use crate::sim::noise::{Arw, GmSum, GmTerm, Quantization, Rrw, bias_instability};
 use crate::sim::stream::{Stream, StreamSeq, TermId};
 
@@ -94,6 +106,24 @@ pub struct Terms {
 pub struct Simulator {
     core: Core,
     gens: Gens,
+    /// The digital tail, if the model has one.
+    digital: Option<DigitalTail>,
+    /// Output sample period, s.
+    dt_out: f64,
+    /// Index of the next output sample.
+    k_out: u64,
+}
+
+/// The digital output chain after the internal samples ([`crate::kernel::digital`]).
+#[derive(Debug, Clone)]
+struct DigitalTail {
+    /// Internal samples per output sample.
+    r: u32,
+    /// Decimation filter: its taps and state.
+    fir: Option<(Vec<f64>, Fir<Vec<f64>>)>,
+    /// `Some` for a Δθ output.
+    dtheta: Option<DeltaTheta>,
+    register: Option<Register>,
 }
 
 /// Everything but the random generators (so the noise source can be borrowed separately).
@@ -162,6 +192,7 @@ struct Buffers {
     gm: Vec<Vec<f64>>,
 }
 
+/// Buffered draws; each `draw` takes index `i` and moves on.
 struct BufSrc<'a> {
     b: &'a Buffers,
     i: usize,
@@ -183,6 +214,7 @@ impl NoiseSrc for BufSrc<'_> {
     #[inline(always)]
     fn draw(&mut self) -> Draws {
         let (b, i) = (self.b, self.i);
+        self.i += 1;
         Draws {
             q: b.q.as_ref().map(|v| v[i]),
             arw: b.arw.as_ref().map(|v| v[i]),
@@ -213,8 +245,10 @@ const PAR_CHUNK: usize = 1 << 14;
 
 impl Simulator {
     /// Build the simulator of `model` for one run with `seed`, sampled every `dt` seconds.
-    pub fn new(model: &GyroModel, seed: u64, dt: f64) -> Result<Self, SimError> {
-        validate_simulator(model, dt)?;
+    pub fn new(model: &GyroModel, seed: u64, dt_out: f64) -> Result<Self, SimError> {
+        validate_simulator(model, dt_out)?;
+        // Everything before the digital tail runs at the internal period.
+        let (r, dt) = internal_dt(model, dt_out)?;
         let s0 = model.scale_factor_v_per_rad_s;
         let nz = &model.noise;
 
@@ -271,7 +305,26 @@ impl Simulator {
 
         let out = &model.output;
         let filter = out.filter_hz.map(|f| Bandwidth::new(f, dt)).transpose()?;
+        let digital = match &out.digital {
+            Some(d) => Some(DigitalTail {
+                r,
+                fir: match &d.decimation {
+                    Some(f) => {
+                        let taps = f.taps();
+                        let ring = Fir::new(vec![0.0; taps.len()])?;
+                        Some((taps, ring))
+                    }
+                    None => None,
+                },
+                dtheta: (d.quantity == DigitalQuantity::DeltaTheta).then(DeltaTheta::new),
+                register: d.register_bits.map(Register::new).transpose()?,
+            }),
+            None => None,
+        };
         Ok(Self {
+            digital,
+            dt_out,
+            k_out: 0,
             core: Core {
                 dt,
                 k: 0,
@@ -291,12 +344,17 @@ impl Simulator {
 
     /// Sample period, s.
     pub fn dt(&self) -> f64 {
-        self.core.dt
+        self.dt_out
     }
 
     /// Index of the next sample.
     pub fn index(&self) -> u64 {
-        self.core.k
+        self.k_out
+    }
+
+    /// Internal samples per output sample (1 without a digital internal rate).
+    pub fn decimation(&self) -> u32 {
+        self.digital.as_ref().map_or(1, |d| d.r)
     }
 
     /// Output range `S0·range`, V.
@@ -315,7 +373,11 @@ impl Simulator {
     /// Simulate one sample.
     #[inline]
     pub fn step(&mut self, rate_true_rad_s: f64, temp_ambient_k: f64) -> Output {
-        self.core.advance::<false, _>(
+        self.k_out += 1;
+        sample::<false, _>(
+            &mut self.core,
+            self.digital.as_mut(),
+            self.dt_out,
             &mut self.gens,
             rate_true_rad_s,
             temp_ambient_k,
@@ -326,7 +388,11 @@ impl Simulator {
     /// Simulate one sample and report each term's contribution.
     pub fn step_terms(&mut self, rate_true_rad_s: f64, temp_ambient_k: f64) -> (Output, Terms) {
         let mut terms = Terms::default();
-        let out = self.core.advance::<true, _>(
+        self.k_out += 1;
+        let out = sample::<true, _>(
+            &mut self.core,
+            self.digital.as_mut(),
+            self.dt_out,
             &mut self.gens,
             rate_true_rad_s,
             temp_ambient_k,
@@ -346,9 +412,16 @@ impl Simulator {
         check_batch(rate, temp_ambient_k, out)?;
         let mut scratch = Terms::default();
         for ((o, &w), &te) in out.iter_mut().zip(rate).zip(temp_ambient_k) {
-            *o = self
-                .core
-                .advance::<false, _>(&mut self.gens, w, te, &mut scratch);
+            self.k_out += 1;
+            *o = sample::<false, _>(
+                &mut self.core,
+                self.digital.as_mut(),
+                self.dt_out,
+                &mut self.gens,
+                w,
+                te,
+                &mut scratch,
+            );
         }
         Ok(())
     }
@@ -367,23 +440,29 @@ impl Simulator {
         check_batch(rate, temp_ambient_k, out)?;
         let threads = threads.max(1);
         let chunk = PAR_CHUNK.min(out.len());
+        // Each output sample draws R internal samples of every unit.
+        let r = self.decimation() as usize;
+        let draws = chunk * r;
         let g = &self.gens;
         let mut bufs = Buffers {
-            q: g.q.as_ref().map(|_| vec![0.0; chunk]),
-            arw: g.n.as_ref().map(|_| vec![0.0; chunk]),
-            rrw: g.rrw.as_ref().map(|_| vec![0.0; chunk]),
-            bi: vec![vec![0.0; chunk]; g.bi.as_ref().map_or(0, |s| s.terms.len())],
-            gm: vec![vec![0.0; chunk]; g.gm.as_ref().map_or(0, |s| s.terms.len())],
+            q: g.q.as_ref().map(|_| vec![0.0; draws]),
+            arw: g.n.as_ref().map(|_| vec![0.0; draws]),
+            rrw: g.rrw.as_ref().map(|_| vec![0.0; draws]),
+            bi: vec![vec![0.0; draws]; g.bi.as_ref().map_or(0, |s| s.terms.len())],
+            gm: vec![vec![0.0; draws]; g.gm.as_ref().map_or(0, |s| s.terms.len())],
         };
         let mut scratch = Terms::default();
         let mut start = 0;
         while start < out.len() {
             let n = chunk.min(out.len() - start);
-            generate(&mut self.gens, &mut bufs, n, threads);
-            for i in 0..n {
-                let j = start + i;
-                let mut src = BufSrc { b: &bufs, i };
-                out[j] = self.core.advance::<false, _>(
+            generate(&mut self.gens, &mut bufs, n * r, threads);
+            let mut src = BufSrc { b: &bufs, i: 0 };
+            for j in start..start + n {
+                self.k_out += 1;
+                out[j] = sample::<false, _>(
+                    &mut self.core,
+                    self.digital.as_mut(),
+                    self.dt_out,
                     &mut src,
                     rate[j],
                     temp_ambient_k[j],
@@ -457,6 +536,49 @@ fn generate(gens: &mut Gens, bufs: &mut Buffers, n: usize, threads: usize) {
             run(g);
         }
     });
+}
+
+/// One output sample: the internal samples and the digital tail, or one analog sample.
+#[inline(always)]
+fn sample<const TERMS: bool, S: NoiseSrc>(
+    core: &mut Core,
+    digital: Option<&mut DigitalTail>,
+    dt_out: f64,
+    src: &mut S,
+    omega: f64,
+    te: f64,
+    terms: &mut Terms,
+) -> Output {
+    let Some(d) = digital else {
+        return core.advance::<TERMS, S>(src, omega, te, terms);
+    };
+    let mut o = Output::default();
+    let mut saturated = false;
+    for _ in 0..d.r {
+        o = core.advance::<TERMS, S>(src, omega, te, terms);
+        saturated |= o.saturated;
+        if let Some((_, fir)) = &mut d.fir {
+            fir.push(o.u_v);
+        }
+    }
+    let y = match &d.fir {
+        Some((taps, fir)) => fir.output(taps),
+        None => o.u_v,
+    };
+    let mut c = match &mut d.dtheta {
+        Some(q) => q.step(y * dt_out),
+        None => rate_counts(y),
+    };
+    if let Some(reg) = &d.register {
+        let clamped;
+        (c, clamped) = reg.clamp(c);
+        saturated |= clamped;
+    }
+    Output {
+        u_v: c,
+        saturated,
+        ..o
+    }
 }
 
 /// Add a present noise term to the running sum `n` (and report it when `TERMS`).

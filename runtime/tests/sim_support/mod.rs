@@ -131,6 +131,7 @@ pub fn bare_model() -> GyroModel {
             saturate: false,
             filter_hz: None,
             adc_lsb_v: None,
+            digital: None,
         },
     }
 }
