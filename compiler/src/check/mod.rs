@@ -5,6 +5,7 @@
 //! need the whole model (scale-factor excursion, datasheet vs model, sampling vs bandwidth).
 
 mod csv;
+mod output;
 mod reader;
 mod rules;
 mod runs;
@@ -96,6 +97,7 @@ fn check_root(ctx: &mut Ctx, root: &Node, base_dir: &Path) -> Option<Ir> {
         return None;
     }
     let top = Fields::read(ctx, root, "", 0..0, TOP_KEYS)?;
+    let digital = output::peek_digital(root);
     let version = format_version(ctx, &top);
     let gyro = top
         .req(ctx, "gyro", "VG910Q")
@@ -109,10 +111,18 @@ fn check_root(ctx: &mut Ctx, root: &Node, base_dir: &Path) -> Option<Ir> {
             "datasheet",
             "{range: 150 deg/s, scale_factor: 7 mV/(deg/s)}",
         )
-        .and_then(|n| check_datasheet(ctx, n, top.key_span("datasheet")));
+        .and_then(|n| check_datasheet(ctx, n, top.key_span("datasheet"), digital));
     let model = top
         .req(ctx, "model", "{noise: {arw: 0.04 deg/sqrt(h)}}")
         .and_then(|n| check_model(ctx, n, top.key_span("model"), datasheet.as_ref()));
+    // A digital gyro's scale factor is 1/LSB (datasheet and model must agree).
+    let mut datasheet = datasheet;
+    if let (Some(ds), Some(Some(d))) = (
+        datasheet.as_mut(),
+        model.as_ref().map(|m| m.output.digital.as_ref()),
+    ) {
+        output::digital_scale_factor(ctx, ds, d);
+    }
     let scenes = match (top.opt("scenes"), &model) {
         (Some(n), Some(m)) => scenes::check_scenes(ctx, n, top.key_span("scenes"), base_dir, m),
         (Some(n), None) => {
@@ -214,10 +224,30 @@ const SF_STABILITY: Expect = Expect::new("scale-factor stability", "1", "0.1 %",
 pub(crate) const TEMPERATURE_RANGE: Expect =
     Expect::new("temperature range", "K", "-40 degC .. 60 degC", Sign::Pos);
 
-fn check_datasheet(ctx: &mut Ctx, node: &Node, owner: std::ops::Range<usize>) -> Option<Datasheet> {
+/// `digital`: the model has a digital output (`Some(true)`: Δθ), whose scale factor is optional
+/// here (1/LSB) and counts per rate if given; a Δθ register's is its angle LSB alone.
+fn check_datasheet(
+    ctx: &mut Ctx,
+    node: &Node,
+    owner: std::ops::Range<usize>,
+    digital: Option<bool>,
+) -> Option<Datasheet> {
     let f = Fields::read(ctx, node, "datasheet", owner, DATASHEET_KEYS)?;
     let range = req_q(ctx, &f, "range", &RATE_RANGE);
-    let scale_factor = req_q(ctx, &f, "scale_factor", &SCALE_FACTOR);
+    // NaN stands for "from the LSB" until the model is read (`output::digital_scale_factor`).
+    let from_lsb = || Some(Quantity::default_value(f64::NAN));
+    let scale_factor = match (digital, f.opt("scale_factor")) {
+        (None, _) => req_q(ctx, &f, "scale_factor", &SCALE_FACTOR),
+        (Some(_), None) => from_lsb(),
+        (Some(false), Some(n)) => quantity(ctx, n, "datasheet.scale_factor", &output::COUNTS_PER_RATE),
+        (Some(true), Some(n)) => {
+            ctx.error(
+                n.span.clone(),
+                "a Δθ output's scale factor is its angle LSB: give `model.output.digital.lsb` only",
+            );
+            None
+        }
+    };
     let mut ok = true;
     let mut opt = |ctx: &mut Ctx, key: &str, ex: &Expect| match f.opt(key) {
         Some(n) => {
@@ -295,11 +325,12 @@ fn check_model(
         None => Some(None),
     };
     let output = match f.opt("output") {
-        Some(n) => check_output(ctx, n, f.key_span("output"), ds),
+        Some(n) => output::check_output(ctx, n, f.key_span("output"), ds),
         None => Some(Output {
             saturation: true,
             adc_resolution: None,
             filter: None,
+            digital: None,
         }),
     };
     Some(Model {
@@ -334,6 +365,7 @@ fn dummy_model() -> Model {
             saturation: true,
             adc_resolution: None,
             filter: None,
+            digital: None,
         },
     }
 }
@@ -618,72 +650,6 @@ fn check_thermal(ctx: &mut Ctx, node: &Node, owner: std::ops::Range<usize>) -> O
         bias_tdot: bias_tdot?,
         sf_t: sf_t?,
         sf_tdot: sf_tdot?,
-    })
-}
-
-const ADC: Expect = Expect::new("ADC resolution", "V", "0.1 mV", Sign::Pos);
-const FILTER: Expect = Expect::new("filter bandwidth", "Hz", "450 Hz", Sign::Pos);
-
-fn check_output(
-    ctx: &mut Ctx,
-    node: &Node,
-    owner: std::ops::Range<usize>,
-    ds: Option<&Datasheet>,
-) -> Option<Output> {
-    let f = Fields::read(
-        ctx,
-        node,
-        "model.output",
-        owner,
-        &["saturation", "adc_resolution", "filter"],
-    )?;
-    let saturation = match f.opt("saturation") {
-        None => Some(true),
-        Some(Node {
-            kind: Kind::Bool(b),
-            ..
-        }) => Some(*b),
-        Some(n) => {
-            ctx.wrong_type(n, "model.output.saturation", "`true` or `false`");
-            None
-        }
-    };
-    let adc = opt_q(ctx, &f, "adc_resolution", &ADC);
-    let filter = match f.opt("filter") {
-        None => Ok(None),
-        Some(Node {
-            kind: Kind::Bool(false),
-            ..
-        }) => Ok(None),
-        Some(
-            n @ Node {
-                kind: Kind::Str(s), ..
-            },
-        ) if s.trim() == "datasheet" => match ds.and_then(|d| d.bandwidth.as_ref()) {
-            Some(bw) => Ok(Some(Quantity {
-                si: bw.si,
-                span: n.span.clone(),
-                text: format!("datasheet ({})", bw.text),
-            })),
-            None if ds.is_none() => Err(()),
-            None => {
-                ctx.error(
-                    n.span.clone(),
-                    "`filter: datasheet` needs `datasheet.bandwidth`, which is not given",
-                )
-                .help
-                .push("add `bandwidth: 450 Hz` to the datasheet, or give the corner here".into());
-                Err(())
-            }
-        },
-        Some(n) => quantity(ctx, n, "model.output.filter", &FILTER)
-            .map(Some)
-            .ok_or(()),
-    };
-    Some(Output {
-        saturation: saturation?,
-        adc_resolution: adc.ok()?,
-        filter: filter.ok()?,
     })
 }
 

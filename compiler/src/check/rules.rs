@@ -162,8 +162,44 @@ fn datasheet_vs_model(ctx: &mut Ctx, ir: &Ir) {
 
 fn scenes(ctx: &mut Ctx, ir: &Ir) {
     let range = ir.datasheet.range.si;
+    let digital = ir.model.output.digital.as_ref();
+    // A digital gyro samples its filter at the internal rate and decimates to the output rate
+    // through its (exactly modelled) decimation filter: the analog filter is checked against
+    // the internal rate, once, and the output rate only needs a decimation filter.
+    let internal = digital.and_then(|d| d.internal_rate.as_ref());
+    if let (Some(fs), Some(filter)) = (internal, &ir.model.output.filter)
+        && fs.si < 2.0 * filter.si
+    {
+        ctx.warning(
+            fs.span.clone(),
+            format!(
+                "the internal sampling rate {} is below twice the output filter's bandwidth: 2 × {} Hz = {} Hz",
+                fs.text,
+                filter.si,
+                2.0 * filter.si
+            ),
+        )
+        .notes
+        .push("the internal samples alias; raise the internal rate or lower the filter".into());
+    }
     for s in &ir.scenes {
-        if let Some(filter) = &ir.model.output.filter
+        if let Some(fs) = internal
+            && digital.is_some_and(|d| d.decimation.is_none())
+            && s.sample_rate.si < fs.si * (1.0 - 1e-9)
+        {
+            ctx.warning(
+                s.sample_rate.span.clone(),
+                format!(
+                    "scene `{}` takes every {}-th internal sample without a decimation filter: the output aliases",
+                    s.name,
+                    (fs.si / s.sample_rate.si).round()
+                ),
+            )
+            .notes
+            .push("add `decimation: {moving_average: N}` (or `cic`, `fir`) to `model.output.digital`".into());
+        }
+        if internal.is_none()
+            && let Some(filter) = &ir.model.output.filter
             && s.sample_rate.si < 2.0 * filter.si
         {
             ctx.warning(

@@ -7,6 +7,7 @@ use sagnac_runtime::model::Scene;
 
 use super::docs::{self, Docs};
 use super::parts::{Parts, l};
+use super::sim::DigitalGen;
 use super::profile;
 
 fn turn_on_accessor(p: &Parts) -> TokenStream {
@@ -32,7 +33,12 @@ fn turn_on_accessor(p: &Parts) -> TokenStream {
 
 /// Without a scene: `new(seed, dt_s)`, `step(rate, temp)`, `fill`.
 // Long: one `quote!` template of generated code, kept whole so it reads as the emitted API.
-pub(super) fn free_items(p: &Parts, head: Vec<TokenStream>, needs_t: bool) -> TokenStream {
+pub(super) fn free_items(
+    p: &Parts,
+    head: Vec<TokenStream>,
+    needs_t: bool,
+    dig: Option<&DigitalGen>,
+) -> TokenStream {
     let fields = &p.fields;
     let names = &p.field_names;
     let init = &p.init;
@@ -66,10 +72,48 @@ pub(super) fn free_items(p: &Parts, head: Vec<TokenStream>, needs_t: bool) -> To
     };
     let turn_on = turn_on_accessor(p);
     let free_types = free_types();
+    let d = digital_pieces(dig, needs_t);
+    let (d_statics, d_fields, d_inits, d_methods) = (&d.statics, &d.fields, &d.inits, &d.methods);
+    let (prelude, dt_field) = match dig {
+        Some(g) => (g.prelude.clone(), quote!(dt_s: dt_out_s,)),
+        None => (TokenStream::new(), quote!(dt_s,)),
+    };
+    let step_body = match dig {
+        Some(g) => {
+            let body = internal_loop(g, true);
+            quote! {
+                self.k += 1;
+                #body
+                Output {
+                    u_v: u,
+                    temp_gyro_k,
+                    tdot_k_s,
+                    saturated,
+                }
+            }
+        }
+        None => quote! {
+            #t
+            self.k += 1;
+            #(#step)*
+            Output {
+                u_v: u,
+                temp_gyro_k,
+                tdot_k_s,
+                saturated,
+            }
+        },
+    };
+    let internal = match dig {
+        Some(g) => internal_method(p, g, needs_t, true),
+        None => TokenStream::new(),
+    };
     quote! {
         #free_types
 
         #coeff_struct
+
+        #d_statics
 
         #(#head)*
         #[derive(Debug, Clone)]
@@ -80,6 +124,7 @@ pub(super) fn free_items(p: &Parts, head: Vec<TokenStream>, needs_t: bool) -> To
             k: u64,
             #coeff_field
             #(#fields)*
+            #d_fields
         }
 
         impl Simulator {
@@ -101,12 +146,14 @@ pub(super) fn free_items(p: &Parts, head: Vec<TokenStream>, needs_t: bool) -> To
                 if !(dt_s > 0.0 && dt_s.is_finite()) {
                     return Err(rt::KernelError::NotPositive("sample period dt"));
                 }
+                #prelude
                 #(#init)*
                 Ok(Self {
-                    dt_s,
+                    #dt_field
                     k: 0,
                     #coeff_init
                     #(#names,)*
+                    #d_inits
                 })
             }
 
@@ -125,16 +172,11 @@ pub(super) fn free_items(p: &Parts, head: Vec<TokenStream>, needs_t: bool) -> To
             /// Simulate one sample from the true rate (rad/s) and the ambient temperature (K).
             #[inline]
             pub fn step(&mut self, rate_true_rad_s: f64, temp_ambient_k: f64) -> Output {
-                #t
-                self.k += 1;
-                #(#step)*
-                Output {
-                    u_v: u,
-                    temp_gyro_k,
-                    tdot_k_s,
-                    saturated,
-                }
+                #step_body
             }
+
+            #internal
+            #d_methods
 
             /// Batch form of [`Simulator::step`]: `out[i]` from `rate_true_rad_s[i]` and
             /// `temp_ambient_k[i]`; identical to calling `step` per sample.
@@ -170,6 +212,7 @@ pub(super) fn scene_items(
     docs: &Docs,
     head: Vec<TokenStream>,
     samples: u64,
+    (dig, needs_t): (Option<&DigitalGen>, bool),
 ) -> TokenStream {
     let fields = &p.fields;
     let names = &p.field_names;
@@ -198,7 +241,15 @@ pub(super) fn scene_items(
     );
     let turn_on = turn_on_accessor(p);
     let sample_type = sample_type();
+    let d = digital_pieces(dig, needs_t);
+    let (d_statics, d_fields, d_inits) = (&d.statics, &d.fields, &d.inits);
+    let (body, internal) = match dig {
+        Some(g) => (internal_loop(g, false), internal_method(p, g, needs_t, false)),
+        None => (quote!(#(#step)*), TokenStream::new()),
+    };
     quote! {
+        #d_statics
+
         #[doc = #dt_doc]
         pub const DT_S: f64 = #dtl;
         #[doc = #n_doc]
@@ -227,6 +278,7 @@ pub(super) fn scene_items(
                 #cursors: usize,
             )*
             #(#fields)*
+            #d_fields
         }
 
         impl Default for Simulator {
@@ -244,6 +296,7 @@ pub(super) fn scene_items(
                     k: 0,
                     #(#cursors: 0,)*
                     #(#names,)*
+                    #d_inits
                 }
             }
 
@@ -271,7 +324,7 @@ pub(super) fn scene_items(
                 self.k += 1;
                 let rate_true_rad_s = #rate_expr;
                 let temp_ambient_k = #ambient_expr;
-                #(#step)*
+                #body
                 Sample {
                     t_s: t,
                     rate_true_rad_s,
@@ -281,6 +334,8 @@ pub(super) fn scene_items(
                     saturated,
                 }
             }
+
+            #internal
 
             /// Fill `buf` with the next samples, up to the end of the scene; returns how many
             /// were written (0 at the end).
@@ -313,6 +368,108 @@ pub(super) fn scene_items(
         }
 
         impl ExactSizeIterator for Simulator {}
+    }
+}
+
+/// The digital tail's module items, state fields and initialisers (empty for an analog model).
+struct DigitalPieces {
+    statics: TokenStream,
+    fields: TokenStream,
+    inits: TokenStream,
+    methods: TokenStream,
+}
+
+fn digital_pieces(dig: Option<&DigitalGen>, needs_t: bool) -> DigitalPieces {
+    let Some(g) = dig else {
+        return DigitalPieces {
+            statics: TokenStream::new(),
+            fields: TokenStream::new(),
+            inits: TokenStream::new(),
+            methods: TokenStream::new(),
+        };
+    };
+    let (f, i) = (&g.fields, &g.inits);
+    let (ki_field, ki_init) = if needs_t {
+        (
+            quote! {
+                /// Index of the next internal sample (its time is `ki · dt / R`).
+                ki: u64,
+            },
+            quote!(ki: 0,),
+        )
+    } else {
+        (TokenStream::new(), TokenStream::new())
+    };
+    DigitalPieces {
+        statics: g.statics.clone(),
+        fields: quote!(#ki_field #(#f)*),
+        inits: quote!(#ki_init #(#i)*),
+        methods: TokenStream::new(),
+    }
+}
+
+/// The `R` internal samples of an output sample and the digital tail: binds `u` (the
+/// register count), `saturated`, `temp_gyro_k` (and `tdot_k_s` without a scene).
+fn internal_loop(g: &DigitalGen, with_tdot: bool) -> TokenStream {
+    let (r, push, tail) = (&g.r, &g.push, &g.tail);
+    let (last0, bind, keep, out) = if with_tdot {
+        (
+            quote!((0.0, 0.0, 0.0)),
+            quote!(let (u, sat, temp_gyro_k, tdot_k_s) = self.internal(rate_true_rad_s, temp_ambient_k);),
+            quote!((u, temp_gyro_k, tdot_k_s)),
+            quote!(let (u, temp_gyro_k, tdot_k_s) = last;),
+        )
+    } else {
+        (
+            quote!((0.0, 0.0)),
+            quote!(let (u, sat, temp_gyro_k) = self.internal(rate_true_rad_s, temp_ambient_k);),
+            quote!((u, temp_gyro_k)),
+            quote!(let (u, temp_gyro_k) = last;),
+        )
+    };
+    quote! {
+        // R internal samples, then the decimation filter and the register.
+        let mut saturated = false;
+        let mut last = #last0;
+        for _ in 0..#r {
+            #bind
+            saturated |= sat;
+            #push
+            last = #keep;
+        }
+        #out
+        #tail
+    }
+}
+
+/// `fn internal`: one internal sample of the analog stages (steps 1–6).
+fn internal_method(p: &Parts, g: &DigitalGen, needs_t: bool, with_tdot: bool) -> TokenStream {
+    let step = &p.step;
+    let dti = &g.dt_int;
+    let t = if needs_t {
+        quote! {
+            let t = self.ki as f64 * #dti;
+            self.ki += 1;
+        }
+    } else {
+        TokenStream::new()
+    };
+    let (ty, ret) = if with_tdot {
+        (
+            quote!((f64, bool, f64, f64)),
+            quote!((u, saturated, temp_gyro_k, tdot_k_s)),
+        )
+    } else {
+        (quote!((f64, bool, f64)), quote!((u, saturated, temp_gyro_k)))
+    };
+    quote! {
+        /// One internal sample: (u before the register, saturated, T, and Ṫ without a scene).
+        #[inline(always)]
+        fn internal(&mut self, rate_true_rad_s: f64, temp_ambient_k: f64) -> #ty {
+            #t
+            #(#step)*
+            #ret
+        }
     }
 }
 

@@ -292,6 +292,12 @@ fn items(g: Gen, params: &CompensatorParams, f32: bool) -> TokenStream {
     let fl = if f32 { quote!(f32) } else { quote!(f64) };
     let prec = if f32 { "f32" } else { "f64" };
     let u_max = lit::float(params.u_max, f32);
+    // A Δθ register's count per sample, as counts per second (the runtime's `u / dt`).
+    let per_second = match (params.delta_theta, f32) {
+        (false, _) => TokenStream::new(),
+        (true, false) => quote!(let u_v = u_v / self.dt_s;),
+        (true, true) => quote!(let u_v = u_v / (self.dt_s as f32);),
+    };
     if ctor.is_empty() {
         ctor.push(quote! {
             if !(dt_s > 0.0 && dt_s.is_finite()) {
@@ -353,6 +359,7 @@ fn items(g: Gen, params: &CompensatorParams, f32: bool) -> TokenStream {
             #[doc = #u_doc]
             #[inline]
             pub fn compensate(&mut self, u_v: #fl, temp_measured_k: #fl) -> Estimate {
+                #per_second
                 let mut flags = Flags::NONE;
                 if !(u_v.abs() < #u_max) {
                     flags.insert(Flags::SATURATED);

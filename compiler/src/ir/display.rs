@@ -96,7 +96,7 @@ impl fmt::Display for Ir {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let mut o = Out { s: String::new() };
         o.header(self);
-        o.datasheet(&self.datasheet);
+        o.datasheet(&self.datasheet, self.model.output.digital.as_ref().map(|d| d.quantity));
         o.model(&self.model);
         for s in &self.scenes {
             o.scene(s);
@@ -122,11 +122,16 @@ impl Out {
         o.line(0, &format!("files_read [{}]", files.join(", ")));
     }
 
-    fn datasheet(&mut self, d: &Datasheet) {
+    fn datasheet(&mut self, d: &Datasheet, self_digital: Option<crate::ir::DigitalQuantity>) {
         let o = self;
         o.line(0, "datasheet");
         o.q(1, "range", &d.range, "rad/s");
-        o.q(1, "scale_factor", &d.scale_factor, "V/(rad/s)");
+        let sf_unit = match self_digital {
+            None => "V/(rad/s)",
+            Some(crate::ir::DigitalQuantity::Rate) => "counts/(rad/s)",
+            Some(crate::ir::DigitalQuantity::DeltaTheta) => "counts/rad",
+        };
+        o.q(1, "scale_factor", &d.scale_factor, sf_unit);
         o.oq(1, "bandwidth", &d.bandwidth, "Hz");
         o.oq(1, "arw", &d.arw, "rad/√s");
         o.oq(1, "bias_drift", &d.bias_drift, "rad/s");
@@ -184,6 +189,23 @@ impl Out {
         o.line(2, &format!("saturation = {}", m.output.saturation));
         o.oq(2, "adc_resolution", &m.output.adc_resolution, "V");
         o.oq(2, "filter", &m.output.filter, "Hz");
+        // Printed only when written, so analog specs print as before.
+        if let Some(d) = &m.output.digital {
+            let (what, unit) = match d.quantity {
+                crate::ir::DigitalQuantity::Rate => ("rate", "rad/s"),
+                crate::ir::DigitalQuantity::DeltaTheta => ("delta_theta", "rad"),
+            };
+            o.line(2, "digital");
+            o.line(3, &format!("quantity = {what}"));
+            o.q(3, "lsb", &d.lsb, unit);
+            if let Some(b) = d.register_bits {
+                o.line(3, &format!("register_bits = {b}"));
+            }
+            o.oq(3, "internal_rate", &d.internal_rate, "Hz");
+            if let Some((f, _, text)) = &d.decimation {
+                o.line(3, &format!("decimation = {f:?}  # {text}"));
+            }
+        }
     }
 
     fn scene(&mut self, s: &Scene) {

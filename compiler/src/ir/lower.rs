@@ -80,6 +80,15 @@ impl Ir {
                 saturate: m.output.saturation,
                 filter_hz: m.output.filter.as_ref().map(|f| f.si),
                 adc_lsb_v: m.output.adc_resolution.as_ref().map(|a| a.si),
+                digital: m.output.digital.as_ref().map(|d| rt::Digital {
+                    quantity: match d.quantity {
+                        super::DigitalQuantity::Rate => rt::DigitalQuantity::Rate,
+                        super::DigitalQuantity::DeltaTheta => rt::DigitalQuantity::DeltaTheta,
+                    },
+                    register_bits: d.register_bits,
+                    internal_rate_hz: d.internal_rate.as_ref().map(|q| q.si),
+                    decimation: d.decimation.as_ref().map(|(f, _, _)| f.clone()),
+                }),
             },
         }
     }

@@ -193,7 +193,7 @@ pub struct Thermal {
     pub sf_tdot: Poly,
 }
 
-/// The output chain: filter, saturation, ADC.
+/// The output chain: filter, saturation, ADC or digital register.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Output {
     /// The output clamps at ±S0·range.
@@ -202,6 +202,32 @@ pub struct Output {
     pub adc_resolution: Option<Quantity>,
     /// Bandwidth-filter corner, Hz (`datasheet` resolved to the datasheet bandwidth).
     pub filter: Option<Quantity>,
+    /// A digital register instead of a voltage (then S0 = 1/LSB).
+    pub digital: Option<DigitalOutput>,
+}
+
+/// What a digital output register holds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DigitalQuantity {
+    /// The rate, in counts of a rate LSB.
+    Rate,
+    /// The angle increment per sample, in counts of an angle LSB (remainder carried).
+    DeltaTheta,
+}
+
+/// `model.output.digital`: the register, its LSB and the decimation to the output rate.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DigitalOutput {
+    /// Rate or Δθ register.
+    pub quantity: DigitalQuantity,
+    /// One count: rad/s (rate) or rad (Δθ).
+    pub lsb: Quantity,
+    /// Two's-complement register width.
+    pub register_bits: Option<u32>,
+    /// Internal sampling rate, Hz.
+    pub internal_rate: Option<Quantity>,
+    /// The decimation filter, its span and source text.
+    pub decimation: Option<(sagnac_runtime::model::Decimation, Range<usize>, String)>,
 }
 
 /// A built-in scene: a rate and an ambient-temperature profile over a duration.

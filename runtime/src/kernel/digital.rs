@@ -59,6 +59,25 @@ impl Register {
     }
 }
 
+/// Largest decimation factor (internal samples per output sample).
+pub const MAX_DECIMATION: u32 = 1 << 20;
+
+/// Internal samples per output sample: `internal_rate_hz · dt`, which must be a whole number
+/// (within 1e-9 relative) in `1 ..= MAX_DECIMATION`. Generated code calls this for a run-time dt.
+pub fn decimation_factor(internal_rate_hz: f64, dt: f64) -> Result<u32, KernelError> {
+    if !(internal_rate_hz > 0.0 && internal_rate_hz.is_finite()) {
+        return Err(KernelError::NotPositive("internal sampling rate"));
+    }
+    let x = internal_rate_hz * dt;
+    let r = libm::round(x);
+    if !(r >= 1.0 && r <= MAX_DECIMATION as f64 && libm::fabs(x - r) <= 1e-9 * r) {
+        return Err(KernelError::OutOfRange(
+            "the output rate must be the internal sampling rate divided by a whole number",
+        ));
+    }
+    Ok(r as u32)
+}
+
 /// The rate quantization: the nearest whole count (ties away from zero).
 #[inline(always)]
 pub fn rate_counts(u: f64) -> f64 {

@@ -12,11 +12,7 @@ use super::validate::SimError;
 /// Most taps a decimation filter may have (each costs a multiply-add per output sample).
 pub const MAX_TAPS: usize = 1 << 16;
 
-/// Largest decimation factor (internal samples per output sample).
-pub const MAX_DECIMATION: u32 = 1 << 20;
-
-/// Relative tolerance of `internal_rate · dt` being a whole number.
-const WHOLE_TOL: f64 = 1e-9;
+pub use crate::kernel::digital::MAX_DECIMATION;
 
 impl Decimation {
     /// The filter's taps, newest input first, summing to 1.
@@ -109,21 +105,12 @@ pub fn decimation_factor(d: &Digital, dt: f64) -> Result<u32, SimError> {
     let Some(fs) = d.internal_rate_hz else {
         return Ok(1);
     };
-    if !(fs > 0.0 && fs.is_finite()) {
-        return Err(SimError::Invalid(format!(
-            "internal sampling rate must be positive and finite, got {fs} Hz"
-        )));
-    }
-    let x = fs * dt;
-    let r = x.round();
-    if !(r >= 1.0 && r <= f64::from(MAX_DECIMATION) && (x - r).abs() <= WHOLE_TOL * r) {
-        return Err(SimError::Invalid(format!(
-            "the output rate {} Hz must be the internal rate {fs} Hz divided by a whole number \
-             1 ..= {MAX_DECIMATION} (here {x})",
+    crate::kernel::digital::decimation_factor(fs, dt).map_err(|e| {
+        SimError::Invalid(format!(
+            "{e}: {} Hz is not {fs} Hz divided by a whole number 1 ..= {MAX_DECIMATION}",
             1.0 / dt
-        )));
-    }
-    Ok(r as u32)
+        ))
+    })
 }
 
 #[cfg(test)]

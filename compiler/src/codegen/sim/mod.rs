@@ -17,9 +17,12 @@ use crate::codegen::docs::{Docs, attrs};
 use crate::codegen::parts::{Dt, Parts, Stage, kerr};
 
 mod bias;
+mod digital;
 mod noise;
 mod output;
 mod thermal;
+
+pub(crate) use digital::DigitalGen;
 
 /// The simulator items of the module.
 pub(super) fn simulator(
@@ -36,9 +39,26 @@ pub(super) fn simulator(
             (Dt::Known(timing.dt), timing.len)
         }
         None => {
-            validate_simulator(model, 1.0).map_err(kerr)?;
+            // A digital model is tried at its internal period (R = 1), as `check` does.
+            let probe = model
+                .output
+                .digital
+                .as_ref()
+                .and_then(|d| d.internal_rate_hz)
+                .map_or(1.0, |f| 1.0 / f);
+            validate_simulator(model, probe).map_err(kerr)?;
             (Dt::Runtime, 0)
         }
+    };
+    let rt_ts = rt;
+    let dig = digital::digital(rt_ts, model, dt)?;
+    // The analog stages run at the internal period of a digital model.
+    let stage_dt = match (dt, &model.output.digital) {
+        (Dt::Known(dt), Some(d)) => {
+            let r = sagnac_runtime::model::decimation_factor(d, dt).map_err(kerr)?;
+            Dt::Known(dt / f64::from(r))
+        }
+        (dt, _) => dt,
     };
     let mut p = Parts::default();
     let s0 = model.scale_factor_v_per_rad_s;
@@ -65,7 +85,11 @@ pub(super) fn simulator(
     let needs_tdot = tdot_in_model || scene.is_none();
 
     // 1. thermal
-    let stage = Stage { rt, dt, docs };
+    let stage = Stage {
+        rt,
+        dt: stage_dt,
+        docs,
+    };
     thermal::thermal(&mut p, stage, th, (needs_tdot, needs_dtk))?;
     // 2. noise, in the runtime's fold order
     let needs_t = noise::noise(&mut p, stage, nz)?;
@@ -103,10 +127,22 @@ pub(super) fn simulator(
         head.push("- none: the output is S0·ω".to_owned());
     }
     head.extend(p.term_docs.iter().map(|d| format!("- {d}")));
+    if let Some(g) = &dig {
+        head.extend(g.docs.iter().map(|d| format!("- {d}")));
+    }
     let head = attrs(&head);
 
     match (scene, dt) {
-        (Some(s), Dt::Known(dt)) => Ok(scene_items(rt, &p, s, dt, docs, head, samples)),
-        _ => Ok(free_items(&p, head, needs_t)),
+        (Some(s), Dt::Known(dt)) => Ok(scene_items(
+            rt,
+            &p,
+            s,
+            dt,
+            docs,
+            head,
+            samples,
+            (dig.as_ref(), needs_t),
+        )),
+        _ => Ok(free_items(&p, head, needs_t, dig.as_ref())),
     }
 }
