@@ -25,21 +25,29 @@ fn files(dir: &Path) -> Vec<PathBuf> {
 
 #[test]
 fn generated_vg910q_is_up_to_date() {
-    let fresh = std::env::temp_dir().join(format!("sagnac-gen-check-{}", std::process::id()));
+    up_to_date("spec/vg910q.yaml", "generated/vg910q");
+}
+
+#[test]
+fn generated_digital_gyros_are_up_to_date() {
+    up_to_date("spec/adis16405.yaml", "generated/adis16405");
+    up_to_date("spec/kvh_dsp1750.yaml", "generated/kvh_dsp1750");
+}
+
+fn up_to_date(spec: &str, dir: &str) {
+    let fresh = std::env::temp_dir().join(format!(
+        "sagnac-gen-check-{}-{}",
+        std::process::id(),
+        dir.replace('/', "_")
+    ));
     let _ = std::fs::remove_dir_all(&fresh);
     let status = sagnac()
-        .args([
-            "gen",
-            "spec/vg910q.yaml",
-            "--runtime-path",
-            "../../runtime",
-            "--out",
-        ])
+        .args(["gen", spec, "--runtime-path", "../../runtime", "--out"])
         .arg(&fresh)
         .status()
         .unwrap();
     assert!(status.success(), "sagnac gen failed");
-    let committed = root().join("generated/vg910q");
+    let committed = root().join(dir);
     let want = files(&fresh);
     let have = files(&committed);
     let mut stale = Vec::new();
@@ -64,7 +72,7 @@ fn generated_vg910q_is_up_to_date() {
     let _ = std::fs::remove_dir_all(&fresh);
     assert!(
         stale.is_empty(),
-        "generated/vg910q is out of date with the compiler: {stale:?}. Outside CI the files were \
+        "{dir} is out of date with the compiler: {stale:?}. Outside CI the files were \
          rewritten: review `git diff generated/` and commit."
     );
 }

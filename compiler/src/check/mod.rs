@@ -239,7 +239,9 @@ fn check_datasheet(
     let scale_factor = match (digital, f.opt("scale_factor")) {
         (None, _) => req_q(ctx, &f, "scale_factor", &SCALE_FACTOR),
         (Some(_), None) => from_lsb(),
-        (Some(false), Some(n)) => quantity(ctx, n, "datasheet.scale_factor", &output::COUNTS_PER_RATE),
+        (Some(false), Some(n)) => {
+            quantity(ctx, n, "datasheet.scale_factor", &output::COUNTS_PER_RATE)
+        }
         (Some(true), Some(n)) => {
             ctx.error(
                 n.span.clone(),

@@ -52,7 +52,9 @@ pub(super) fn peek_digital(root: &Node) -> Option<bool> {
     if d.kind == Kind::Null {
         return None;
     }
-    Some(matches!(get(&d, "quantity").map(|q| q.kind), Some(Kind::Str(s)) if s.trim() == "delta_theta"))
+    Some(
+        matches!(get(&d, "quantity").map(|q| q.kind), Some(Kind::Str(s)) if s.trim() == "delta_theta"),
+    )
 }
 
 pub(super) fn check_output(
@@ -226,8 +228,17 @@ fn check_decimation(
 ) -> Option<(Decimation, Range<usize>, String)> {
     let path = "model.output.digital.decimation";
     let f = Fields::read(ctx, node, path, owner, &["moving_average", "cic", "fir"])?;
-    let text = ctx.src.get(node.span.clone()).unwrap_or("").trim().to_owned();
-    let kinds: Vec<_> = f.entries().iter().map(|(k, v)| (k.key_text(), *v)).collect();
+    let text = ctx
+        .src
+        .get(node.span.clone())
+        .unwrap_or("")
+        .trim()
+        .to_owned();
+    let kinds: Vec<_> = f
+        .entries()
+        .iter()
+        .map(|(k, v)| (k.key_text(), *v))
+        .collect();
     let [(kind, v)] = kinds.as_slice() else {
         ctx.error(
             node.span.clone(),
@@ -242,7 +253,13 @@ fn check_decimation(
             length: count(ctx, v, &format!("{path}.moving_average"))?,
         },
         "cic" => {
-            let c = Fields::read(ctx, v, &format!("{path}.cic"), v.span.clone(), &["order", "length"])?;
+            let c = Fields::read(
+                ctx,
+                v,
+                &format!("{path}.cic"),
+                v.span.clone(),
+                &["order", "length"],
+            )?;
             let order = c
                 .req(ctx, "order", "3")
                 .and_then(|n| count(ctx, n, &format!("{path}.cic.order")));
@@ -256,7 +273,11 @@ fn check_decimation(
         }
         _ => {
             let Kind::Seq(items) = &v.kind else {
-                ctx.wrong_type(v, &format!("{path}.fir"), "a list of taps, newest sample first");
+                ctx.wrong_type(
+                    v,
+                    &format!("{path}.fir"),
+                    "a list of taps, newest sample first",
+                );
                 return None;
             };
             let taps: Vec<Option<f64>> = items

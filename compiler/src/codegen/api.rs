@@ -7,8 +7,8 @@ use sagnac_runtime::model::Scene;
 
 use super::docs::{self, Docs};
 use super::parts::{Parts, l};
-use super::sim::DigitalGen;
 use super::profile;
+use super::sim::DigitalGen;
 
 fn turn_on_accessor(p: &Parts) -> TokenStream {
     let has = |n: &str| p.field_names.iter().any(|f| f == n);
@@ -244,7 +244,10 @@ pub(super) fn scene_items(
     let d = digital_pieces(dig, needs_t);
     let (d_statics, d_fields, d_inits) = (&d.statics, &d.fields, &d.inits);
     let (body, internal) = match dig {
-        Some(g) => (internal_loop(g, false), internal_method(p, g, needs_t, false)),
+        Some(g) => (
+            internal_loop(g, false),
+            internal_method(p, g, needs_t, false),
+        ),
         None => (quote!(#(#step)*), TokenStream::new()),
     };
     quote! {
@@ -412,19 +415,25 @@ fn digital_pieces(dig: Option<&DigitalGen>, needs_t: bool) -> DigitalPieces {
 /// register count), `saturated`, `temp_gyro_k` (and `tdot_k_s` without a scene).
 fn internal_loop(g: &DigitalGen, with_tdot: bool) -> TokenStream {
     let (r, push, tail) = (&g.r, &g.push, &g.tail);
+    // With a filter the last internal `u` is not the output.
+    let u = if push.is_empty() {
+        quote!(u)
+    } else {
+        quote!(_)
+    };
     let (last0, bind, keep, out) = if with_tdot {
         (
             quote!((0.0, 0.0, 0.0)),
             quote!(let (u, sat, temp_gyro_k, tdot_k_s) = self.internal(rate_true_rad_s, temp_ambient_k);),
             quote!((u, temp_gyro_k, tdot_k_s)),
-            quote!(let (u, temp_gyro_k, tdot_k_s) = last;),
+            quote!(let (#u, temp_gyro_k, tdot_k_s) = last;),
         )
     } else {
         (
             quote!((0.0, 0.0)),
             quote!(let (u, sat, temp_gyro_k) = self.internal(rate_true_rad_s, temp_ambient_k);),
             quote!((u, temp_gyro_k)),
-            quote!(let (u, temp_gyro_k) = last;),
+            quote!(let (#u, temp_gyro_k) = last;),
         )
     };
     quote! {
@@ -460,7 +469,10 @@ fn internal_method(p: &Parts, g: &DigitalGen, needs_t: bool, with_tdot: bool) ->
             quote!((u, saturated, temp_gyro_k, tdot_k_s)),
         )
     } else {
-        (quote!((f64, bool, f64)), quote!((u, saturated, temp_gyro_k)))
+        (
+            quote!((f64, bool, f64)),
+            quote!((u, saturated, temp_gyro_k)),
+        )
     };
     quote! {
         /// One internal sample: (u before the register, saturated, T, and Ṫ without a scene).

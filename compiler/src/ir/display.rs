@@ -96,7 +96,10 @@ impl fmt::Display for Ir {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let mut o = Out { s: String::new() };
         o.header(self);
-        o.datasheet(&self.datasheet, self.model.output.digital.as_ref().map(|d| d.quantity));
+        o.datasheet(
+            &self.datasheet,
+            self.model.output.digital.as_ref().map(|d| d.quantity),
+        );
         o.model(&self.model);
         for s in &self.scenes {
             o.scene(s);

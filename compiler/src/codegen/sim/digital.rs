@@ -39,6 +39,7 @@ pub(crate) fn digital(
     rt: &TokenStream,
     model: &GyroModel,
     dt: Dt,
+    needs_t: bool,
 ) -> Result<Option<DigitalGen>, String> {
     let Some(d) = &model.output.digital else {
         return Ok(None);
@@ -85,10 +86,16 @@ pub(crate) fn digital(
             g.fields.push(quote! {
                 /// Internal samples per output sample.
                 r: u32,
-                /// Internal sample period, s.
-                dt_int_s: f64,
             });
-            g.inits.push(quote!(r, dt_int_s: dt_s,));
+            g.inits.push(quote!(r,));
+            // Only the rate ramp reads the internal time.
+            if needs_t {
+                g.fields.push(quote! {
+                    /// Internal sample period, s.
+                    dt_int_s: f64,
+                });
+                g.inits.push(quote!(dt_int_s: dt_s,));
+            }
             g.r = quote!(self.r);
             g.dt_int = quote!(self.dt_int_s);
             g.dt_out = quote!(self.dt_s);
@@ -107,9 +114,11 @@ pub(crate) fn digital(
             /// Decimation filter state (the last internal samples).
             fir: #rt::digital::Fir<[f64; #n]>,
         });
-        g.inits.push(quote!(fir: #rt::digital::Fir { ring: [0.0; #n], head: 0, primed: false },));
+        g.inits
+            .push(quote!(fir: #rt::digital::Fir { ring: [0.0; #n], head: 0, primed: false },));
         g.push = quote!(self.fir.push(u););
-        g.tail.extend(quote!(let u = self.fir.output(&DECIMATION_TAPS);));
+        g.tail
+            .extend(quote!(let u = self.fir.output(&DECIMATION_TAPS);));
         g.docs.push(format!("decimation filter {f:?} ({n} taps)"));
     }
     if let Some(fs) = d.internal_rate_hz {

@@ -50,8 +50,6 @@ pub(super) fn simulator(
             (Dt::Runtime, 0)
         }
     };
-    let rt_ts = rt;
-    let dig = digital::digital(rt_ts, model, dt)?;
     // The analog stages run at the internal period of a digital model.
     let stage_dt = match (dt, &model.output.digital) {
         (Dt::Known(dt), Some(d)) => {
@@ -93,6 +91,7 @@ pub(super) fn simulator(
     thermal::thermal(&mut p, stage, th, (needs_tdot, needs_dtk))?;
     // 2. noise, in the runtime's fold order
     let needs_t = noise::noise(&mut p, stage, nz)?;
+    let dig = digital::digital(rt, model, dt, needs_t)?;
     // 3–5. bias, scale factor, u
     let polys = bias::ThermalPolys {
         bias_t: &bias_t,
