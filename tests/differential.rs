@@ -47,6 +47,31 @@ sagnac::gyro!(
     name = full_recorded
 );
 sagnac::gyro!("../spec/vg910q.yaml", name = vg910q_f32, float = f32);
+// The digital gyros (issue 11): a decimated rate register and a Δθ register.
+sagnac::gyro!("../spec/adis16405.yaml", name = adis16405_free);
+sagnac::gyro!("../spec/kvh_dsp1750.yaml", name = dsp_1750_free);
+sagnac::gyro!(
+    "../spec/adis16405.yaml",
+    scene = "rest",
+    name = adis16405_rest
+);
+sagnac::gyro!(
+    "../spec/adis16405.yaml",
+    scene = "table",
+    name = adis16405_table
+);
+sagnac::gyro!(
+    "../spec/kvh_dsp1750.yaml",
+    scene = "rest",
+    name = dsp_1750_rest
+);
+sagnac::gyro!(
+    "../spec/kvh_dsp1750.yaml",
+    scene = "table",
+    name = dsp_1750_table
+);
+sagnac::gyro!("../spec/adis16405.yaml", name = adis16405_f32, float = f32);
+sagnac::gyro!("../spec/kvh_dsp1750.yaml", name = dsp_1750_f32, float = f32);
 
 use sagnac_runtime::compensator::{Compensator, Flags};
 use sagnac_runtime::model::{GyroModel, Scene};
@@ -187,6 +212,31 @@ fn full_free() {
 }
 
 #[test]
+fn adis16405_free() {
+    free_case!(adis16405_free, "adis16405.yaml", 1.0 / 409.6);
+}
+#[test]
+fn dsp_1750_free() {
+    free_case!(dsp_1750_free, "kvh_dsp1750.yaml", 1e-3);
+}
+#[test]
+fn adis16405_rest() {
+    scene_case!(adis16405_rest, "adis16405.yaml", "rest");
+}
+#[test]
+fn adis16405_table() {
+    scene_case!(adis16405_table, "adis16405.yaml", "table");
+}
+#[test]
+fn dsp_1750_rest() {
+    scene_case!(dsp_1750_rest, "kvh_dsp1750.yaml", "rest");
+}
+#[test]
+fn dsp_1750_table() {
+    scene_case!(dsp_1750_table, "kvh_dsp1750.yaml", "table");
+}
+
+#[test]
 fn minimal_rest() {
     scene_case!(minimal_rest, "minimal.yaml", "rest");
 }
@@ -315,4 +365,34 @@ fn f32_compensator_error_is_within_rounding_bound() {
         max_total * dph,
         (sum2_total / n as f64).sqrt() * dph
     );
+}
+
+/// The f32 compensators of the digital gyros against their f64 ones. The counts are whole
+/// numbers below 2^24 (exact in f32); ω′ = c/S0 (rate) or (c/dt)/S0 (Δθ) rounds S0 and dt
+/// once each and each operation once: ≤ 4ε relative (ε the f32 unit roundoff), flags equal.
+#[test]
+fn f32_digital_compensators_are_within_rounding() {
+    macro_rules! case {
+        ($f64:ident, $f32:ident, $spec:expr, $dt:expr) => {{
+            let model = load($spec).ir.model();
+            let dt: f64 = $dt;
+            let mut sim = Simulator::new(&model, 3, dt).unwrap();
+            let (mut a, mut b) = ($f64::Compensator::new(dt), $f32::Compensator::new(dt));
+            for k in 0..200_000u64 {
+                let (w, _) = inputs(k, dt, model.range_rad_s);
+                let c = sim.step(w, 298.15).u_v;
+                assert!(c.abs() < 16_777_216.0 && c == (c as f32) as f64);
+                let (ea, eb) = (a.compensate(c, 298.15), b.compensate(c as f32, 298.15));
+                let err = (f64::from(eb.rate_rad_s) - ea.rate_rad_s).abs();
+                assert!(
+                    err <= 4.0 * EPS32 * ea.rate_rad_s.abs(),
+                    "{} at {k}: {err:e}",
+                    $spec
+                );
+                assert_eq!(ea.flags, eb.flags, "{} flags at {k}", $spec);
+            }
+        }};
+    }
+    case!(adis16405_free, adis16405_f32, "adis16405.yaml", 1.0 / 409.6);
+    case!(dsp_1750_free, dsp_1750_f32, "kvh_dsp1750.yaml", 1e-3);
 }
