@@ -657,3 +657,5 @@ fn check_thermal(ctx: &mut Ctx, node: &Node, owner: std::ops::Range<usize>) -> O
 
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod tests_digital;
