@@ -6,7 +6,7 @@ mod scene;
 
 use std::fmt::Write as _;
 
-use sagnac_compiler::ir::{Datasheet, Ir, Output, Thermal};
+use sagnac_compiler::ir::{Datasheet, DigitalOutput, DigitalQuantity, Ir, Output, Thermal};
 
 use crate::number::{si5, sig6};
 use format::{Units, eng, interval_temp, opt, poly_rows, rate, rel, row, temp, time};
@@ -22,7 +22,7 @@ pub fn summary(ir: &Ir) -> String {
     if let Some(d) = &ir.description {
         let _ = writeln!(o, "  {d}");
     }
-    datasheet(&mut o, &ir.datasheet);
+    datasheet(&mut o, &ir.datasheet, ir.model.output.digital.as_ref());
     model(&mut o, ir);
     if ir.scenes.is_empty() {
         let _ = writeln!(o, "scenes                     — (none)");
@@ -35,7 +35,7 @@ pub fn summary(ir: &Ir) -> String {
     o
 }
 
-fn datasheet(o: &mut String, d: &Datasheet) {
+fn datasheet(o: &mut String, d: &Datasheet, digital: Option<&DigitalOutput>) {
     let _ = writeln!(o, "datasheet");
     row(
         o,
@@ -47,7 +47,20 @@ fn datasheet(o: &mut String, d: &Datasheet) {
         o,
         2,
         "scale factor S0",
-        &eng(d.scale_factor.si, "mV/(deg/s)", "mV/(deg/s)", "V/(rad/s)"),
+        &match digital.map(|g| g.quantity) {
+            None => eng(d.scale_factor.si, "mV/(deg/s)", "mV/(deg/s)", "V/(rad/s)"),
+            // Counts per rate: per deg/s is counts · rad/deg.
+            Some(DigitalQuantity::Rate) => format!(
+                "{} counts/(deg/s) ({} counts/(rad/s))",
+                sig6(d.scale_factor.si * std::f64::consts::PI / 180.0),
+                si5(d.scale_factor.si)
+            ),
+            Some(DigitalQuantity::DeltaTheta) => format!(
+                "{} counts/arcsec ({} counts/rad)",
+                sig6(d.scale_factor.si * std::f64::consts::PI / 648_000.0),
+                si5(d.scale_factor.si)
+            ),
+        },
     );
     row(
         o,
@@ -192,17 +205,46 @@ fn thermal(o: &mut String, t: &Thermal) {
 }
 
 fn output(o: &mut String, out: &Output, clamp: f64) {
-    let _ = writeln!(o, "  output (u = S·ω + S0·(b + n), volts)");
+    let (what, unit) = match out.digital.as_ref().map(|d| d.quantity) {
+        None => ("volts", "V"),
+        Some(DigitalQuantity::Rate) => ("counts", "counts"),
+        Some(DigitalQuantity::DeltaTheta) => {
+            ("counts per second, before the Δθ register", "counts/s")
+        }
+    };
+    let _ = writeln!(o, "  output (u = S·ω + S0·(b + n), {what})");
     row(
         o,
         4,
         "saturation",
         &if out.saturation {
-            format!("at ±{} V", sig6(clamp))
+            format!("at ±{} {unit}", sig6(clamp))
         } else {
             "off".into()
         },
     );
+    if let Some(d) = &out.digital {
+        let (q, lsb) = match d.quantity {
+            DigitalQuantity::Rate => ("rate", eng(d.lsb.si, "deg/s", "deg/s", "rad/s")),
+            DigitalQuantity::DeltaTheta => (
+                "Δθ, remainder carried",
+                eng(d.lsb.si, "arcsec", "arcsec", "rad"),
+            ),
+        };
+        row(o, 4, "digital register", &format!("{q}, LSB {lsb}"));
+        if let Some(b) = d.register_bits {
+            row(o, 4, "register width", &format!("{b} bits"));
+        }
+        row(
+            o,
+            4,
+            "internal sampling",
+            &opt(&d.internal_rate, |x| format!("{} Hz", sig6(x))),
+        );
+        if let Some((f, _, _)) = &d.decimation {
+            row(o, 4, "decimation filter", &format!("{f:?}"));
+        }
+    }
     row(
         o,
         4,

@@ -228,12 +228,6 @@ fn check_decimation(
 ) -> Option<(Decimation, Range<usize>, String)> {
     let path = "model.output.digital.decimation";
     let f = Fields::read(ctx, node, path, owner, &["moving_average", "cic", "fir"])?;
-    let text = ctx
-        .src
-        .get(node.span.clone())
-        .unwrap_or("")
-        .trim()
-        .to_owned();
     let kinds: Vec<_> = f
         .entries()
         .iter()
@@ -293,6 +287,7 @@ fn check_decimation(
         ctx.error(node.span.clone(), format!("`{path}`: {e}"));
         return None;
     }
+    let text = format!("{d:?}");
     Some((d, node.span.clone(), text))
 }
 
@@ -307,7 +302,7 @@ pub(super) fn digital_scale_factor(ctx: &mut Ctx, ds: &mut Datasheet, d: &Digita
     };
     if ds.scale_factor.si.is_nan() {
         ds.scale_factor = from_lsb;
-    } else if !((ds.scale_factor.si - s0).abs() <= 1e-6 * s0) {
+    } else if (ds.scale_factor.si - s0).abs() > 1e-6 * s0 {
         ctx.error(
             ds.scale_factor.span.clone(),
             format!(

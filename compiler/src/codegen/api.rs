@@ -211,8 +211,7 @@ pub(super) fn scene_items(
     dt: f64,
     docs: &Docs,
     head: Vec<TokenStream>,
-    samples: u64,
-    (dig, needs_t): (Option<&DigitalGen>, bool),
+    (samples, dig, needs_t): (u64, Option<&DigitalGen>, bool),
 ) -> TokenStream {
     let fields = &p.fields;
     let names = &p.field_names;

@@ -205,8 +205,8 @@ impl Out {
                 o.line(3, &format!("register_bits = {b}"));
             }
             o.oq(3, "internal_rate", &d.internal_rate, "Hz");
-            if let Some((f, _, text)) = &d.decimation {
-                o.line(3, &format!("decimation = {f:?}  # {text}"));
+            if let Some((f, _, _)) = &d.decimation {
+                o.line(3, &format!("decimation = {f:?}"));
             }
         }
     }

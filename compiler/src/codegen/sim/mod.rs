@@ -139,8 +139,7 @@ pub(super) fn simulator(
             dt,
             docs,
             head,
-            samples,
-            (dig.as_ref(), needs_t),
+            (samples, dig.as_ref(), needs_t),
         )),
         _ => Ok(free_items(&p, head, needs_t, dig.as_ref())),
     }
