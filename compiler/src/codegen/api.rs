@@ -6,9 +6,8 @@ use quote::quote;
 use sagnac_runtime::model::Scene;
 
 use super::docs::{self, Docs};
-use super::parts::{Parts, l};
+use super::parts::{DigitalGen, Parts, l};
 use super::profile;
-use super::sim::DigitalGen;
 
 fn turn_on_accessor(p: &Parts) -> TokenStream {
     let has = |n: &str| p.field_names.iter().any(|f| f == n);

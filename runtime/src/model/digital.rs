@@ -102,6 +102,17 @@ impl Decimation {
 /// Internal samples per output sample at output period `dt`: `internal_rate · dt`, which must
 /// be a whole number (within 1e-9) in `1 ..= MAX_DECIMATION`; 1 without an internal rate.
 pub fn decimation_factor(d: &Digital, dt: f64) -> Result<u32, SimError> {
+    d.decimation_factor(dt)
+}
+
+impl Digital {
+    /// [`decimation_factor`] of this output.
+    pub fn decimation_factor(&self, dt: f64) -> Result<u32, SimError> {
+        decimation_factor_of(self, dt)
+    }
+}
+
+fn decimation_factor_of(d: &Digital, dt: f64) -> Result<u32, SimError> {
     let Some(fs) = d.internal_rate_hz else {
         return Ok(1);
     };

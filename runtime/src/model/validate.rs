@@ -6,7 +6,6 @@ use std::format;
 use std::string::String;
 
 use super::bias_instability::{bi_correlation_times, bi_section_sigma};
-use super::digital::decimation_factor;
 use super::types::{GyroModel, Scene};
 use crate::kernel::KernelError;
 use crate::kernel::digital::Register;
@@ -187,7 +186,7 @@ pub fn validate_simulator(model: &GyroModel, dt: f64) -> Result<(), SimError> {
 pub fn internal_dt(model: &GyroModel, dt: f64) -> Result<(u32, f64), SimError> {
     match &model.output.digital {
         Some(d) => {
-            let r = decimation_factor(d, dt)?;
+            let r = d.decimation_factor(dt)?;
             Ok((r, dt / f64::from(r)))
         }
         None => Ok((1, dt)),

@@ -7,32 +7,7 @@ use quote::quote;
 use sagnac_runtime::digital::Register;
 use sagnac_runtime::model::{DigitalQuantity, GyroModel};
 
-use crate::codegen::parts::{Dt, l};
-
-/// What the API around the internal samples needs of the digital tail.
-pub(crate) struct DigitalGen {
-    /// Items at module level (the taps).
-    pub(crate) statics: TokenStream,
-    /// Extra state fields and their initialisers (`name: value,`).
-    pub(crate) fields: Vec<TokenStream>,
-    pub(crate) inits: Vec<TokenStream>,
-    /// Statements of the constructor (free mode: after the dt check, before the stages; they
-    /// rebind `dt_s` to the internal period and bind `dt_out_s`, `r`).
-    pub(crate) prelude: TokenStream,
-    /// The decimation factor: a literal, or `self.r`.
-    pub(crate) r: TokenStream,
-    /// The internal sample period in the per-sample code: a literal, or `self.dt_int_s`.
-    pub(crate) dt_int: TokenStream,
-    /// The output period in the per-sample code.
-    pub(crate) dt_out: TokenStream,
-    /// Per internal sample: `u` into the filter.
-    pub(crate) push: TokenStream,
-    /// After the internal samples: from `u` (the last) to the register count `u`, and
-    /// `saturated` updated by the register clamp.
-    pub(crate) tail: TokenStream,
-    /// Doc lines.
-    pub(crate) docs: Vec<String>,
-}
+use crate::codegen::parts::{DigitalGen, Dt, l};
 
 /// The digital tail of `model` at output period `dt`, or `None` for an analog output.
 pub(crate) fn digital(

@@ -22,8 +22,6 @@ mod noise;
 mod output;
 mod thermal;
 
-pub(crate) use digital::DigitalGen;
-
 /// The simulator items of the module.
 pub(super) fn simulator(
     model: &GyroModel,
