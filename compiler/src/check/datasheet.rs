@@ -51,6 +51,7 @@ pub(crate) fn check_datasheet(
     ctx: &mut Ctx,
     node: &Node,
     owner: Range<usize>,
+    digital: Option<bool>,
 ) -> Option<Datasheet> {
     let f = Fields::read(ctx, node, "datasheet", owner, DATASHEET_KEYS)?;
     let mut r = Reader {
@@ -61,7 +62,21 @@ pub(crate) fn check_datasheet(
     let mut read =
         |ctx: &mut Ctx, key: &str, ex: &Expect, required: bool| r.read(ctx, key, ex, required);
     let range = read(ctx, "range", &RATE_RANGE, true);
-    let scale_factor = read(ctx, "scale_factor", &SCALE_FACTOR, true);
+    // `digital`: the model has a digital output (`Some(true)`: Δθ), whose scale factor is
+    // optional here (1/LSB) and counts per rate if given; a Δθ register's is its angle LSB alone.
+    let scale_factor = match (digital, f.opt("scale_factor")) {
+        (None, _) => read(ctx, "scale_factor", &SCALE_FACTOR, true),
+        // NaN stands for "from the LSB" until the model is read (`output::digital_scale_factor`).
+        (Some(_), None) => Some(Quantity::default_value(f64::NAN)),
+        (Some(false), Some(_)) => read(ctx, "scale_factor", &super::output::COUNTS_PER_RATE, false),
+        (Some(true), Some(n)) => {
+            ctx.error(
+                n.span.clone(),
+                "a Δθ output's scale factor is its angle LSB: give `model.output.digital.lsb` only",
+            );
+            None
+        }
+    };
     let bandwidth = read(ctx, "bandwidth", &BANDWIDTH, false);
     let arw = read(ctx, "arw", &ARW, false);
     let bias_drift = read(ctx, "bias_drift", &BIAS_DRIFT, false);

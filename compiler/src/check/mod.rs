@@ -8,6 +8,7 @@ mod csv;
 mod datasheet;
 #[cfg(test)]
 mod datasheet_tests;
+mod output;
 mod reader;
 mod rules;
 mod runs;
@@ -102,6 +103,7 @@ fn check_root(ctx: &mut Ctx, root: &Node, base_dir: &Path) -> Option<Ir> {
         return None;
     }
     let top = Fields::read(ctx, root, "", 0..0, TOP_KEYS)?;
+    let digital = output::peek_digital(root);
     let version = format_version(ctx, &top);
     let gyro = top
         .req(ctx, "gyro", "VG910Q")
@@ -115,10 +117,18 @@ fn check_root(ctx: &mut Ctx, root: &Node, base_dir: &Path) -> Option<Ir> {
             "datasheet",
             "{range: 150 deg/s, scale_factor: 7 mV/(deg/s)}",
         )
-        .and_then(|n| check_datasheet(ctx, n, top.key_span("datasheet")));
+        .and_then(|n| check_datasheet(ctx, n, top.key_span("datasheet"), digital));
     let model = top
         .req(ctx, "model", "{noise: {arw: 0.04 deg/sqrt(h)}}")
         .and_then(|n| check_model(ctx, n, top.key_span("model"), datasheet.as_ref()));
+    // A digital gyro's scale factor is 1/LSB (datasheet and model must agree).
+    let mut datasheet = datasheet;
+    if let (Some(ds), Some(Some(d))) = (
+        datasheet.as_mut(),
+        model.as_ref().map(|m| m.output.digital.as_ref()),
+    ) {
+        output::digital_scale_factor(ctx, ds, d);
+    }
     let scenes = match (top.opt("scenes"), &model) {
         (Some(n), Some(m)) => scenes::check_scenes(ctx, n, top.key_span("scenes"), base_dir, m),
         (Some(n), None) => {
@@ -240,11 +250,12 @@ fn check_model(
         None => Some(None),
     };
     let output = match f.opt("output") {
-        Some(n) => check_output(ctx, n, f.key_span("output"), ds),
+        Some(n) => output::check_output(ctx, n, f.key_span("output"), ds),
         None => Some(Output {
             saturation: true,
             adc_resolution: None,
             filter: None,
+            digital: None,
         }),
     };
     let spread = match f.opt("spread") {
@@ -291,6 +302,7 @@ fn dummy_model() -> Model {
             saturation: true,
             adc_resolution: None,
             filter: None,
+            digital: None,
         },
         spread: None,
     }
@@ -579,71 +591,7 @@ fn check_thermal(ctx: &mut Ctx, node: &Node, owner: std::ops::Range<usize>) -> O
     })
 }
 
-const ADC: Expect = Expect::new("ADC resolution", "V", "0.1 mV", Sign::Pos);
-const FILTER: Expect = Expect::new("filter bandwidth", "Hz", "450 Hz", Sign::Pos);
-
-fn check_output(
-    ctx: &mut Ctx,
-    node: &Node,
-    owner: std::ops::Range<usize>,
-    ds: Option<&Datasheet>,
-) -> Option<Output> {
-    let f = Fields::read(
-        ctx,
-        node,
-        "model.output",
-        owner,
-        &["saturation", "adc_resolution", "filter"],
-    )?;
-    let saturation = match f.opt("saturation") {
-        None => Some(true),
-        Some(Node {
-            kind: Kind::Bool(b),
-            ..
-        }) => Some(*b),
-        Some(n) => {
-            ctx.wrong_type(n, "model.output.saturation", "`true` or `false`");
-            None
-        }
-    };
-    let adc = opt_q(ctx, &f, "adc_resolution", &ADC);
-    let filter = match f.opt("filter") {
-        None => Ok(None),
-        Some(Node {
-            kind: Kind::Bool(false),
-            ..
-        }) => Ok(None),
-        Some(
-            n @ Node {
-                kind: Kind::Str(s), ..
-            },
-        ) if s.trim() == "datasheet" => match ds.and_then(|d| d.bandwidth.as_ref()) {
-            Some(bw) => Ok(Some(Quantity {
-                si: bw.si,
-                span: n.span.clone(),
-                text: format!("datasheet ({})", bw.text),
-            })),
-            None if ds.is_none() => Err(()),
-            None => {
-                ctx.error(
-                    n.span.clone(),
-                    "`filter: datasheet` needs `datasheet.bandwidth`, which is not given",
-                )
-                .help
-                .push("add `bandwidth: 450 Hz` to the datasheet, or give the corner here".into());
-                Err(())
-            }
-        },
-        Some(n) => quantity(ctx, n, "model.output.filter", &FILTER)
-            .map(Some)
-            .ok_or(()),
-    };
-    Some(Output {
-        saturation: saturation?,
-        adc_resolution: adc.ok()?,
-        filter: filter.ok()?,
-    })
-}
-
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod tests_digital;
