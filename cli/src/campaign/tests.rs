@@ -33,7 +33,7 @@ fn model(arw: f64, bias_on: f64) -> GyroModel {
         output: OutputChain {
             saturate: true,
             filter_hz: None,
-            adc_lsb_v: None,
+            ..OutputChain::default()
         },
     }
 }

@@ -187,7 +187,7 @@ mod tests {
             output: OutputChain {
                 saturate: true,
                 filter_hz: None,
-                adc_lsb_v: None,
+                ..OutputChain::default()
             },
         }
     }
