@@ -74,7 +74,7 @@ pub fn columns_of(
     time: &ColumnSel,
     wanted: &[(&str, &ColumnSel)],
 ) -> Result<Columns, Error> {
-    // Every step within 1 % of the mean period.
+    // Every step within 1 % of the median step.
     let uniform = |i: usize, step: f64, dt: f64| {
         if regular_step(step, dt) {
             Ok(())
@@ -85,8 +85,7 @@ pub fn columns_of(
     columns_of_checked(shown, table, time, wanted, uniform)
 }
 
-/// [`columns_of`] with `steps(row, step, mean period)` checking each time step.
-
+/// [`columns_of`] with `steps(row, step, median step)` checking each time step.
 fn columns_of_checked(
     shown: &str,
     table: &Table,

@@ -59,19 +59,19 @@ fn datasheet(o: &mut String, d: &Datasheet, digital: Option<&DigitalOutput>) {
         &w(
             "scale_factor",
             match digital.map(|g| g.quantity) {
-            None => eng(d.scale_factor.si, "mV/(deg/s)", "mV/(deg/s)", "V/(rad/s)"),
-            // Counts per rate: per deg/s is counts · rad/deg.
-            Some(DigitalQuantity::Rate) => format!(
-                "{} counts/(deg/s) ({} counts/(rad/s))",
-                sig6(d.scale_factor.si * std::f64::consts::PI / 180.0),
-                si5(d.scale_factor.si)
-            ),
-            Some(DigitalQuantity::DeltaTheta) => format!(
-                "{} counts/arcsec ({} counts/rad)",
-                sig6(d.scale_factor.si * std::f64::consts::PI / 648_000.0),
-                si5(d.scale_factor.si)
-            ),
-        },
+                None => eng(d.scale_factor.si, "mV/(deg/s)", "mV/(deg/s)", "V/(rad/s)"),
+                // Counts per rate: per deg/s is counts · rad/deg.
+                Some(DigitalQuantity::Rate) => format!(
+                    "{} counts/(deg/s) ({} counts/(rad/s))",
+                    sig6(d.scale_factor.si * std::f64::consts::PI / 180.0),
+                    si5(d.scale_factor.si)
+                ),
+                Some(DigitalQuantity::DeltaTheta) => format!(
+                    "{} counts/arcsec ({} counts/rad)",
+                    sig6(d.scale_factor.si * std::f64::consts::PI / 648_000.0),
+                    si5(d.scale_factor.si)
+                ),
+            },
         ),
     );
     let ow = |key: &str, q: &Option<_>, f: &dyn Fn(f64) -> String| match q {

@@ -17,7 +17,7 @@ use super::estimators::{CHUNK, Ph};
 
 /// Terms per block: 2 × 64 KiB of θ (the block and its lag) stays in L2.
 const BLOCK: usize = 1 << 13;
-const _: () = assert!(CHUNK % BLOCK == 0 && BLOCK % 4 == 0);
+const _: () = assert!(CHUNK.is_multiple_of(BLOCK) && BLOCK.is_multiple_of(4));
 
 /// `acc[k mod 4] += d_k²` for k in lo..hi (global k; lo a multiple of 4), d the lag-m
 /// difference of order `D` (2 or 3). Four-wide chunks without bounds checks, so the compiler

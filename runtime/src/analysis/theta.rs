@@ -85,7 +85,7 @@ impl RateMean {
         }
         self.lanes[self.n % 4] += y;
         self.n += 1;
-        if self.n % MEAN_BLOCK == 0 {
+        if self.n.is_multiple_of(MEAN_BLOCK) {
             self.fold();
         }
         Ok(())
@@ -110,13 +110,13 @@ impl RateMean {
                     *a += b;
                 }
             }
-            if !l.iter().all(|v| v.is_finite()) {
-                if let Some(i) = block.iter().position(|v| !v.is_finite()) {
-                    return Err(AnalysisError::NonFinite {
-                        index: self.n + i,
-                        value: block[i],
-                    });
-                }
+            if !l.iter().all(|v| v.is_finite())
+                && let Some(i) = block.iter().position(|v| !v.is_finite())
+            {
+                return Err(AnalysisError::NonFinite {
+                    index: self.n + i,
+                    value: block[i],
+                });
             }
             self.lanes = l;
             self.n += MEAN_BLOCK;
@@ -147,7 +147,7 @@ impl RateMean {
             return 0.0;
         }
         let mut m = self.clone();
-        if m.n % MEAN_BLOCK != 0 {
+        if !m.n.is_multiple_of(MEAN_BLOCK) {
             m.fold();
         }
         (m.sum + m.comp) / m.n as f64

@@ -241,13 +241,11 @@ pub(super) fn column_blocks(
     Ok(())
 }
 
+/// A consumer of f64 blocks: `(first row, values)`.
+type F64Sink<'a> = dyn FnMut(usize, &[f64]) -> Result<(), Error> + 'a;
+
 /// Column `c` as f64, in blocks.
-fn f64_blocks(
-    path: &Path,
-    info: &NpyInfo,
-    c: usize,
-    f: &mut dyn FnMut(usize, &[f64]) -> Result<(), Error>,
-) -> Result<(), Error> {
+fn f64_blocks(path: &Path, info: &NpyInfo, c: usize, f: &mut F64Sink<'_>) -> Result<(), Error> {
     let mut conv = Vec::new();
     column_blocks(path, info, c, &mut |r, b| match b {
         Block::F(v) => f(r, v),
