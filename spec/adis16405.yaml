@@ -1,10 +1,9 @@
 # ADIS16405 (Analog Devices) — a digital MEMS IMU; this spec is its z gyro.
 #
 # Datasheet: ADIS16405 "Triaxial Inertial Sensor with Magnetometer", Rev. B, gyroscope
-# specifications and the SMPL_PRD / SENS_AVG register descriptions. The datasheet's own
-# notation is in the comments; the values are written in today's spec syntax (the `LSB`
-# unit, `±`, `√`, `°/s/°C` and `{allan_minimum: …}` arrive with the notation work of
-# issue 11 items 1-2 — TODO(lead): convert the marked lines once it is merged).
+# specifications and the SMPL_PRD / SENS_AVG register descriptions. The datasheet section is
+# written in the datasheet's own notation (`±`, `LSB`, `√`, qualifiers, the Allan minimum);
+# its words are quoted in the comments.
 #
 # Noise model: datasheet values for now. TODO: replace with what `sagnac identify` finds on
 # the real recording in ../shared/reference-data/adis16405_static once identification
@@ -15,18 +14,19 @@ gyro: ADIS16405
 description: Digital MEMS gyro (z axis of the ADIS16405 IMU), 14-bit rate register
 
 datasheet:
-  range: 300 deg/s                 # "Dynamic range ±300 °/s" (TODO: `±300 deg/s`)
-  scale_factor: 20 s/deg           # "Initial sensitivity 0.05 °/s/LSB" = 20 counts per deg/s
-                                   #   (TODO: `20 LSB/(deg/s)` once `LSB` exists)
+  range: ±300 deg/s                # "Dynamic range ±300 °/s"
+  scale_factor: 20 LSB/(deg/s)     # "Initial sensitivity 0.05 °/s/LSB" = 20 counts per deg/s
   bandwidth: 330 Hz                # "3 dB bandwidth 330 Hz"
-  arw: 2 deg/sqrt(h)               # "Angular random walk 2.0 °/√hr" (TODO: `2 deg/√h`)
+  arw: 2 deg/√h typ                # "Angular random walk 2.0 °/√hr" (typical)
+  bias_instability: {allan_minimum: 0.007 deg/s 1σ}   # "In-run bias stability 0.007 °/s, 1σ"
+  output_data_rate: 819.2 Hz       # "internal sample rate 819.2 SPS" (SMPL_PRD = 0x00)
   operating_temperature: -40 degC .. 85 degC   # "Operating temperature range"
 
 model:
   noise:
     arw: 2 deg/sqrt(h)             # N: the datasheet's ARW
-    # "In-run bias stability 0.007 °/s, 1σ" is the Allan minimum σmin; the model's B is
-    # σmin / 0.664 = 0.01054 deg/s (TODO: `{allan_minimum: 0.007 deg/s}`).
+    # The datasheet's "in-run bias stability" is the Allan minimum σmin; the model's B is
+    # σmin / 0.6643 = 0.01054 deg/s (`check` compares the two).
     bias_instability: 0.01054 deg/s
   output:
     saturation: true               # the sensor clamps at ±300 °/s = ±6000 counts

@@ -1,9 +1,8 @@
 # KVH DSP-1750 — a digital closed-loop fiber-optic gyro with a Δθ output.
 #
-# Datasheet: KVH "DSP-1750 Fiber Optic Gyro" (single axis), performance table. The datasheet's
-# own notation is in the comments; the values are in today's spec syntax (`±`, `√`, `°/hr/√Hz`
-# and `{allan_minimum: …}` arrive with the notation work of issue 11 items 1-2 —
-# TODO(lead): convert the marked lines once it is merged).
+# Datasheet: KVH "DSP-1750 Fiber Optic Gyro" (single axis), performance table. The datasheet
+# section is written in the datasheet's own notation (`±`, `√`, `max`, `1σ`, the Allan
+# minimum); its words are quoted in the comments.
 #
 # Not on the datasheet and marked ILLUSTRATIVE: the angle LSB (the DSP-1750 reports Δθ as a
 # 32-bit float; its internal angle resolution is not published) and the internal sampling
@@ -13,17 +12,18 @@ gyro: DSP-1750
 description: Digital closed-loop FOG, delta-theta (incremental angle) output
 
 datasheet:
-  range: 490 deg/s                 # "Input rate (max) ±490 °/sec" (TODO: `±490 deg/s`)
+  range: ±490 deg/s                # "Input rate (max) ±490 °/sec"
   bandwidth: 1 kHz                 # "Bandwidth (-3dB) ≥1000 Hz"
-  arw: 0.012 deg/sqrt(h)           # "Angle random walk ≤0.012 °/√hr (≤0.7 °/hr/√Hz)"
-                                   #   (TODO: `0.012 deg/√h max`)
+  arw: 0.012 deg/√h max            # "Angle random walk ≤0.012 °/√hr (≤0.7 °/hr/√Hz)"
+  bias_instability: {allan_minimum: 0.05 deg/h 1σ}   # "Bias instability ≤0.05 °/hr, 1σ"
+  output_data_rate: 1 kHz          # "Data rate 1000 Hz"
   operating_temperature: -40 degC .. 75 degC   # "Operating temperature"
 
 model:
   noise:
     arw: 0.012 deg/sqrt(h)         # N: the datasheet's ARW
-    # "Bias instability ≤0.05 °/hr, 1σ" read as the Allan minimum: B = 0.05/0.664 deg/h
-    # (TODO: `{allan_minimum: 0.05 deg/h}`).
+    # The datasheet's bias instability read as the Allan minimum: B = 0.05/0.6643 deg/h
+    # (`check` compares the two).
     bias_instability: 0.0753 deg/h
     # No `quantization:` — the Δθ register's rounding with the remainder carried is the
     # angle quantization Q = LSB/√12.

@@ -44,6 +44,15 @@ const OUTPUT_DATA_RATE: Expect = Expect::new("output data rate", "Hz", "1 kHz", 
 const G_SENSITIVITY: Expect =
     Expect::new("g-sensitivity", "rad/s/(m/s^2)", "1 deg/h/g", Sign::NonNeg);
 
+/// A digital rate output's scale factor: counts per angular rate (`20 LSB/(deg/s)`, `LSB`
+/// being a dimensionless count). Read here, checked against the register's LSB in `output`.
+const COUNTS_PER_RATE: Expect = Expect::new(
+    "digital scale factor (counts per rate)",
+    "1/(rad/s)",
+    "20 LSB/(deg/s)",
+    Sign::Pos,
+);
+
 /// The two ways a datasheet states its bias instability.
 const BI_CONVENTIONS: &[&str] = &["allan_minimum", "floor"];
 
@@ -68,7 +77,7 @@ pub(crate) fn check_datasheet(
         (None, _) => read(ctx, "scale_factor", &SCALE_FACTOR, true),
         // NaN stands for "from the LSB" until the model is read (`output::digital_scale_factor`).
         (Some(_), None) => Some(Quantity::default_value(f64::NAN)),
-        (Some(false), Some(_)) => read(ctx, "scale_factor", &super::output::COUNTS_PER_RATE, false),
+        (Some(false), Some(_)) => read(ctx, "scale_factor", &COUNTS_PER_RATE, false),
         (Some(true), Some(n)) => {
             ctx.error(
                 n.span.clone(),

@@ -17,15 +17,6 @@ const RATE_LSB: Expect = Expect::new("rate LSB", "rad/s", "0.05 deg/s", Sign::Po
 const ANGLE_LSB: Expect = Expect::new("angle LSB", "rad", "0.02 arcsec", Sign::Pos);
 const INTERNAL_RATE: Expect = Expect::new("internal sampling rate", "Hz", "5 kHz", Sign::Pos);
 const TAP: Expect = Expect::new("FIR tap", "1", "0.25", Sign::Any);
-/// A digital rate output's scale factor: counts per angular rate (`LSB/(deg/s)` once the
-/// notation has `LSB`; today `20 s/deg`).
-pub(super) const COUNTS_PER_RATE: Expect = Expect::new(
-    "digital scale factor (counts per rate)",
-    "1/(rad/s)",
-    "20 s/deg",
-    Sign::Pos,
-);
-
 const OUTPUT_KEYS: &[&str] = &["saturation", "adc_resolution", "filter", "digital"];
 const DIGITAL_KEYS: &[&str] = &[
     "quantity",

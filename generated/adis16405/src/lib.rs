@@ -142,14 +142,14 @@ pub mod adis16405 {
     /// The ADIS16405 simulator: one run (one seed) of the paper's error model.
     ///
     /// Same seed, same inputs ⇒ bit-identical output to `sagnac_runtime::simulator::Simulator` of
-    /// this model. Scale factor S0 = 20 s/deg (1.1459e3 V/(rad/s)).
+    /// this model. Scale factor S0 = 20 LSB/(deg/s) (1.1459e3 V/(rad/s)).
     ///
     /// Terms (as written in the spec, SI in brackets):
     /// - angle random walk N = 2 deg/sqrt(h) (5.8178e-4 rad/√s)
     /// - bias instability B = 0.01054 deg/s (1.8396e-4 rad/s), as 16 Gauss–Markov sections (Tc
     ///   5.263e-3 s … 1.664e5 s, 2 per decade, flat floor over τ 1.000e-1 s .. 1.000e4 s)
     /// - bandwidth filter corner = datasheet (330 Hz) (3.3000e2 Hz)
-    /// - saturation at ±6.0000e3 V (range 300 deg/s)
+    /// - saturation at ±6.0000e3 V (range ±300 deg/s)
     /// - decimation filter Cic { order: 2, length: 4 } (7 taps)
     /// - internal sampling rate 8.192000e2 Hz
     /// - rate register: whole counts of 1/S0 rad/s

@@ -148,7 +148,7 @@ pub mod dsp_1750 {
     /// - bias instability B = 0.0753 deg/h (3.6506e-7 rad/s), as 16 Gauss–Markov sections (Tc
     ///   5.263e-3 s … 1.664e5 s, 2 per decade, flat floor over τ 1.000e-1 s .. 1.000e4 s)
     /// - bandwidth filter corner = datasheet (1 kHz) (1.0000e3 Hz)
-    /// - saturation at ±8.8200e7 V (range 490 deg/s)
+    /// - saturation at ±8.8200e7 V (range ±490 deg/s)
     /// - decimation filter MovingAverage { length: 5 } (5 taps)
     /// - internal sampling rate 5.000000e3 Hz
     /// - Δθ register: whole counts of 1/S0 rad per sample, remainder carried

@@ -9,6 +9,7 @@
 //! are in rate units, the identified Q, N, B, K, R in the matching angle/rate units.
 
 mod allan;
+mod angle;
 pub mod compare;
 mod edf;
 mod error;

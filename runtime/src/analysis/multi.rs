@@ -13,7 +13,7 @@
 
 use std::vec::Vec;
 
-use super::estimators::{CHUNK, Ph};
+use super::angle::{CHUNK, Ph};
 
 /// Terms per block: 2 × 64 KiB of θ (the block and its lag) stays in L2.
 const BLOCK: usize = 1 << 13;

@@ -8,13 +8,11 @@ use std::path::Path;
 
 use sagnac_runtime::analysis::{AnalysisError, BYTES_PER_SAMPLE, RateMean, ThetaBuilder};
 
+use super::csv_fast::{MAX_LINE_BYTES, number};
 use super::{
     Loaded, ReadOptions, StepCheck, Table, TimeSpan, analysis_err, open, push_checked, rate_dt,
 };
 use crate::error::Error;
-
-/// Longest CSV line read (bytes): a bound on what one line may cost.
-pub(super) const MAX_LINE_BYTES: usize = 1 << 20;
 
 /// Bytes read at a time.
 const READ_BYTES: usize = 1 << 20;
@@ -36,11 +34,6 @@ impl<'a> Fields<'a> {
     pub(super) fn iter(&self) -> impl Iterator<Item = &'a str> + '_ {
         (0..self.len()).map(|i| self.get(i))
     }
-}
-
-/// Parse one field as f64 (fast-float2: the correctly rounded value, as `str::parse`).
-pub(super) fn number(f: &str) -> Option<f64> {
-    fast_float2::parse::<f64, _>(f.as_bytes()).ok()
 }
 
 /// Stream the data lines of a CSV: `f(line, fields)` for each line that is not blank or a `#`

@@ -1,7 +1,7 @@
 //! The data pass of a CSV recording at memory speed: the file in 8 MiB blocks, each split at a
 //! line end into one piece per core, the pieces parsed in parallel and joined in file order.
 //! A line whose fields are plain ASCII numbers is parsed in place by fast-float2 (no UTF-8
-//! pass, no field slices); any other line takes the general path of [`super::csv`], so the
+//! pass, no field slices); any other line takes the general path of `super::csv`, so the
 //! messages (with their file line) are exactly those of the line-by-line reader.
 
 use std::io::Read as _;
@@ -9,6 +9,14 @@ use std::path::Path;
 
 use super::open;
 use crate::error::Error;
+
+/// Longest CSV line read (bytes): a bound on what one line may cost.
+pub(super) const MAX_LINE_BYTES: usize = 1 << 20;
+
+/// Parse one field as f64 (fast-float2: the correctly rounded value, as `str::parse`).
+pub(super) fn number(f: &str) -> Option<f64> {
+    fast_float2::parse::<f64, _>(f.as_bytes()).ok()
+}
 
 /// Bytes read per block (split between the threads).
 const BLOCK_BYTES: usize = 8 << 20;
@@ -39,7 +47,7 @@ struct Piece {
     lines: usize,
 }
 
-/// The general path of one line (`None`: blank or comment), as [`super::csv::csv_lines`]
+/// The general path of one line (`None`: blank or comment), as `csv::csv_lines`
 /// splits and parses it.
 fn slow_line(line: &[u8], out: &mut Vec<f64>) -> Result<Option<()>, String> {
     let text = std::str::from_utf8(line).map_err(|_| "not UTF-8 text".to_string())?;
@@ -49,7 +57,7 @@ fn slow_line(line: &[u8], out: &mut Vec<f64>) -> Result<Option<()>, String> {
     }
     out.clear();
     for f in fields {
-        out.push(super::csv::number(f).ok_or_else(|| format!("`{f}` is not a number"))?);
+        out.push(number(f).ok_or_else(|| format!("`{f}` is not a number"))?);
     }
     Ok(Some(()))
 }
@@ -129,8 +137,8 @@ fn parse_piece(text: &[u8], want: &Want) -> Result<Piece, Fail> {
         };
         rest = &rest[next..];
         p.lines += 1;
-        if line.len() > super::csv::MAX_LINE_BYTES {
-            let m = format!("line longer than {} bytes", super::csv::MAX_LINE_BYTES);
+        if line.len() > MAX_LINE_BYTES {
+            let m = format!("line longer than {} bytes", MAX_LINE_BYTES);
             return Err(Fail::At(p.lines, m));
         }
         let line = line.strip_suffix(b"\r").unwrap_or(line);
@@ -221,11 +229,11 @@ pub(super) fn data_pass(
         } else {
             match memchr::memrchr(b'\n', &buf) {
                 Some(i) => i + 1,
-                None if buf.len() > super::csv::MAX_LINE_BYTES => {
+                None if buf.len() > MAX_LINE_BYTES => {
                     return Err(Error::Input(format!(
                         "{shown}:{}: line longer than {} bytes",
                         line + 1,
-                        super::csv::MAX_LINE_BYTES
+                        MAX_LINE_BYTES
                     )));
                 }
                 None => continue,
