@@ -249,3 +249,25 @@ fn notation_datasheet_keys() {
     );
     insta::assert_snapshot!(out);
 }
+
+/// Issue 11's digital rows on the example specs, in the datasheets' notation: `±` ranges,
+/// `20 LSB/(deg/s)` (counts per rate), `√`, qualifiers, the Allan-minimum convention, and no
+/// aliasing warning for the KVH's 1 kHz output of a 1 kHz-bandwidth sensor sampled internally at
+/// 5 kHz through its decimation filter.
+#[test]
+fn notation_digital_example_specs_check_clean() {
+    for spec in ["spec/adis16405.yaml", "spec/kvh_dsp1750.yaml"] {
+        let out = sagnac()
+            .args(["check", "--color", "never", spec])
+            .output()
+            .unwrap();
+        let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(0), "{spec}: {stderr}");
+        assert!(
+            stderr.is_empty(),
+            "{spec}: no warning expected, got\n{stderr}"
+        );
+        insta::assert_snapshot!(spec.trim_start_matches("spec/").replace('.', "_"), stdout);
+    }
+}
