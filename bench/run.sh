@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerates BENCHMARKS.md (issue 7: speed against error):
+# Regenerates BENCHMARKS.md (issue 7: speed against error; section 7 by bench/mc.sh):
 #
 #     bash bench/run.sh            # everything, ~10-20 min on the 2-core machine
 #     SKIP_7D=1 bash bench/run.sh  # without the 7-day scaling run (≈ 5 GB of θ, minutes)
@@ -29,6 +29,9 @@ if [ ! -x "$VENV/bin/python" ]; then
 fi
 "$VENV/bin/pip" install -q -r bench/allantools/requirements.txt
 "$VENV/bin/python" bench/allantools/compare.py "$BIN" "$OUT/5.md"
+echo "bench: whole-process sagnac allan against allantools; CSV against .npy" >&2
+cargo build --release -p sagnac-cli
+"$VENV/bin/python" bench/allantools/whole.py "$CARGO_TARGET_DIR/release/sagnac" "$OUT/5b.md"
 
 echo "bench: scaling" >&2
 row() { # label variant reps
@@ -71,4 +74,6 @@ row() { # label variant reps
 } > "$OUT/6.md"
 
 python3 bench/assemble.py "$OUT" BENCHMARKS.md
+# Section 7 (the Monte-Carlo campaign) times the sagnac binary; it appends itself.
+bash bench/mc.sh >&2
 echo "bench: wrote BENCHMARKS.md (sections in $OUT)" >&2

@@ -14,7 +14,7 @@ use sagnac_runtime::analysis::{
 use crate::args::{DEG, parse_level, parse_rate, parse_scale};
 use crate::error::{Error, Result, writing};
 use crate::io::curve::{CurveOptions, read_curve};
-use crate::io::recording::{ColumnSel, ReadOptions, load_theta};
+use crate::io::recording::{ColumnSel, Gaps, ReadOptions, load_theta};
 use crate::io::{atomic, plot, stdout};
 use crate::number::fmt4;
 use crate::spec::{file_name, load_spec, not_an_input};
@@ -71,6 +71,10 @@ pub struct Args {
     /// Multiply every sample by X first (a number or a fraction such as 1/0.007).
     #[arg(long, default_value = "1", value_parser = parse_scale)]
     scale: f64,
+    /// Time gaps: `refuse` names the first; `skip` computes every deviation over the
+    /// contiguous segments (see `sagnac allan --help`).
+    #[arg(long, value_enum, default_value_t = Gaps::Refuse, conflicts_with = "from_allan")]
+    gaps: Gaps,
     /// The column is the gyro output in volts: divide by the spec's scale factor.
     #[arg(long, requires = "spec", conflicts_with = "from_allan")]
     volts: bool,
@@ -251,6 +255,7 @@ fn recording_axes(args: &Args, path: &Path, s0: Option<f64>) -> Result<Vec<Axis>
                 column: col,
                 rate: args.rate,
                 scale,
+                gaps: args.gaps,
             },
         )?;
         let input = |e: String| Error::Input(format!("{shown} [{}]: {e}", rec.column));
@@ -365,7 +370,11 @@ fn write_spec(spec: &Path, src: &str, fit: &NoiseFit, out: &Path, source: &str) 
     let note = format!("identified by sagnac identify from {source}");
     let edits = emit::noise_edits(&spec_noise(fit), bi_is_map(src), &note);
     let base = spec.parent().unwrap_or(Path::new(""));
-    let text = emit::apply(&spec.display().to_string(), src, base, &edits).map_err(Error::Io)?;
+    let shown = spec.display().to_string();
+    let text = emit::apply(&shown, src, base, &edits).map_err(Error::Io)?;
+    // Relative CSV paths must still find their files from where the spec is written.
+    let out_dir = out.parent().unwrap_or(Path::new(""));
+    let text = emit::rebase_files(&shown, &text, base, out_dir).map_err(Error::Io)?;
     atomic::write(out, text.as_bytes()).map_err(|e| writing(out, e))
 }
 

@@ -3,7 +3,7 @@
 //! against the range.
 
 use super::reader::Ctx;
-use crate::ir::{AmbientProfile, Interval, Ir, Poly, Quantity, RateProfile};
+use crate::ir::{AmbientProfile, BiasConvention, Interval, Ir, Poly, Quantity, RateProfile};
 
 /// Largest |Ṫ| over which the ΔS_Ṫ term is checked: 10 K/min (a fast climatic chamber; an INS
 /// on a vehicle rarely sees more than a few K/min).
@@ -144,6 +144,40 @@ fn compare(
 fn datasheet_vs_model(ctx: &mut Ctx, ir: &Ir) {
     let (d, m) = (&ir.datasheet, &ir.model);
     compare(ctx, "ARW", &d.arw, m.noise.arw.as_ref(), "model.noise.arw");
+    // The datasheet's B (σmin / 0.6643 for an Allan minimum) against the model's B.
+    if let Some(bi) = &d.bias_instability {
+        let b_dph = bi.b.to_degrees() * 3600.0;
+        let note = match bi.convention {
+            BiasConvention::AllanMinimum => format!(
+                "the datasheet's B = Allan minimum / 0.6643 = `{}` / 0.6643 = {b_dph:.4} deg/h (IEEE 952)",
+                bi.stated.text
+            ),
+            BiasConvention::Floor => format!("the datasheet's B = {b_dph:.4} deg/h"),
+        };
+        let model_b = m.noise.bias_instability.as_ref().map(|b| &b.value);
+        if rel_diff(bi.b, model_b.map_or(0.0, |q| q.si)) > DATASHEET_TOLERANCE {
+            let (span, found) = match model_b {
+                Some(q) => (q.span.clone(), format!("`{}`", q.text)),
+                None => (bi.stated.span.clone(), "absent (0)".to_owned()),
+            };
+            ctx.warning(
+                span,
+                format!(
+                    "the model's bias instability (model.noise.bias_instability: {found}) differs from the datasheet's by more than 10 %"
+                ),
+            )
+            .label(bi.stated.span.clone(), "datasheet value")
+            .notes
+            .push(note);
+        }
+    }
+    compare(
+        ctx,
+        "turn-on bias",
+        &d.bias_repeatability,
+        m.turn_on.bias.as_ref(),
+        "model.turn_on.bias",
+    );
     compare(
         ctx,
         "turn-on bias",
@@ -162,8 +196,57 @@ fn datasheet_vs_model(ctx: &mut Ctx, ir: &Ir) {
 
 fn scenes(ctx: &mut Ctx, ir: &Ir) {
     let range = ir.datasheet.range.si;
+    let digital = ir.model.output.digital.as_ref();
+    // A digital gyro samples its filter at the internal rate and decimates to the output rate
+    // through its (exactly modelled) decimation filter: the analog filter is checked against
+    // the internal rate, once, and the output rate only needs a decimation filter.
+    let internal = digital.and_then(|d| d.internal_rate.as_ref());
+    if let (Some(fs), Some(filter)) = (internal, &ir.model.output.filter)
+        && fs.si < 2.0 * filter.si
+    {
+        ctx.warning(
+            fs.span.clone(),
+            format!(
+                "the internal sampling rate {} is below twice the output filter's bandwidth: 2 × {} Hz = {} Hz",
+                fs.text,
+                filter.si,
+                2.0 * filter.si
+            ),
+        )
+        .notes
+        .push("the internal samples alias; raise the internal rate or lower the filter".into());
+    }
     for s in &ir.scenes {
-        if let Some(filter) = &ir.model.output.filter
+        // A digital gyro delivers samples at its output data rate and no faster.
+        if let Some(odr) = &ir.datasheet.output_data_rate
+            && s.sample_rate.si > odr.si * (1.0 + 1e-12)
+        {
+            ctx.warning(
+                s.sample_rate.span.clone(),
+                format!(
+                    "scene `{}` samples at {}, faster than the datasheet's output data rate `{}`",
+                    s.name, s.sample_rate.text, odr.text
+                ),
+            )
+            .label(odr.span.clone(), "output data rate");
+        }
+        if let Some(fs) = internal
+            && digital.is_some_and(|d| d.decimation.is_none())
+            && s.sample_rate.si < fs.si * (1.0 - 1e-9)
+        {
+            ctx.warning(
+                s.sample_rate.span.clone(),
+                format!(
+                    "scene `{}` takes every {}-th internal sample without a decimation filter: the output aliases",
+                    s.name,
+                    (fs.si / s.sample_rate.si).round()
+                ),
+            )
+            .notes
+            .push("add `decimation: {moving_average: N}` (or `cic`, `fir`) to `model.output.digital`".into());
+        }
+        if internal.is_none()
+            && let Some(filter) = &ir.model.output.filter
             && s.sample_rate.si < 2.0 * filter.si
         {
             ctx.warning(

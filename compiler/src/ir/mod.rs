@@ -113,6 +113,77 @@ pub struct Datasheet {
     pub sf_stability: Option<Quantity>,
     /// Operating temperature range, K.
     pub operating_temperature: Option<Interval>,
+    /// In-run bias instability in the datasheet's convention, with the B it implies.
+    pub bias_instability: Option<DatasheetBiasInstability>,
+    /// Turn-on to turn-on bias repeatability, 1σ, rad/s.
+    pub bias_repeatability: Option<Quantity>,
+    /// Scale-factor nonlinearity, relative (of full scale).
+    pub sf_nonlinearity: Option<Quantity>,
+    /// Output data rate of a digital gyro, Hz.
+    pub output_data_rate: Option<Quantity>,
+    /// Bias sensitivity to acceleration, rad/s per m/s².
+    pub g_sensitivity: Option<Quantity>,
+    /// How values were qualified (`±`, `typ`, `max`, `min`, `1σ`), by datasheet key, in
+    /// file order; keys written plainly are absent.
+    pub notation: Vec<(String, Written)>,
+}
+
+/// How a datasheet value was written beside its number: metadata, shown by `check`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Written {
+    /// Written with `±` (`±490 deg/s`).
+    pub plus_minus: bool,
+    /// The qualifier after the value, if any.
+    pub qualifier: Option<Qualifier>,
+}
+
+/// A qualifier after a datasheet value.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Qualifier {
+    /// `typ`, `typical`.
+    Typical,
+    /// `max`.
+    Max,
+    /// `min`.
+    Min,
+    /// `1σ`, `1sigma`.
+    OneSigma,
+}
+
+impl Qualifier {
+    /// The canonical spelling.
+    pub const fn text(self) -> &'static str {
+        match self {
+            Qualifier::Typical => "typ",
+            Qualifier::Max => "max",
+            Qualifier::Min => "min",
+            Qualifier::OneSigma => "1σ",
+        }
+    }
+}
+
+/// sqrt(2 ln 2 / π) = 0.66428…: the flat Allan deviation of flicker rate noise of coefficient
+/// B is this times B (IEEE 952; math-reference §1.1, §1.3).
+pub const ALLAN_FLOOR_PER_B: f64 = 0.664_282_470_267_960_1;
+
+/// The datasheet's bias instability and how it is meant.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DatasheetBiasInstability {
+    /// Which figure the datasheet states.
+    pub convention: BiasConvention,
+    /// The figure as stated, rad/s.
+    pub stated: Quantity,
+    /// The IEEE 952 coefficient B it implies, rad/s (σmin / 0.6643 for an Allan minimum).
+    pub b: f64,
+}
+
+/// What a datasheet's "bias instability" figure is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BiasConvention {
+    /// `allan_minimum:` the minimum of the Allan deviation (ADI's "in-run bias stability").
+    AllanMinimum,
+    /// `floor:` the IEEE 952 coefficient B itself.
+    Floor,
 }
 
 /// The error model: noise, turn-on, thermal and output terms.
@@ -126,6 +197,31 @@ pub struct Model {
     pub thermal: Option<Thermal>,
     /// The output chain.
     pub output: Output,
+    /// Unit-to-unit spread (`model.spread`), if the spec states one.
+    pub spread: Option<Spread>,
+}
+
+/// Unit-to-unit 1σ of coefficients, each in its coefficient's SI unit (`None`: no spread).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Spread {
+    /// Q, rad.
+    pub quantization: Option<Quantity>,
+    /// N, rad/√s.
+    pub arw: Option<Quantity>,
+    /// B, rad/s.
+    pub bias_instability: Option<Quantity>,
+    /// K, rad/s/√s.
+    pub rrw: Option<Quantity>,
+    /// R, rad/s².
+    pub rate_ramp: Option<Quantity>,
+    /// b_T coefficients' 1σ, rad/s per K^i.
+    pub bias_t: Option<Poly>,
+    /// b_Ṫ coefficients' 1σ.
+    pub bias_tdot: Option<Poly>,
+    /// ΔS_T coefficients' 1σ.
+    pub sf_t: Option<Poly>,
+    /// ΔS_Ṫ coefficients' 1σ.
+    pub sf_tdot: Option<Poly>,
 }
 
 /// Noise terms (IEEE 952); an absent term is `None` and lowers to 0.
@@ -193,7 +289,7 @@ pub struct Thermal {
     pub sf_tdot: Poly,
 }
 
-/// The output chain: filter, saturation, ADC.
+/// The output chain: filter, saturation, ADC or digital register.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Output {
     /// The output clamps at ±S0·range.
@@ -202,6 +298,32 @@ pub struct Output {
     pub adc_resolution: Option<Quantity>,
     /// Bandwidth-filter corner, Hz (`datasheet` resolved to the datasheet bandwidth).
     pub filter: Option<Quantity>,
+    /// A digital register instead of a voltage (then S0 = 1/LSB).
+    pub digital: Option<DigitalOutput>,
+}
+
+/// What a digital output register holds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DigitalQuantity {
+    /// The rate, in counts of a rate LSB.
+    Rate,
+    /// The angle increment per sample, in counts of an angle LSB (remainder carried).
+    DeltaTheta,
+}
+
+/// `model.output.digital`: the register, its LSB and the decimation to the output rate.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DigitalOutput {
+    /// Rate or Δθ register.
+    pub quantity: DigitalQuantity,
+    /// One count: rad/s (rate) or rad (Δθ).
+    pub lsb: Quantity,
+    /// Two's-complement register width.
+    pub register_bits: Option<u32>,
+    /// Internal sampling rate, Hz.
+    pub internal_rate: Option<Quantity>,
+    /// The decimation filter, its span and source text.
+    pub decimation: Option<(sagnac_runtime::model::Decimation, Range<usize>, String)>,
 }
 
 /// A built-in scene: a rate and an ambient-temperature profile over a duration.

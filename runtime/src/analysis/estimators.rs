@@ -5,7 +5,9 @@
 
 use std::vec::Vec;
 
+use super::angle::{CHUNK, Ph};
 use super::error::AnalysisError;
+use super::multi::multi_ssq;
 use super::theta::{Phase, Theta};
 
 /// Which deviation.
@@ -62,95 +64,8 @@ pub struct RawPoint {
     pub var: f64,
 }
 
-/// Stored angle sample: the differences are formed in the storage type (exact for i64,
-/// whose |θ| is bounded at build time) and converted to f64 afterwards.
-pub(crate) trait Ph: Copy + Send + Sync {
-    fn d2(a: Self, b: Self, c: Self) -> f64;
-    fn d3(a: Self, b: Self, c: Self, d: Self) -> f64;
-    /// 2p − v (TOTDEV reflection).
-    fn reflect(p: Self, v: Self) -> Self;
-    /// Window sums of second differences for MDEV: exact i128 for integers, f64
-    /// (periodically re-summed) otherwise.
-    type W: Copy
-        + Send
-        + Sync
-        + Default
-        + core::ops::Add<Output = Self::W>
-        + core::ops::Sub<Output = Self::W>;
-    fn d2w(a: Self, b: Self, c: Self) -> Self::W;
-    /// The zero of `W` (0.0 or 0).
-    #[inline(always)]
-    fn wzero() -> Self::W {
-        Self::W::default()
-    }
-    #[inline(always)]
-    fn wadd(a: Self::W, b: Self::W) -> Self::W {
-        a + b
-    }
-    #[inline(always)]
-    fn wsub(a: Self::W, b: Self::W) -> Self::W {
-        a - b
-    }
-    fn wf(w: Self::W) -> f64;
-    const EXACT: bool;
-}
-
-impl Ph for f64 {
-    #[inline(always)]
-    fn d2(a: f64, b: f64, c: f64) -> f64 {
-        (c - b) - (b - a)
-    }
-    #[inline(always)]
-    fn d3(a: f64, b: f64, c: f64, d: f64) -> f64 {
-        (d - a) - 3.0 * (c - b)
-    }
-    #[inline(always)]
-    fn reflect(p: f64, v: f64) -> f64 {
-        p + (p - v)
-    }
-    type W = f64;
-    #[inline(always)]
-    fn d2w(a: f64, b: f64, c: f64) -> f64 {
-        (c - b) - (b - a)
-    }
-    #[inline(always)]
-    fn wf(w: f64) -> f64 {
-        w
-    }
-    const EXACT: bool = false;
-}
-
-impl Ph for i64 {
-    #[inline(always)]
-    fn d2(a: i64, b: i64, c: i64) -> f64 {
-        (c - 2 * b + a) as f64
-    }
-    #[inline(always)]
-    fn d3(a: i64, b: i64, c: i64, d: i64) -> f64 {
-        (d - 3 * c + 3 * b - a) as f64
-    }
-    #[inline(always)]
-    fn reflect(p: i64, v: i64) -> i64 {
-        2 * p - v
-    }
-    type W = i128;
-    #[inline(always)]
-    fn d2w(a: i64, b: i64, c: i64) -> i128 {
-        i128::from(c - 2 * b + a)
-    }
-    #[inline(always)]
-    fn wf(w: i128) -> f64 {
-        w as f64
-    }
-    const EXACT: bool = true;
-}
-
-/// Terms per chunk of the parallel sums (fixed: the summation order must not depend on
-/// the thread count).
-const CHUNK: usize = 1 << 18;
-
 /// Σ over k in 0..n of term(k)², chunked and combined in order.
-fn chunked_sum<F>(n: usize, threads: usize, f: F) -> f64
+pub(crate) fn chunked_sum<F>(n: usize, threads: usize, f: F) -> f64
 where
     F: Fn(usize, usize) -> f64 + Sync,
 {
@@ -200,7 +115,7 @@ fn ssq4(len: usize, f: impl Fn(usize) -> f64) -> f64 {
 
 /// Sum of squares of the overlapping second differences with lag m, k in lo..hi.
 #[inline(never)]
-fn ssq_d2<T: Ph>(x: &[T], m: usize, lo: usize, hi: usize) -> f64 {
+pub(crate) fn ssq_d2<T: Ph>(x: &[T], m: usize, lo: usize, hi: usize) -> f64 {
     let a = &x[lo..hi];
     let b = &x[lo + m..hi + m];
     let c = &x[lo + 2 * m..hi + 2 * m];
@@ -209,7 +124,7 @@ fn ssq_d2<T: Ph>(x: &[T], m: usize, lo: usize, hi: usize) -> f64 {
 
 /// Sum of squares of the overlapping third differences with lag m, k in lo..hi.
 #[inline(never)]
-fn ssq_d3<T: Ph>(x: &[T], m: usize, lo: usize, hi: usize) -> f64 {
+pub(crate) fn ssq_d3<T: Ph>(x: &[T], m: usize, lo: usize, hi: usize) -> f64 {
     let a = &x[lo..hi];
     let b = &x[lo + m..hi + m];
     let c = &x[lo + 2 * m..hi + 2 * m];
@@ -317,6 +232,43 @@ fn totdev_sum<T: Ph>(x: &[T], m: usize) -> f64 {
     (acc[0] + acc[1]) + (acc[2] + acc[3]) + mid
 }
 
+/// Terms `kind` sums at averaging factor m over `nx` angle points (0: none fit), as
+/// [`sum_for`] counts them.
+pub(crate) fn terms(kind: Kind, nx: usize, m: usize) -> usize {
+    match kind {
+        Kind::Oadev => nx.saturating_sub(2 * m),
+        Kind::Ohdev => nx.saturating_sub(3 * m),
+        Kind::Adev => ((nx.saturating_sub(1)) / m).saturating_sub(1),
+        Kind::Mdev => (nx + 1).saturating_sub(3 * m),
+        Kind::Totdev => nx.saturating_sub(2),
+    }
+}
+
+/// [`sum_for`] over the contiguous segments of a gapped record: each segment's θ slice is
+/// summed as a record of its own (so no difference straddles a gap), the sums and term counts
+/// added in segment order (deterministic), segments too short for m left out.
+fn segment_sums<T: Ph>(
+    x: &[T],
+    theta: &Theta,
+    kind: Kind,
+    m: usize,
+    threads: usize,
+) -> (f64, usize, f64) {
+    let (mut s, mut n) = (0.0, 0usize);
+    let mut denom = 0.0;
+    for r in theta.segments() {
+        let seg = &x[r.start..=r.end];
+        if terms(kind, seg.len(), m) == 0 {
+            continue;
+        }
+        let (ss, sn, d) = sum_for(seg, kind, m, threads);
+        s += ss;
+        n += sn;
+        denom = d;
+    }
+    (s, n, denom)
+}
+
 /// Strided overlapping sum: second (d = 2) or third (d = 3) differences at k = 0, s, 2s, ….
 fn strided_sum<T: Ph>(x: &[T], m: usize, n_full: usize, s: usize, d: usize) -> (f64, usize) {
     let mut acc = [0.0f64; 4];
@@ -351,6 +303,11 @@ pub fn deviations_strided(
     }
     if !matches!(kind, Kind::Oadev | Kind::Ohdev) {
         return deviations(theta, kind, ms, threads);
+    }
+    if !theta.gaps().is_empty() {
+        return Err(AnalysisError::BadOption(
+            "the strided estimator is not implemented for a record with gaps".into(),
+        ));
     }
     let limit = max_m(kind, theta.len_rate());
     let scale2 = theta.scale() * theta.scale();
@@ -408,10 +365,53 @@ pub fn deviations(
         threads
     };
     let scale2 = theta.scale() * theta.scale();
-    let mut out = Vec::with_capacity(ms.len());
+    let gapped = !theta.gaps().is_empty();
+    if gapped && kind == Kind::Totdev {
+        return Err(AnalysisError::BadOption(
+            "TOTDEV reflects the record at its ends and is not defined on a record with gaps"
+                .into(),
+        ));
+    }
+    let limit = if gapped {
+        max_m(kind, theta.longest_segment())
+    } else {
+        limit
+    };
     for &m in ms {
         check_m(theta, m, limit)?;
+    }
+    if !gapped && matches!(kind, Kind::Oadev | Kind::Ohdev) {
+        // Every τ in one cache-blocked pass (the same sums as the per-τ code below).
+        let (d, c) = if kind == Kind::Oadev {
+            (2, 2.0)
+        } else {
+            (3, 6.0)
+        };
+        let sums = match theta.phase() {
+            Phase::F64(x) => multi_ssq(x, d, ms, threads),
+            Phase::I64(x) => multi_ssq(x, d, ms, threads),
+        };
+        let nx = n_rate + 1;
+        return Ok(ms
+            .iter()
+            .zip(sums)
+            .map(|(&m, s)| {
+                let mf = m as f64;
+                let n = nx - d * m;
+                RawPoint {
+                    tau: mf * theta.dt(),
+                    m,
+                    n,
+                    var: scale2 * s / (c * mf * mf * n as f64),
+                }
+            })
+            .collect());
+    }
+    let mut out = Vec::with_capacity(ms.len());
+    for &m in ms {
         let (s, n, denom) = match theta.phase() {
+            Phase::F64(x) if gapped => segment_sums(x, theta, kind, m, threads),
+            Phase::I64(x) if gapped => segment_sums(x, theta, kind, m, threads),
             Phase::F64(x) => sum_for(x, kind, m, threads),
             Phase::I64(x) => sum_for(x, kind, m, threads),
         };
