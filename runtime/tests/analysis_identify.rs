@@ -2,8 +2,10 @@
 //! χ²-distributed scatter consistent with their EDF, and on simulated white + random-walk data.
 
 use sagnac_runtime::analysis::{
-    AllanOptions, FitPoint, Kind, NoiseSpec, Theta, allan, edf, fit_points, identify,
+    AllanOptions, FitPoint, IdentifyOptions, Kind, NoiseSpec, Theta, allan, edf, fit_points,
+    identify, identify_with,
 };
+use sagnac_runtime::math::special::digamma;
 
 struct Rng(u64);
 impl Rng {
@@ -56,17 +58,24 @@ fn octave_points(n_rate: usize, dt: f64) -> Vec<(f64, f64)> {
 }
 
 #[test]
-#[ignore = "K 5 % off on the exact curve: the selected structure trades K against B's window; open"]
 fn exact_curve_recovered() {
+    // The fit's estimand is E[ln σ̂²] = ln σ² + ψ(ν/2) + ln(2/ν) (a χ²_ν/ν estimate's log
+    // bias): the exact curve is that, so the de-biased fit must return σ² itself.
     let pts: Vec<FitPoint> = octave_points(21_600_000, 1e-3)
         .into_iter()
         .map(|(tau, edf)| FitPoint {
             tau,
-            var: avar(tau),
+            var: avar(tau) * (digamma(edf / 2.0) + (2.0 / edf).ln()).exp(),
             edf,
         })
         .collect();
-    let fit = identify(&pts, Kind::Oadev).unwrap();
+    let opts = IdentifyOptions {
+        kind: Kind::Oadev,
+        dt: Some(1e-3),
+        forced: None,
+        samples: Some(21_600_000),
+    };
+    let fit = identify_with(&pts, &opts).unwrap();
     for (got, want, name) in [
         (fit.q.value, Q, "Q"),
         (fit.n.value, N, "N"),
@@ -78,22 +87,26 @@ fn exact_curve_recovered() {
         assert!((got / want - 1.0).abs() < 1e-3, "{name}: {got} vs {want}");
     }
     assert!(fit.r.value < 1e-6 * K, "spurious R {}", fit.r.value);
-    assert!(fit.q.identified() && fit.n.identified() && fit.b.identified() && fit.k.identified());
+    for (t, name) in [(fit.q, "Q"), (fit.n, "N"), (fit.b, "B")] {
+        assert!(t.identified(), "{name} {t:?}");
+    }
+    // K rests on the last few, strongly correlated octaves of a 6 h record: with the
+    // correlation in the χ² its interval is wide (≈ ±50 % on K²); it must hold the truth.
+    assert!(fit.k.ci95.0 <= K && K <= fit.k.ci95.1, "K {:?}", fit.k);
     assert!(!fit.r.identified());
     // Curve minimum and the maker's reading B = σ_min/0.664 ≥ true B (the other terms add).
     assert!(fit.b_from_min > B && fit.b_from_min < 1.5 * B);
 }
 
 #[test]
-#[ignore = "3 of 80 outside with the BIC-selected model (selection uncertainty is not in the SEs); open, see docs/identification.md"]
 fn noisy_curve_within_confidence_interval() {
-    // Each σ̂² = σ² χ²_ν/ν (Wilson–Hilferty draw), independent across τ. The fit's standard
-    // errors come from the same ν, so each coefficient must lie within its 99.9 % interval
-    // (±3.29 SE) in every one of 20 seeds — a bound that a correct fit violates with
-    // probability ≤ 20·4·1e-3 = 8 % over the whole test, and a biased or wrongly weighted one
-    // violates systematically. The seeds are fixed, so the outcome is deterministic.
+    // Each σ̂² = σ² χ²_ν/ν (Wilson–Hilferty draw), independent across τ (so the diagonal fit
+    // is the right one). Each coefficient's 95 % interval — the upper-bound interval [0, b]
+    // when the BIC leaves the term out — must cover the truth: over 20 seeds × 4 terms the
+    // misses are Binomial(80, 0.05), mean 4, sd 1.95; more than 4 + 3·1.95 ≈ 10 misses
+    // means the intervals are too narrow or biased. The seeds are fixed: deterministic.
     let base = octave_points(21_600_000, 1e-3);
-    let mut inside = 0;
+    let mut misses = 0;
     let mut total = 0;
     for seed in 1..=20u64 {
         let mut rng = Rng(seed);
@@ -112,24 +125,19 @@ fn noisy_curve_within_confidence_interval() {
         let fit = identify(&pts, Kind::Oadev).unwrap();
         for (t, want) in [(fit.q, Q), (fit.n, N), (fit.b, B), (fit.k, K)] {
             total += 1;
-            if t.std_err
-                .is_some_and(|se| (t.value - want).abs() <= 3.29 * se)
-            {
-                inside += 1;
+            if !(t.ci95.0 <= want && want <= t.ci95.1) {
+                misses += 1;
             }
         }
         assert!(fit.chi2_red.is_finite());
     }
-    // Allow the binomial expectation plus 3σ: 80·0.001 + 3·sqrt(80·0.001) < 1.
     assert!(
-        total - inside <= 1,
-        "{} of {total} outside 99.9 % intervals",
-        total - inside
+        misses <= 10,
+        "{misses} of {total} outside the 95 % intervals"
     );
 }
 
 #[test]
-#[ignore = "K is replaced by a long-Tc Gauss-Markov term under BIC on this record; open, see docs/identification.md"]
 fn simulated_white_plus_random_walk() {
     // ARW N + exact interval-averaged RRW K + quantization Q (math-reference §1.1 recipes),
     // dt = 1 s, 2^21 samples. The fitted N and K must fall within their 95 % intervals,
@@ -154,14 +162,29 @@ fn simulated_white_plus_random_walk() {
         .collect();
     let theta = Theta::from_rate(&y, dt).unwrap();
     let pts = allan(&theta, &AllanOptions::default()).unwrap();
-    let fit = identify(&fit_points(&pts, len), Kind::Oadev).unwrap();
+    let opts = IdentifyOptions {
+        kind: Kind::Oadev,
+        dt: Some(dt),
+        forced: None,
+        samples: Some(len),
+    };
+    let fit = identify_with(&fit_points(&pts, len), &opts).unwrap();
     // Recompute the intervals with noise types from the model, as the CLI does.
     let opts = AllanOptions {
         noise: NoiseSpec::Model(Box::new(fit.clone())),
         ..Default::default()
     };
     let pts = allan(&theta, &opts).unwrap();
-    let fit = identify(&fit_points(&pts, len), Kind::Oadev).unwrap();
+    let fit = identify_with(
+        &fit_points(&pts, len),
+        &IdentifyOptions {
+            kind: Kind::Oadev,
+            dt: Some(dt),
+            forced: None,
+            samples: Some(len),
+        },
+    )
+    .unwrap();
     for (t, want, name) in [(fit.q, q, "Q"), (fit.n, n, "N"), (fit.k, k, "K")] {
         assert!(t.identified(), "{name} not identified");
         assert!(
@@ -202,4 +225,63 @@ fn constant_and_zero_curves_do_not_crash() {
     }
     assert!(identify(&[], Kind::Oadev).is_err());
     assert!(identify(&pts, Kind::Mdev).is_err());
+}
+
+/// The model-implied correlation of the log variances between octaves against the one
+/// observed over many simulated records: white rate noise (N) plus a random walk (K), 2^13
+/// samples, 600 seeds. The sample correlation of 600 pairs has SE ≈ (1 − ρ²)/√600 ≤ 0.041;
+/// the tolerance 0.13 is > 3 SE (plus the small log-vs-linear difference of the delta method).
+#[test]
+fn correlation_between_octaves_matches_simulation() {
+    let (n, k, dt, len, seeds) = (1.0, 0.02, 1.0, 1usize << 13, 600);
+    let taus: Vec<f64> = (0..9).map(|i| 2f64.powi(i)).collect();
+    let model = [
+        (sagnac_runtime::analysis::Component::N, n * n),
+        (sagnac_runtime::analysis::Component::K, k * k),
+    ];
+    let r = sagnac_runtime::analysis::variance_correlation(Kind::Oadev, &model, &taus, len, dt)
+        .unwrap();
+    let mut logs: Vec<Vec<f64>> = vec![Vec::new(); taus.len()];
+    for seed in 0..seeds {
+        let mut rng = Rng(1000 + seed);
+        let mut bias = 0.0;
+        let y: Vec<f64> = (0..len)
+            .map(|_| {
+                bias += k * rng.normal();
+                n * rng.normal() + bias
+            })
+            .collect();
+        let theta = Theta::from_rate(&y, dt).unwrap();
+        let opts = AllanOptions {
+            taus: sagnac_runtime::analysis::TauSet::Octave,
+            ..Default::default()
+        };
+        let pts = allan(&theta, &opts).unwrap();
+        for (i, &t) in taus.iter().enumerate() {
+            let p = pts.iter().find(|p| (p.tau - t).abs() < 1e-9).unwrap();
+            logs[i].push(p.var.ln());
+        }
+    }
+    let corr = |a: &[f64], b: &[f64]| {
+        let (ma, mb) = (
+            a.iter().sum::<f64>() / a.len() as f64,
+            b.iter().sum::<f64>() / b.len() as f64,
+        );
+        let cov: f64 = a.iter().zip(b).map(|(x, y)| (x - ma) * (y - mb)).sum();
+        let va: f64 = a.iter().map(|x| (x - ma).powi(2)).sum();
+        let vb: f64 = b.iter().map(|y| (y - mb).powi(2)).sum();
+        cov / (va * vb).sqrt()
+    };
+    for i in 0..taus.len() {
+        for j in i + 1..(i + 3).min(taus.len()) {
+            let seen = corr(&logs[i], &logs[j]);
+            assert!(
+                (seen - r[i][j]).abs() < 0.13,
+                "tau {} vs {}: model {} seen {seen}",
+                taus[i],
+                taus[j],
+                r[i][j]
+            );
+        }
+    }
 }

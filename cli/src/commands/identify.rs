@@ -196,8 +196,12 @@ fn curve_axis(args: &Args, path: &Path) -> Result<Vec<Axis>> {
         },
     )?;
     let dt = args.rate.map(|r| 1.0 / r);
+    // The points' correlation needs the record: its sample interval and length.
+    let samples = duration
+        .zip(args.rate)
+        .map(|(d, r)| (d * r).round() as usize);
     let fit = window(args)
-        .identify(c.fit.clone(), Kind::Oadev, dt)
+        .identify(c.fit.clone(), Kind::Oadev, dt, samples)
         .map_err(|e| Error::Input(format!("{shown}: {e}")))?;
     let shown_pts = c
         .points
@@ -300,7 +304,8 @@ fn pooled(args: &Args, axes: &[Axis]) -> Result<(NoiseFit, String)> {
         forced: window(args).forced,
     };
     let err = |e: analysis::AnalysisError| Error::Input(format!("pooled fit: {e}"));
-    let pool = w.identify(all, Kind::Oadev, dt).map_err(err)?;
+    // Points of several records: their correlation within an axis is left out of the pooled χ².
+    let pool = w.identify(all, Kind::Oadev, dt, None).map_err(err)?;
     let structure: Vec<Component> = pool.components().into_iter().map(|c| c.0).collect();
     let same = FitWindow {
         tau_min: None,
@@ -310,7 +315,7 @@ fn pooled(args: &Args, axes: &[Axis]) -> Result<(NoiseFit, String)> {
     let mut sum = 0.0;
     for a in axes {
         sum += same
-            .identify(a.fit_points.clone(), Kind::Oadev, dt)
+            .identify(a.fit_points.clone(), Kind::Oadev, dt, None)
             .map_err(err)?
             .chi2;
     }

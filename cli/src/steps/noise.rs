@@ -61,11 +61,13 @@ impl FitWindow {
         pts: Vec<FitPoint>,
         kind: Kind,
         dt: Option<f64>,
+        samples: Option<usize>,
     ) -> Result<NoiseFit, analysis::AnalysisError> {
         let opts = IdentifyOptions {
             kind,
             dt,
             forced: self.forced.clone(),
+            samples,
         };
         analysis::identify_with(&self.keep(pts), &opts)
     }
@@ -94,11 +96,11 @@ pub fn identify_theta_in(theta: &Theta, threads: usize, w: &FitWindow) -> Result
     let auto = analysis::noise_alphas(theta, &raw, &NoiseSpec::Auto);
     let pts = analysis::finish_points(&raw, &auto, kind, theta, ONE_SIGMA, false).map_err(err)?;
     let first = w
-        .identify(analysis::fit_points(&pts, n), kind, dt)
+        .identify(analysis::fit_points(&pts, n), kind, dt, Some(n))
         .map_err(err)?;
     let alphas = analysis::noise_alphas(theta, &raw, &NoiseSpec::Model(Box::new(first)));
     let pts = analysis::finish_points(&raw, &alphas, kind, theta, ONE_SIGMA, false).map_err(err)?;
-    w.identify(analysis::fit_points(&pts, n), kind, dt)
+    w.identify(analysis::fit_points(&pts, n), kind, dt, Some(n))
         .map_err(err)
 }
 

@@ -33,7 +33,7 @@ pub use error::AnalysisError;
 pub use estimators::{Kind, RawPoint, deviations, deviations_strided, max_m};
 pub use identify::{
     Component, FLOOR_FACTOR, FitPoint, GmTerm, IdentifyOptions, NoiseFit, POOR_FIT_P, Status, Term,
-    fit_points, identify, identify_with,
+    fit_points, identify, identify_with, variance_correlation,
 };
 pub use noise_id::lag1_alpha;
 pub use point::{AllanPoint, Alpha};

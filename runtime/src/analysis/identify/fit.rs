@@ -22,6 +22,9 @@ pub struct Data {
     pub y: Vec<f64>,
     /// Standard deviation of ln σ̂².
     pub s: Vec<f64>,
+    /// Lower Cholesky factor of the correlation between the points' log variances (from
+    /// [`super::corr`]); None for independent points.
+    pub chol: Option<Vec<Vec<f64>>>,
 }
 
 impl Data {
@@ -36,7 +39,27 @@ impl Data {
             .iter()
             .map(|&(_, _, nu)| trigamma(nu / 2.0).sqrt())
             .collect();
-        Data { tau, y, s }
+        Data {
+            tau,
+            y,
+            s,
+            chol: None,
+        }
+    }
+
+    /// The same points with correlated log variances (`r`: their correlation matrix).
+    pub fn correlated(&self, r: &[Vec<f64>]) -> Data {
+        Data {
+            chol: super::corr::cholesky(r),
+            ..self.clone()
+        }
+    }
+
+    /// Whiten a vector of standardised residuals (or a design column divided by s).
+    fn whiten(&self, v: &mut [f64]) {
+        if let Some(l) = &self.chol {
+            super::corr::forward(l, v);
+        }
     }
 
     /// Number of points.
@@ -79,17 +102,15 @@ impl Fit {
 }
 
 fn chi2_of(d: &Data, model: &[f64]) -> f64 {
-    d.y.iter()
-        .zip(model)
-        .zip(&d.s)
-        .map(|((y, m), s)| {
-            if *m > 0.0 {
-                ((y - m.ln()) / s).powi(2)
-            } else {
-                f64::INFINITY
-            }
-        })
-        .sum()
+    let mut r: Vec<f64> = Vec::with_capacity(d.len());
+    for ((y, m), s) in d.y.iter().zip(model).zip(&d.s) {
+        if !(*m > 0.0) {
+            return f64::INFINITY;
+        }
+        r.push((y - m.ln()) / s);
+    }
+    d.whiten(&mut r);
+    r.iter().map(|v| v * v).sum()
 }
 
 fn apply(x: &[Vec<f64>], theta: &[f64]) -> Vec<f64> {
@@ -113,7 +134,11 @@ pub fn fit(ctx: &Ctx, d: &Data, comps: &[Comp]) -> Fit {
         let w: Vec<f64> = m0.iter().zip(&d.s).map(|(m, s)| 1.0 / (m * s)).collect();
         let cols: Vec<Vec<f64>> = x
             .iter()
-            .map(|c| c.iter().zip(&w).map(|(v, wi)| v * wi).collect())
+            .map(|c| {
+                let mut col: Vec<f64> = c.iter().zip(&w).map(|(v, wi)| v * wi).collect();
+                d.whiten(&mut col);
+                col
+            })
             .collect();
         let norms: Vec<f64> = cols
             .iter()
@@ -124,9 +149,10 @@ pub fn fit(ctx: &Ctx, d: &Data, comps: &[Comp]) -> Fit {
             .zip(&norms)
             .map(|(c, n)| c.iter().map(|v| v / n).collect())
             .collect();
-        let rhs: Vec<f64> = (0..d.len())
+        let mut rhs: Vec<f64> = (0..d.len())
             .map(|i| w[i] * m0[i] * (1.0 + d.y[i] - m0[i].ln()))
             .collect();
+        d.whiten(&mut rhs);
         let (z, _) = nnls(&scaled, &rhs);
         let step: Vec<f64> = z.iter().zip(&norms).map(|(v, n)| v / n).collect();
         // Step-halve towards the previous θ while χ² rises (θ stays ≥ 0 on the segment).
@@ -184,7 +210,7 @@ pub fn covariance(ctx: &Ctx, d: &Data, f: &Fit) -> Option<(Vec<(usize, bool)>, V
             );
         }
     }
-    cov_of(&labels, cols)
+    cov_of(d, &labels, cols)
 }
 
 /// Covariance of the amplitudes of `comps` at θ (also where some θ are 0: the unconstrained
@@ -205,13 +231,17 @@ pub fn amplitude_covariance(
                 .collect()
         })
         .collect();
-    cov_of(&labels, cols)
+    cov_of(d, &labels, cols)
 }
 
 fn cov_of(
+    d: &Data,
     labels: &[(usize, bool)],
-    cols: Vec<Vec<f64>>,
+    mut cols: Vec<Vec<f64>>,
 ) -> Option<(Vec<(usize, bool)>, Vec<Vec<f64>>)> {
+    for c in &mut cols {
+        d.whiten(c);
+    }
     if cols.is_empty() || cols[0].len() < cols.len() {
         return None;
     }

@@ -8,6 +8,7 @@
 //! [`select`] (which components), [`gof`] (the gate and the statuses).
 
 mod basis;
+mod corr;
 mod fit;
 mod gof;
 mod select;
@@ -20,6 +21,7 @@ use super::estimators::Kind;
 use super::point::{AllanPoint, Alpha};
 pub use basis::Comp as Component;
 use basis::{Comp, Ctx, unit_var};
+pub use corr::correlation as variance_correlation;
 use fit::Data;
 use select::Span;
 
@@ -158,6 +160,8 @@ pub struct IdentifyOptions {
     pub dt: Option<f64>,
     /// Fit exactly these components (shapes fitted) instead of selecting by BIC.
     pub forced: Option<Vec<Component>>,
+    /// Samples of the recording (with `dt`: the points' correlation enters the χ²).
+    pub samples: Option<usize>,
 }
 
 /// The fit points the identification should use: m ≤ N/4 (Stable32's stop ratio, at least
@@ -182,6 +186,7 @@ pub fn identify(points: &[FitPoint], kind: Kind) -> Result<NoiseFit, AnalysisErr
             kind,
             dt: None,
             forced: None,
+            samples: None,
         },
     )
 }
@@ -248,17 +253,28 @@ pub fn identify_with(
         lo: used.iter().map(|p| p.tau).fold(f64::INFINITY, f64::min),
         hi: used.iter().map(|p| p.tau).fold(0.0, f64::max),
     };
-    let best = match &opts.forced {
+    let choose = |data: &Data| match &opts.forced {
         Some(kinds) => {
             let kinds: Vec<Comp> = kinds
                 .iter()
                 .filter(|c| basis::supported(&ctx, c))
                 .copied()
                 .collect();
-            select::forced(&ctx, &data, span, &kinds)
+            select::forced(&ctx, data, span, &kinds)
         }
-        None => select::select(&ctx, &data, span),
+        None => select::select(&ctx, data, span),
     };
+    let mut best = choose(&data);
+    let mut data = data;
+    // With the record's length known, select again with the correlation between the points
+    // that the first model implies (the χ², the BIC and the standard errors all use it).
+    if let (Some(dt), Some(samples)) = (opts.dt, opts.samples) {
+        let comps: Vec<(Comp, f64)> = best.comps.iter().copied().zip(best.theta.clone()).collect();
+        if let Some(r) = corr::correlation(opts.kind, &comps, &data.tau, samples, dt) {
+            data = data.correlated(&r);
+            best = choose(&data);
+        }
+    }
     if !best.chi2.is_finite() {
         return Err(AnalysisError::Fit("no model fits these points".into()));
     }
