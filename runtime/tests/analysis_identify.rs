@@ -74,6 +74,7 @@ fn exact_curve_recovered() {
         dt: Some(1e-3),
         forced: None,
         samples: Some(21_600_000),
+        prior: None,
     };
     let fit = identify_with(&pts, &opts).unwrap();
     for (got, want, name) in [
@@ -167,6 +168,7 @@ fn simulated_white_plus_random_walk() {
         dt: Some(dt),
         forced: None,
         samples: Some(len),
+        prior: None,
     };
     let fit = identify_with(&fit_points(&pts, len), &opts).unwrap();
     // Recompute the intervals with noise types from the model, as the CLI does.
@@ -182,6 +184,7 @@ fn simulated_white_plus_random_walk() {
             dt: Some(dt),
             forced: None,
             samples: Some(len),
+            prior: None,
         },
     )
     .unwrap();

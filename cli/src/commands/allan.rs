@@ -89,10 +89,17 @@ pub struct Args {
     /// Unit of the input after --scale, for the plot's y axis (e.g. deg/h; a label only).
     #[arg(long, default_value = "input units")]
     unit: String,
-    /// Identify Q, N, B, K, R (weighted NNLS on the Allan polynomial, τ ≤ T/4) and use the
-    /// fitted model's dominant noise type for the confidence intervals.
+    /// Identify the noise model (Q, N, B, K, R and Gauss–Markov terms, τ ≤ T/4; see
+    /// `sagnac identify` and docs/identification.md) and use its dominant noise type for the
+    /// confidence intervals.
     #[arg(long)]
     fit: bool,
+    /// With --fit: fit only τ ≥ S seconds (the table and plot still show every τ).
+    #[arg(long, value_name = "S", requires = "fit")]
+    tau_min: Option<f64>,
+    /// With --fit: fit only τ ≤ S seconds.
+    #[arg(long, value_name = "S", requires = "fit")]
+    tau_max: Option<f64>,
     /// Two-sided confidence level of the intervals (default 1σ = 0.6827).
     #[arg(long, default_value_t = ONE_SIGMA, value_parser = parse_level)]
     ci: f64,
@@ -184,12 +191,29 @@ fn analyse(args: &Args, rec: &Loaded) -> Result<Analysis> {
     };
     let fit_auto = analysis::noise_alphas(&rec.theta, &fit_raw, &NoiseSpec::Auto);
     let fit_pts = finish(&fit_raw, &fit_auto, false)?;
-    let first = analysis::identify(&analysis::fit_points(&fit_pts, n_rate), kind).map_err(input)?;
-    // Second round: EDFs (weights) from the fitted model's noise types.
-    let spec = NoiseSpec::Model(Box::new(first));
+    let window = noise::FitWindow {
+        tau_min: args.tau_min,
+        tau_max: args.tau_max,
+        forced: None,
+    };
+    let dt = Some(rec.theta.dt());
+    let first = window
+        .identify(analysis::fit_points(&fit_pts, n_rate), kind, dt, None)
+        .map_err(input)?;
+    // Second round: EDFs (weights) from the fitted model's noise types, and the points'
+    // correlation that model implies (docs/identification.md §2).
+    let spec = NoiseSpec::Model(Box::new(first.clone()));
     let model_alphas = analysis::noise_alphas(&rec.theta, &fit_raw, &spec);
     let fit_pts = finish(&fit_raw, &model_alphas, false)?;
-    let f = analysis::identify(&analysis::fit_points(&fit_pts, n_rate), kind).map_err(input)?;
+    let f = window
+        .identify_after(
+            analysis::fit_points(&fit_pts, n_rate),
+            kind,
+            dt,
+            Some(n_rate),
+            Some(&first),
+        )
+        .map_err(input)?;
     let alphas = analysis::noise_alphas(&rec.theta, &raw, &NoiseSpec::Model(Box::new(f.clone())));
     Ok(Analysis {
         points: finish(&raw, &alphas, args.totdev_bias)?,

@@ -55,7 +55,9 @@ impl FitWindow {
             .collect()
     }
 
-    /// Identify `pts` (after the window) with these options.
+    /// Identify `pts` (after the window) with these options; with the record's `samples`
+    /// (and `dt`), the χ² uses the correlation between the points that `prior` (or a first
+    /// selection) implies.
     pub fn identify(
         &self,
         pts: Vec<FitPoint>,
@@ -63,11 +65,24 @@ impl FitWindow {
         dt: Option<f64>,
         samples: Option<usize>,
     ) -> Result<NoiseFit, analysis::AnalysisError> {
+        self.identify_after(pts, kind, dt, samples, None)
+    }
+
+    /// [`FitWindow::identify`] with the correlation of a previous fit's model.
+    pub fn identify_after(
+        &self,
+        pts: Vec<FitPoint>,
+        kind: Kind,
+        dt: Option<f64>,
+        samples: Option<usize>,
+        prior: Option<&NoiseFit>,
+    ) -> Result<NoiseFit, analysis::AnalysisError> {
         let opts = IdentifyOptions {
             kind,
             dt,
             forced: self.forced.clone(),
             samples,
+            prior: prior.map(NoiseFit::components),
         };
         analysis::identify_with(&self.keep(pts), &opts)
     }
@@ -95,13 +110,20 @@ pub fn identify_theta_in(theta: &Theta, threads: usize, w: &FitWindow) -> Result
     let raw = analysis::deviations(theta, kind, &ms, threads).map_err(err)?;
     let auto = analysis::noise_alphas(theta, &raw, &NoiseSpec::Auto);
     let pts = analysis::finish_points(&raw, &auto, kind, theta, ONE_SIGMA, false).map_err(err)?;
+    // Round 1: independent points; round 2: EDFs and the points' correlation from round 1.
     let first = w
-        .identify(analysis::fit_points(&pts, n), kind, dt, Some(n))
+        .identify(analysis::fit_points(&pts, n), kind, dt, None)
         .map_err(err)?;
-    let alphas = analysis::noise_alphas(theta, &raw, &NoiseSpec::Model(Box::new(first)));
+    let alphas = analysis::noise_alphas(theta, &raw, &NoiseSpec::Model(Box::new(first.clone())));
     let pts = analysis::finish_points(&raw, &alphas, kind, theta, ONE_SIGMA, false).map_err(err)?;
-    w.identify(analysis::fit_points(&pts, n), kind, dt, Some(n))
-        .map_err(err)
+    w.identify_after(
+        analysis::fit_points(&pts, n),
+        kind,
+        dt,
+        Some(n),
+        Some(&first),
+    )
+    .map_err(err)
 }
 
 fn status_text(t: &Term) -> &'static str {
@@ -130,7 +152,7 @@ fn share(f: &NoiseFit, label: &str) -> Option<(f64, f64)> {
 fn gof_lines(s: &mut String, f: &NoiseFit) {
     let _ = writeln!(
         s,
-        "# goodness of fit: chi2 {:.2} on {} dof, reduced {:.2}, p = {:.3}; model chosen by BIC {:.1}",
+        "# goodness of fit: chi2 {:.2} on {:.1} dof, reduced {:.2}, p = {:.3}; model chosen by BIC {:.1}",
         f.chi2, f.dof, f.chi2_red, f.p_value, f.bic
     );
     if let Some((a, b)) = f.poor_fit {

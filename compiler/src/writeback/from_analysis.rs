@@ -96,14 +96,17 @@ mod tests {
 
     #[test]
     fn white_noise_fit_writes_n_and_clears_the_rest() {
-        // Exact white-noise curve N = 1 deg/√s: N identified, others bounds → 0, GM list empty.
+        // Exact white-noise curve N = 1 deg/√s (as the fit's estimand E[ln σ̂²], which carries
+        // the log bias ψ(ν/2) + ln(2/ν)): N identified, others bounds → 0, GM list empty.
         let pts: Vec<FitPoint> = (0..12)
             .map(|j| {
                 let tau = 0.01 * 2f64.powi(j);
+                let edf = 1e4 / 2f64.powi(j);
+                let bias = sagnac_runtime::math::special::digamma(edf / 2.0) + (2.0 / edf).ln();
                 FitPoint {
                     tau,
-                    var: 1.0 / tau,
-                    edf: 1e4 / 2f64.powi(j),
+                    var: bias.exp() / tau,
+                    edf,
                 }
             })
             .collect();

@@ -1,13 +1,13 @@
 //! Digamma ψ and trigamma ψ′ for real x > 0: the mean and variance of ln χ²_ν/ν
 //! (E = ψ(ν/2) + ln(2/ν), Var = ψ′(ν/2)), which the noise identification's log-domain fit needs.
 //!
-//! Hand-written (recurrence up to x ≥ 6, then the asymptotic series, Abramowitz & Stegun
+//! Hand-written (recurrence up to x ≥ 10, then the asymptotic series, Abramowitz & Stegun
 //! 6.3.18 / 6.4.12): two short functions with errors below 1e-12, not worth a dependency.
 
 /// Digamma ψ(x), x > 0.
 pub fn digamma(mut x: f64) -> f64 {
     let mut acc = 0.0;
-    while x < 6.0 {
+    while x < 10.0 {
         acc -= 1.0 / x;
         x += 1.0;
     }
@@ -20,7 +20,7 @@ pub fn digamma(mut x: f64) -> f64 {
 /// Trigamma ψ′(x), x > 0.
 pub fn trigamma(mut x: f64) -> f64 {
     let mut acc = 0.0;
-    while x < 6.0 {
+    while x < 10.0 {
         acc += 1.0 / (x * x);
         x += 1.0;
     }

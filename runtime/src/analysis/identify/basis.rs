@@ -6,7 +6,7 @@
 use crate::kernel::theory;
 use crate::model::{bi_correlation_times, bi_section_sigma};
 
-use super::super::estimators::Kind;
+use crate::analysis::estimators::Kind;
 
 /// GM sections per decade of the bias-instability floor, as the spec's default generator.
 pub const B_SECTIONS_PER_DECADE: f64 = 2.0;

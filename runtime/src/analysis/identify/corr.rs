@@ -15,8 +15,8 @@
 use std::vec;
 use std::vec::Vec;
 
-use super::super::estimators::Kind;
 use super::basis::{B_SECTIONS_PER_DECADE, Comp};
+use crate::analysis::estimators::Kind;
 use crate::model::{bi_correlation_times, bi_section_sigma};
 
 /// Gauss–Legendre nodes and weights on [−1, 1], 8 points (exact for degree 15).
@@ -353,52 +353,11 @@ fn correlation_at(
     Some(r)
 }
 
-/// Lower Cholesky factor of a correlation matrix, with a small ridge when it is singular.
-pub fn cholesky(r: &[Vec<f64>]) -> Option<Vec<Vec<f64>>> {
-    for ridge in [0.0, 1e-9, 1e-6, 1e-3] {
-        if let Some(l) = try_cholesky(r, ridge) {
-            return Some(l);
-        }
-    }
-    None
-}
-
-fn try_cholesky(r: &[Vec<f64>], ridge: f64) -> Option<Vec<Vec<f64>>> {
-    let n = r.len();
-    let mut l = vec![vec![0.0; n]; n];
-    for i in 0..n {
-        for j in 0..=i {
-            let mut s = r[i][j] + if i == j { ridge } else { 0.0 };
-            for k in 0..j {
-                s -= l[i][k] * l[j][k];
-            }
-            if i == j {
-                if !(s > 0.0) {
-                    return None;
-                }
-                l[i][i] = s.sqrt();
-            } else {
-                l[i][j] = s / l[j][j];
-            }
-        }
-    }
-    Some(l)
-}
-
-/// Solve L z = v in place (forward substitution).
-pub fn forward(l: &[Vec<f64>], v: &mut [f64]) {
-    for i in 0..v.len() {
-        let mut s = v[i];
-        for k in 0..i {
-            s -= l[i][k] * v[k];
-        }
-        v[i] = s / l[i][i];
-    }
-}
-
 #[cfg(test)]
 mod tests {
-    use super::*;
+    use crate::analysis::estimators::Kind;
+    use crate::analysis::identify::basis::Comp;
+    use crate::analysis::identify::corr::{Pair, correlation, correlation_at, kernels};
 
     /// Direct covariance of Σ d_m² and Σ d_p² for white angle noise (d's are sums of the
     /// same independent samples): 2 Σ_t Σ_s c(t − s)², counted pair by pair.
@@ -485,21 +444,5 @@ mod tests {
         }
         let t = pair.tails();
         assert!((t - brute).abs() < 2e-3 * brute, "{t} vs {brute}");
-    }
-
-    #[test]
-    fn cholesky_reproduces_the_matrix() {
-        let r = vec![
-            vec![1.0, 0.5, 0.2],
-            vec![0.5, 1.0, 0.6],
-            vec![0.2, 0.6, 1.0],
-        ];
-        let l = cholesky(&r).unwrap();
-        for i in 0..3 {
-            for j in 0..3 {
-                let v: f64 = (0..3).map(|k| l[i][k] * l[j][k]).sum();
-                assert!((v - r[i][j]).abs() < 1e-14);
-            }
-        }
     }
 }

@@ -22,9 +22,14 @@ pub struct Data {
     pub y: Vec<f64>,
     /// Standard deviation of ln σ̂².
     pub s: Vec<f64>,
-    /// Lower Cholesky factor of the correlation between the points' log variances (from
-    /// [`super::corr`]); None for independent points.
-    pub chol: Option<Vec<Vec<f64>>>,
+    /// The correlation between the points' log variances that a model implies (from
+    /// [`super::corr`]); None for independent points. The fit itself stays diagonally
+    /// weighted (robust to a misfit of the curve's shape); the standard errors (sandwich)
+    /// and the goodness of fit use this.
+    pub corr: Option<Vec<Vec<f64>>>,
+    /// χ² is divided by this in the BIC: the Satterthwaite scale of the diagonal χ² under
+    /// `corr` (1 for independent points).
+    pub scale: f64,
 }
 
 impl Data {
@@ -43,22 +48,18 @@ impl Data {
             tau,
             y,
             s,
-            chol: None,
+            corr: None,
+            scale: 1.0,
         }
     }
 
-    /// The same points with correlated log variances (`r`: their correlation matrix).
-    pub fn correlated(&self, r: &[Vec<f64>]) -> Data {
+    /// The same points with correlated log variances (`r`: their correlation matrix) and
+    /// the BIC's χ² scale.
+    pub fn correlated(&self, r: Vec<Vec<f64>>, scale: f64) -> Data {
         Data {
-            chol: super::corr::cholesky(r),
+            corr: Some(r),
+            scale,
             ..self.clone()
-        }
-    }
-
-    /// Whiten a vector of standardised residuals (or a design column divided by s).
-    fn whiten(&self, v: &mut [f64]) {
-        if let Some(l) = &self.chol {
-            super::corr::forward(l, v);
         }
     }
 
@@ -75,8 +76,10 @@ pub struct Fit {
     pub comps: Vec<Comp>,
     /// Their amplitudes θ ≥ 0.
     pub theta: Vec<f64>,
-    /// Log-domain χ².
+    /// Log-domain χ² (diagonal weights).
     pub chi2: f64,
+    /// The data's BIC scale ([`Data::scale`]).
+    pub scale: f64,
 }
 
 impl Fit {
@@ -86,9 +89,10 @@ impl Fit {
     }
 
     /// Bayesian information criterion on the log-domain χ² (Schwarz 1978):
-    /// χ² + p ln n, equal to −2 ln L + const for Gaussian log-variances.
+    /// χ²/g + p ln n, equal to −2 ln L + const for independent Gaussian log-variances
+    /// (g = 1); with correlated points χ² is first brought to the scale of a χ² by g.
     pub fn bic(&self, n: usize) -> f64 {
-        self.chi2 + self.params() as f64 * (n as f64).ln()
+        self.chi2 / self.scale + self.params() as f64 * (n as f64).ln()
     }
 
     /// Model variance at τ.
@@ -109,7 +113,6 @@ fn chi2_of(d: &Data, model: &[f64]) -> f64 {
         }
         r.push((y - m.ln()) / s);
     }
-    d.whiten(&mut r);
     r.iter().map(|v| v * v).sum()
 }
 
@@ -134,11 +137,7 @@ pub fn fit(ctx: &Ctx, d: &Data, comps: &[Comp]) -> Fit {
         let w: Vec<f64> = m0.iter().zip(&d.s).map(|(m, s)| 1.0 / (m * s)).collect();
         let cols: Vec<Vec<f64>> = x
             .iter()
-            .map(|c| {
-                let mut col: Vec<f64> = c.iter().zip(&w).map(|(v, wi)| v * wi).collect();
-                d.whiten(&mut col);
-                col
-            })
+            .map(|c| c.iter().zip(&w).map(|(v, wi)| v * wi).collect())
             .collect();
         let norms: Vec<f64> = cols
             .iter()
@@ -149,10 +148,9 @@ pub fn fit(ctx: &Ctx, d: &Data, comps: &[Comp]) -> Fit {
             .zip(&norms)
             .map(|(c, n)| c.iter().map(|v| v / n).collect())
             .collect();
-        let mut rhs: Vec<f64> = (0..d.len())
+        let rhs: Vec<f64> = (0..d.len())
             .map(|i| w[i] * m0[i] * (1.0 + d.y[i] - m0[i].ln()))
             .collect();
-        d.whiten(&mut rhs);
         let (z, _) = nnls(&scaled, &rhs);
         let step: Vec<f64> = z.iter().zip(&norms).map(|(v, n)| v / n).collect();
         // Step-halve towards the previous θ while χ² rises (θ stays ≥ 0 on the segment).
@@ -181,6 +179,7 @@ pub fn fit(ctx: &Ctx, d: &Data, comps: &[Comp]) -> Fit {
         comps: comps.to_vec(),
         theta,
         chi2,
+        scale: d.scale,
     }
 }
 
@@ -237,11 +236,8 @@ pub fn amplitude_covariance(
 fn cov_of(
     d: &Data,
     labels: &[(usize, bool)],
-    mut cols: Vec<Vec<f64>>,
+    cols: Vec<Vec<f64>>,
 ) -> Option<(Vec<(usize, bool)>, Vec<Vec<f64>>)> {
-    for c in &mut cols {
-        d.whiten(c);
-    }
     if cols.is_empty() || cols[0].len() < cols.len() {
         return None;
     }
@@ -255,7 +251,7 @@ fn cov_of(
         .map(|(c, n)| c.iter().map(|v| v / n).collect())
         .collect();
     let rows = scaled[0].len();
-    let q = qr::householder(scaled, vec![0.0; rows])?;
+    let q = qr::householder(scaled.clone(), vec![0.0; rows])?;
     // Refuse a numerically singular system rather than report huge, meaningless errors.
     let sv = qr::singular_values(&q.r);
     let (smax, smin) = sv
@@ -266,8 +262,108 @@ fn cov_of(
     }
     let g = qr::gram_inverse(&q.r)?;
     let p = labels.len();
+    // Correlated points: the sandwich (JᵀJ)⁻¹ JᵀCJ (JᵀJ)⁻¹ of the diagonally weighted fit.
+    let g = match &d.corr {
+        Some(c) => {
+            let cj: Vec<Vec<f64>> = scaled
+                .iter()
+                .map(|col| (0..rows).map(|i| qr::dot(&c[i], col)).collect())
+                .collect();
+            let b: Vec<Vec<f64>> = (0..p)
+                .map(|a| (0..p).map(|k| qr::dot(&scaled[a], &cj[k])).collect())
+                .collect();
+            let gb: Vec<Vec<f64>> = (0..p)
+                .map(|a| {
+                    (0..p)
+                        .map(|k| (0..p).map(|l| g[a][l] * b[l][k]).sum())
+                        .collect()
+                })
+                .collect();
+            (0..p)
+                .map(|a| {
+                    (0..p)
+                        .map(|k| (0..p).map(|l| gb[a][l] * g[l][k]).sum())
+                        .collect()
+                })
+                .collect()
+        }
+        None => g,
+    };
     let cov = (0..p)
         .map(|a| (0..p).map(|b| g[a][b] / (norms[a] * norms[b])).collect())
         .collect();
     Some((labels.to_vec(), cov))
+}
+
+/// Satterthwaite's match of the diagonal χ² of a fit with design columns `cols` (rows
+/// divided by s) to g·χ²_h under the points' correlation C: the residuals are (I − H)e,
+/// e ~ N(0, C), so χ² has mean tr M and variance 2 tr M², M = (I − H) C (I − H).
+/// Independent points give g = 1, h = n − p.
+pub fn satterthwaite(d: &Data, cols: &[Vec<f64>]) -> (f64, f64) {
+    let n = d.len();
+    // Orthonormal basis of the columns (modified Gram–Schmidt, dependent ones dropped).
+    let mut basis: Vec<Vec<f64>> = Vec::new();
+    for c in cols {
+        let mut v = c.clone();
+        let n0 = qr::norm2(&v);
+        for q in &basis {
+            let a = qr::dot(q, &v);
+            for (x, y) in v.iter_mut().zip(q) {
+                *x -= a * y;
+            }
+        }
+        let nv = qr::norm2(&v);
+        if nv > 1e-10 * n0 && nv > 0.0 {
+            basis.push(v.iter().map(|x| x / nv).collect());
+        }
+    }
+    let Some(c) = &d.corr else {
+        let dof = (n - basis.len()) as f64;
+        return (1.0, dof);
+    };
+    // P = I − QQᵀ; M = P C P.
+    let proj = |v: &[f64]| -> Vec<f64> {
+        let mut out = v.to_vec();
+        for q in &basis {
+            let a = qr::dot(q, v);
+            for (x, y) in out.iter_mut().zip(q) {
+                *x -= a * y;
+            }
+        }
+        out
+    };
+    let pc: Vec<Vec<f64>> = c.iter().map(|row| proj(row)).collect(); // rows of C P (C symmetric)
+    let pcp: Vec<Vec<f64>> = (0..n)
+        .map(|j| proj(&(0..n).map(|i| pc[i][j]).collect::<Vec<f64>>()))
+        .collect();
+    let tr: f64 = (0..n).map(|i| pcp[i][i]).sum();
+    let tr2: f64 = pcp.iter().flatten().map(|v| v * v).sum();
+    if !(tr > 0.0 && tr2 > 0.0) {
+        return (1.0, (n - basis.len()) as f64);
+    }
+    (tr2 / tr, tr * tr / tr2)
+}
+
+/// The design columns of `f`'s free parameters at its θ (rows divided by model·s).
+pub fn free_columns(ctx: &Ctx, d: &Data, f: &Fit) -> Vec<Vec<f64>> {
+    let model: Vec<f64> = d.tau.iter().map(|&t| f.model(ctx, t)).collect();
+    let mut cols = Vec::new();
+    for (j, c) in f.comps.iter().enumerate() {
+        if !(f.theta[j] > 0.0) {
+            continue;
+        }
+        cols.push(
+            (0..d.len())
+                .map(|i| unit_var(ctx, c, d.tau[i]) / (model[i] * d.s[i]))
+                .collect(),
+        );
+        if tc_of(c).is_some() {
+            cols.push(
+                (0..d.len())
+                    .map(|i| f.theta[j] * dlog_tc(ctx, c, d.tau[i]) / (model[i] * d.s[i]))
+                    .collect(),
+            );
+        }
+    }
+    cols
 }

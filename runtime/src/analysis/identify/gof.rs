@@ -5,7 +5,7 @@
 use std::vec::Vec;
 
 use super::basis::{Comp, Ctx};
-use super::fit::{Data, Fit, amplitude_covariance, covariance, fit};
+use super::fit::{Data, Fit, amplitude_covariance, covariance, fit, free_columns, satterthwaite};
 use super::{GmTerm, NoiseFit, POOR_FIT_P, Status, Term};
 use crate::math::chi2::chi2_cdf;
 
@@ -89,10 +89,15 @@ pub fn assemble(ctx: &Ctx, d: &Data, best: Fit, s: Summary) -> NoiseFit {
     let n = d.len();
     let model: Vec<f64> = d.tau.iter().map(|&t| best.model(ctx, t)).collect();
     let residuals: Vec<f64> = (0..n).map(|i| (d.y[i] - model[i].ln()) / d.s[i]).collect();
-    let dof = n as f64 - best.params() as f64;
-    let chi2_red = if dof > 0.0 { best.chi2 / dof } else { f64::NAN };
+    // χ² ≈ g·χ²_h (Satterthwaite; g = 1, h = n − p for independent points).
+    let (g, dof) = satterthwaite(d, &free_columns(ctx, d, &best));
+    let chi2_red = if dof > 0.0 {
+        best.chi2 / (g * dof)
+    } else {
+        f64::NAN
+    };
     let p_value = if dof > 0.0 {
-        1.0 - chi2_cdf(dof, best.chi2)
+        1.0 - chi2_cdf(dof, best.chi2 / g)
     } else {
         f64::NAN
     };

@@ -162,6 +162,9 @@ pub struct IdentifyOptions {
     pub forced: Option<Vec<Component>>,
     /// Samples of the recording (with `dt`: the points' correlation enters the χ²).
     pub samples: Option<usize>,
+    /// A previous model (components and amplitudes) whose implied correlation the χ² uses;
+    /// without it, a first selection with independent points supplies the model.
+    pub prior: Option<Vec<(Component, f64)>>,
 }
 
 /// The fit points the identification should use: m ≤ N/4 (Stable32's stop ratio, at least
@@ -187,6 +190,7 @@ pub fn identify(points: &[FitPoint], kind: Kind) -> Result<NoiseFit, AnalysisErr
             dt: None,
             forced: None,
             samples: None,
+            prior: None,
         },
     )
 }
@@ -226,6 +230,7 @@ pub fn identify_with(
             comps: Vec::new(),
             theta: Vec::new(),
             chi2: 0.0,
+            scale: 1.0,
         };
         let span = points.iter().fold((f64::INFINITY, 0.0f64), |(a, b), p| {
             (a.min(p.tau), b.max(p.tau))
@@ -264,17 +269,40 @@ pub fn identify_with(
         }
         None => select::select(&ctx, data, span),
     };
-    let mut best = choose(&data);
-    let mut data = data;
-    // With the record's length known, select again with the correlation between the points
-    // that the first model implies (the χ², the BIC and the standard errors all use it).
-    if let (Some(dt), Some(samples)) = (opts.dt, opts.samples) {
-        let comps: Vec<(Comp, f64)> = best.comps.iter().copied().zip(best.theta.clone()).collect();
-        if let Some(r) = corr::correlation(opts.kind, &comps, &data.tau, samples, dt) {
-            data = data.correlated(&r);
-            best = choose(&data);
+    // With the record's length known, the χ², the BIC and the standard errors use the
+    // correlation between the points that a model implies: the prior's, or a first
+    // selection's with independent points.
+    let record = opts.dt.zip(opts.samples);
+    let (best, data) = match record {
+        Some((dt, samples)) => {
+            let prior = match &opts.prior {
+                Some(p) => fit::Fit {
+                    comps: p.iter().map(|c| c.0).collect(),
+                    theta: p.iter().map(|c| c.1).collect(),
+                    chi2: 0.0,
+                    scale: 1.0,
+                },
+                None => choose(&data),
+            };
+            let comps: Vec<(Comp, f64)> = prior
+                .comps
+                .iter()
+                .copied()
+                .zip(prior.theta.clone())
+                .collect();
+            match corr::correlation(opts.kind, &comps, &data.tau, samples, dt) {
+                Some(r) => {
+                    let with_r = data.correlated(r, 1.0);
+                    let (g, _) =
+                        fit::satterthwaite(&with_r, &fit::free_columns(&ctx, &with_r, &prior));
+                    let data = data.correlated(with_r.corr.unwrap_or_default(), g);
+                    (choose(&data), data)
+                }
+                None => (choose(&data), data),
+            }
         }
-    }
+        None => (choose(&data), data),
+    };
     if !best.chi2.is_finite() {
         return Err(AnalysisError::Fit("no model fits these points".into()));
     }

@@ -13,8 +13,11 @@ use super::fit::{Data, Fit, fit};
 const BEAM: usize = 4;
 /// At most this many Gauss–Markov components.
 pub const MAX_GM: usize = 3;
-/// Grid density of correlation times and window ends: points per octave.
-const PER_OCTAVE: f64 = 2.0;
+/// Grid density of the correlation times tried: points per octave (the refinement then
+/// searches ± one step by golden section).
+const PER_OCTAVE: f64 = 1.0;
+/// Octaves between the bias-instability window ends tried (quarter-octave refinement follows).
+const WINDOW_STEP: usize = 2;
 
 /// The τ range a grid spans.
 #[derive(Debug, Clone, Copy)]
@@ -43,10 +46,10 @@ fn tc_grid(ctx: &Ctx, span: Span) -> Vec<f64> {
 
 /// Bias-instability windows worth trying: lo < hi, both on the τ grid, at least an octave wide.
 fn window_grid(span: Span) -> Vec<(f64, f64)> {
-    // One end per octave: the refinement below moves them by quarter octaves.
+    // Coarse ends: the refinement moves them by quarter octaves.
     let ends: Vec<f64> = log_grid(span.lo / 2.0, span.hi * 2.0)
         .into_iter()
-        .step_by(PER_OCTAVE as usize)
+        .step_by(WINDOW_STEP)
         .collect();
     let mut out = Vec::new();
     for (i, &a) in ends.iter().enumerate() {
@@ -130,8 +133,11 @@ fn golden_tc(ctx: &Ctx, d: &Data, f: Fit, j: usize, tc: f64, make: fn(f64) -> Co
     if g.chi2 < f.chi2 { g } else { f }
 }
 
-/// Move either end of the window by factors of 2^(±1/4) while χ² falls.
+/// Move either end of the window by factors of 2^(±1/4) while χ² falls, the ends kept
+/// within two octaves of the data (beyond, an end changes nothing the data can see).
 fn step_window(ctx: &Ctx, d: &Data, f: Fit, j: usize, w: (f64, f64)) -> Fit {
+    let lo = d.tau.iter().copied().fold(f64::INFINITY, f64::min) / 4.0;
+    let hi = d.tau.iter().copied().fold(0.0, f64::max) * 4.0;
     let mut best = f;
     let mut w = w;
     let s = 2f64.powf(0.25);
@@ -144,7 +150,7 @@ fn step_window(ctx: &Ctx, d: &Data, f: Fit, j: usize, w: (f64, f64)) -> Fit {
         ];
         let mut improved = false;
         for c in cands {
-            if !(c.1 > 2.0 * c.0) {
+            if !(c.1 > 2.0 * c.0 && c.0 >= lo && c.1 <= hi) {
                 continue;
             }
             let g = with(ctx, d, &best, j, Comp::B(Some(c)));
@@ -186,6 +192,7 @@ fn select_beam(ctx: &Ctx, d: &Data, span: Span, width: usize) -> Fit {
         comps: Vec::new(),
         theta: Vec::new(),
         chi2: f64::INFINITY,
+        scale: 1.0,
     };
     // Beam search: the greedy path alone stalls in local optima on real curves (a term that
     // only pays once a second one is in); the BEAM best structures of each size go on.
@@ -300,6 +307,7 @@ pub fn forced(ctx: &Ctx, d: &Data, span: Span, kinds: &[Comp]) -> Fit {
         comps: Vec::new(),
         theta: Vec::new(),
         chi2: f64::INFINITY,
+        scale: 1.0,
     };
     for &k in kinds {
         if let Some(g) = best_with(ctx, d, span, &comps, k) {
