@@ -233,14 +233,6 @@ fn select_beam(ctx: &Ctx, d: &Data, span: Span, width: usize) -> Fit {
         }
         kept.sort_by(|a, b| a.bic(n).total_cmp(&b.bic(n)));
         let Some(top) = kept.first() else { break };
-        if std::env::var("SAGNAC_ID_DEBUG").is_ok() {
-            std::eprintln!(
-                "level: {:?} chi2 {} bic {}",
-                top.comps,
-                top.chi2,
-                top.bic(n)
-            );
-        }
         if top.bic(n) < cur_bic {
             cur_bic = top.bic(n);
             cur = top.clone();
