@@ -112,14 +112,22 @@ fn par_seeds<T: Send>(count: u64, f: impl Fn(u64) -> T + Sync) -> Vec<T> {
 }
 
 /// Coverage bounds of issue 17: 92–98 % of 200 seeds (the binomial SE at 95 % is 1.5 %).
-fn assert_coverage(name: &str, hits: usize, seeds: usize) {
-    let frac = hits as f64 / seeds as f64;
-    println!("{name}: {hits}/{seeds} = {:.1} %", 100.0 * frac);
-    assert!(
-        (0.92..=0.98).contains(&frac),
-        "{name}: coverage {:.1} %",
-        100.0 * frac
-    );
+/// Prints every term's coverage first, then fails naming those outside.
+fn assert_coverage(rows: &[Vec<bool>], names: &[&str], what: &str) {
+    let mut bad = Vec::new();
+    for (j, name) in names.iter().enumerate() {
+        let hits = rows.iter().filter(|r| r[j]).count();
+        let frac = hits as f64 / rows.len() as f64;
+        println!(
+            "{what} {name}: {hits}/{} = {:.1} %",
+            rows.len(),
+            100.0 * frac
+        );
+        if !(0.92..=0.98).contains(&frac) {
+            bad.push(format!("{name} {:.1} %", 100.0 * frac));
+        }
+    }
+    assert!(bad.is_empty(), "{what}: coverage outside 92–98 %: {bad:?}");
 }
 
 #[test]
@@ -135,10 +143,7 @@ fn coverage_vg910q_at_rest() {
             .map(|(t, w)| covers(t, *w))
             .collect::<Vec<bool>>()
     });
-    for (j, name) in ["Q", "N", "B", "K"].iter().enumerate() {
-        let hits = rows.iter().filter(|r| r[j]).count();
-        assert_coverage(&format!("vg910q {name}"), hits, SEEDS as usize);
-    }
+    assert_coverage(&rows, &["Q", "N", "B", "K"], "vg910q");
 }
 
 /// A MEMS-like gyro: white rate noise N, two Gauss–Markov terms and a rate random walk,
@@ -219,11 +224,9 @@ fn coverage_mems_two_gauss_markov() {
         }
         hit
     });
-    for (j, name) in ["N", "K", "GM1 σ", "GM1 Tc", "GM2 σ", "GM2 Tc"]
-        .iter()
-        .enumerate()
-    {
-        let hits = rows.iter().filter(|r| r[j]).count();
-        assert_coverage(&format!("mems {name}"), hits, SEEDS as usize);
-    }
+    assert_coverage(
+        &rows,
+        &["N", "K", "GM1 σ", "GM1 Tc", "GM2 σ", "GM2 Tc"],
+        "mems",
+    );
 }
