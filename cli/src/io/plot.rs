@@ -13,14 +13,29 @@ use sagnac_runtime::analysis::{AllanPoint, NoiseFit};
 
 use crate::number::{Sig, Style};
 
-/// Labels of the five Allan-polynomial terms, in the order of `NoiseFit::contributions`.
-const TERM_NAMES: [&str; 5] = ["Q (τ⁻¹)", "N (τ^-1/2)", "B (flat)", "K (τ^1/2)", "R (τ)"];
-const TERM_COLORS: [RGBColor; 5] = [
+/// Legend label of a fitted component ("N" → "N (τ^-1/2)"; GM terms as they come).
+fn term_label(name: &str) -> String {
+    let slope = match name {
+        "Q" => " (τ⁻¹)",
+        "N" => " (τ^-1/2)",
+        "B" => " (flat)",
+        "K" => " (τ^1/2)",
+        "R" => " (τ)",
+        _ => " (Gauss–Markov)",
+    };
+    format!("{name}{slope}")
+}
+/// Colours of the fitted components, in the order of `NoiseFit::contributions`; none equals
+/// the curves' blue and orange.
+const TERM_COLORS: [RGBColor; 8] = [
+    RGBColor(0x17, 0xbe, 0xcf),
+    RGBColor(0xbc, 0xbd, 0x22),
+    RGBColor(0xe3, 0x77, 0xc2),
     RGBColor(0x8c, 0x56, 0x4b),
     RGBColor(0x2c, 0xa0, 0x2c),
     RGBColor(0x94, 0x67, 0xbd),
-    RGBColor(0xff, 0x7f, 0x0e),
     RGBColor(0xd6, 0x27, 0x28),
+    RGBColor(0x7f, 0x7f, 0x7f),
 ];
 const BLUE: RGBColor = RGBColor(0x1f, 0x77, 0xb4);
 const ORANGE: RGBColor = RGBColor(0xff, 0x7f, 0x0e);
@@ -159,16 +174,17 @@ type Line = (String, RGBColor, Vec<(f64, f64)>);
 fn fit_lines(fit: &NoiseFit, grid: &[f64], y: (f64, f64), prefix: &str) -> Vec<Line> {
     let inside = |&(_, d): &(f64, f64)| d >= y.0 && d <= y.1;
     let mut lines = Vec::new();
-    for (j, name) in TERM_NAMES.iter().enumerate() {
-        if fit.contributions(1.0)[j] <= 0.0 {
+    for (j, (name, a)) in fit.contributions(1.0).into_iter().enumerate() {
+        if a <= 0.0 {
             continue;
         }
         let line = grid
             .iter()
-            .map(|&t| (t, fit.contributions(t)[j].sqrt()))
+            .map(|&t| (t, fit.contributions(t)[j].1.max(0.0).sqrt()))
             .filter(inside)
             .collect();
-        lines.push((format!("{prefix}{name}"), TERM_COLORS[j], line));
+        let label = format!("{prefix}{}", term_label(&name));
+        lines.push((label, TERM_COLORS[j % TERM_COLORS.len()], line));
     }
     let sum = grid
         .iter()

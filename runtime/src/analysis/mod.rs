@@ -31,7 +31,10 @@ pub use allan::{
 pub use edf::{EdfSpan, edf, edf_greenhall, edf_simple, edf_strided, edf_table5_oadev, edf_totdev};
 pub use error::AnalysisError;
 pub use estimators::{Kind, RawPoint, deviations, deviations_strided, max_m};
-pub use identify::{FitPoint, NoiseFit, Term, fit_points, identify};
+pub use identify::{
+    Component, FLOOR_FACTOR, FitPoint, GmTerm, IdentifyOptions, NoiseFit, POOR_FIT_P, Status, Term,
+    fit_points, identify, identify_with, variance_correlation,
+};
 pub use noise_id::lag1_alpha;
 pub use point::{AllanPoint, Alpha};
 pub use pow2::{normalize, normalized, unscale_fit, unscale_points};

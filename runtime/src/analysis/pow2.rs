@@ -89,7 +89,11 @@ pub fn unscale_fit(fit: &mut NoiseFit, e: i32) {
     }
     let lin = |x: f64| libm::scalbn(x, e);
     let quad = |x: f64| libm::scalbn(libm::scalbn(x, e), e);
-    for t in [&mut fit.q, &mut fit.n, &mut fit.b, &mut fit.k, &mut fit.r] {
+    let gm = fit.gm.iter_mut().map(|g| &mut g.sigma);
+    for t in [&mut fit.q, &mut fit.n, &mut fit.b, &mut fit.k, &mut fit.r]
+        .into_iter()
+        .chain(gm)
+    {
         let Term {
             value,
             std_err,
