@@ -219,6 +219,20 @@ pub fn report(header: &str, f: &NoiseFit) -> String {
             fmt4(g.tc_ci95.1),
         );
     }
+    for (i, g) in f.gm.iter().enumerate() {
+        // White rate noise through a first-order low-pass of time constant Tc is exactly a
+        // GM term with σ² = N²/(2 Tc): below the first fitted τ that is what the term is.
+        if g.tc < f.tau_range.0 {
+            let n = g.sigma.value * (2.0 * g.tc).sqrt();
+            let _ = writeln!(
+                s,
+                "GM{} is white rate noise through the output filter: N = sigma*sqrt(2 Tc) = {} deg/sqrt(h), first-order low-pass at {} Hz",
+                i + 1,
+                fmt4(n * 60.0),
+                fmt4(1.0 / (2.0 * std::f64::consts::PI * g.tc))
+            );
+        }
+    }
     if let Some((a, b)) = f.b_window {
         let _ = writeln!(s, "B floor window: {} .. {} s", fmt4(a), fmt4(b));
     }
