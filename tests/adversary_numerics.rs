@@ -120,6 +120,7 @@ fn gauss_markov_setup_is_linear_in_terms() {
         .map(|i| sagnac_runtime::model::GaussMarkov {
             sigma_rad_s: 1e-6,
             tau_s: 1.0 + i as f64,
+            update_every: 1,
         })
         .collect();
     let mut sim = sagnac_runtime::simulator::Simulator::new(&model, 1, 1e-3).unwrap();

@@ -1,7 +1,9 @@
 //! (6) Scaling: simulate (1 kHz, VG910Q at rest), then all-octave OADEV with confidence
 //! intervals and identification, streaming the simulator into θ so only θ (8 B/sample) is held.
-//! `scale LABEL [gen|generic2]` prints one Markdown row (bench/run.sh adds wall time and peak
-//! memory from `/usr/bin/time -v`).
+//! `scale LABEL [pruned|gen|batch1|batch2] [REPS]` prints one Markdown row (bench/run.sh adds
+//! peak memory and process CPU from `/usr/bin/time -v`). Each rep also times the floor — the
+//! same number of samples' normals (one per sample) drawn once in a bare loop — right after the
+//! run, so the ratio is taken side by side under the same load.
 
 use std::time::Instant;
 
@@ -9,6 +11,10 @@ use sagnac_compiler::plan::{BudgetSpec, plan};
 use sagnac_runtime::analysis::{AllanOptions, Kind, ThetaBuilder, allan, fit_points, identify};
 use sagnac_runtime::model::{AmbientProfile, RateProfile, Scene};
 use sagnac_runtime::scene::{Sample, SceneSim};
+
+use std::hint::black_box;
+
+use sagnac_runtime::stream::{Stream, TermId};
 
 use crate::scenes::SCALE;
 use crate::sim::load;
@@ -31,39 +37,58 @@ fn scene(label: &str, hours: f64) -> Scene {
     }
 }
 
-/// `scale LABEL [pruned|gen|generic2] [REPS]`: median stage times of REPS runs (default 1).
+/// Wall time of drawing `n` unit normals once from one stream, summed (the floor).
+fn floor_wall(n: u64) -> f64 {
+    let mut s = Stream::new(1, TermId::User(0));
+    let t0 = Instant::now();
+    let mut acc = 0.0;
+    for _ in 0..n {
+        acc += s.normal();
+    }
+    black_box(acc);
+    t0.elapsed().as_secs_f64()
+}
+
+/// `scale LABEL [pruned|gen|batch1|batch2] [REPS]`: median stage times of REPS runs (default 1).
 pub fn run(args: &[String]) -> Result<(), String> {
     let label = args
         .first()
-        .ok_or("usage: sagnac-bench scale LABEL [pruned|gen|generic2] [REPS]")?;
+        .ok_or("usage: sagnac-bench scale LABEL [pruned|gen|batch1|batch2] [REPS]")?;
     let variant = args.get(1).map_or("pruned", String::as_str);
     let reps: usize = match args.get(2) {
         Some(r) => r.parse().map_err(|e| format!("REPS: {e}"))?,
         None => 1,
     };
-    let mut times = [vec![], vec![], vec![]];
+    let mut times = [vec![], vec![], vec![], vec![], vec![], vec![]];
     let mut last = String::new();
     for _ in 0..reps.max(1) {
-        let (t, row) = once(label, variant)?;
-        for (v, x) in times.iter_mut().zip(t) {
+        let (t, n, row) = once(label, variant)?;
+        let floor = floor_wall(n);
+        let total: f64 = t.iter().sum();
+        for (v, x) in times
+            .iter_mut()
+            .zip([t[0], t[1], t[2], total, floor, total / floor])
+        {
             v.push(x);
         }
         last = row;
     }
-    let [a, b, c] = times.map(|mut v| median(&mut v));
+    let [a, b, c, total, floor, ratio] = times.map(|mut v| median(&mut v));
     println!(
-        "| {label} | {variant} | {last} | {} | {} | {} | {} | {} |",
+        "| {label} | {variant} | {last} | {} | {} | {} | {} | {} | {} | {} |",
         reps.max(1),
         g3(a),
         g3(b),
         g3(c),
-        g3(a + b + c)
+        g3(total),
+        g3(floor),
+        g3(ratio)
     );
     Ok(())
 }
 
-/// One run: stage wall times (simulate+θ, OADEV with CIs, identify) and the row's middle.
-fn once(label: &str, variant: &str) -> Result<([f64; 3], String), String> {
+/// One run: stage wall times (simulate+θ, OADEV with CIs, identify), samples, the row's middle.
+fn once(label: &str, variant: &str) -> Result<([f64; 3], u64, String), String> {
     let sb = SCALE
         .iter()
         .find(|s| s.label == label)
@@ -93,12 +118,13 @@ fn once(label: &str, variant: &str) -> Result<([f64; 3], String), String> {
     match variant {
         "pruned" => (sb.pruned)(sc.seed, n, &mut sink),
         "gen" => (sb.generated)(sc.seed, n, &mut sink),
-        "generic2" => {
+        "batch1" | "batch2" => {
+            let threads = if variant == "batch2" { 2 } else { 1 };
             let mut s = SceneSim::new(&p.pruned, &sc, None, None).map_err(|e| e.to_string())?;
             let mut buf = vec![Sample::default(); CHUNK];
             let mut u = vec![0.0; CHUNK];
             loop {
-                let k = s.fill_parallel(&mut buf, 2);
+                let k = s.fill_parallel(&mut buf, threads);
                 if k == 0 {
                     break;
                 }
@@ -145,8 +171,42 @@ fn once(label: &str, variant: &str) -> Result<([f64; 3], String), String> {
         "gen" => sagnac_compiler::plan::draws(&model),
         _ => p.draws.1,
     };
+    // The full model's OADEV in theory at each octave τ; the measured change is the largest
+    // |σ̂/σ_F − 1| among the points whose 1σ interval is within ±2 % (longer τ scatter more
+    // than the budget), beside how many of all points miss σ_F by more than their 1σ interval.
+    let theory = |m: usize| -> f64 {
+        p.terms
+            .iter()
+            .filter_map(|t| t.stat)
+            .map(|s| s.avar(m as u64, dt))
+            .sum::<f64>()
+            .sqrt()
+    };
+    let (mut worst, mut tau_max, mut outside) = (0.0f64, 0.0f64, 0);
+    for q in &pts {
+        let sf = theory(q.m);
+        if q.dev_hi < sf || q.dev_lo > sf {
+            outside += 1;
+        }
+        if (q.dev_hi - q.dev_lo) / (2.0 * q.dev) <= 0.02 {
+            worst = worst.max((q.dev / sf - 1.0).abs());
+            tau_max = tau_max.max(q.tau);
+        }
+    }
+    let change = match variant {
+        "gen" => "—".to_string(),
+        _ => format!("{} %", g3(100.0 * p.max_curve_err().0)),
+    };
     Ok((
         [t_sim, t_allan, t_id],
-        format!("{n} | {draws} | {} | {ident}", pts.len()),
+        n,
+        format!(
+            "{n} | {} | {} | {ident} | {change} | {} % (τ ≤ {} s); {outside}/{} outside 1σ",
+            g3(draws),
+            pts.len(),
+            g3(100.0 * worst),
+            g3(tau_max),
+            pts.len()
+        ),
     ))
 }

@@ -44,11 +44,12 @@ pub fn generic(model: &GyroModel, scene: &Scene, seed: u64, out: &mut [f64]) {
 
 /// Seconds for `n · d` unit normals from one stream, summed (the floor of a simulator that
 /// draws `d` normals per sample).
-pub fn floor_s(n: usize, d: usize) -> f64 {
+pub fn floor_s(n: usize, d: f64) -> f64 {
     let mut s = Stream::new(1, TermId::User(0));
+    let draws = (n as f64 * d).round() as usize;
     median_s(|| {
         let mut acc = 0.0;
-        for _ in 0..n * d {
+        for _ in 0..draws {
             acc += s.normal();
         }
         black_box(acc);
@@ -141,9 +142,11 @@ pub fn run() -> Result<(), String> {
         let ns = |t: f64| t / (n * passes) as f64 * 1e9;
         let ratio = |t: f64, f: f64| if f > 0.0 { g3(t / f) } else { "—".into() };
         println!(
-            "| {} | {} | {d_full}→{d_pruned} | {} | {} | {} | {} / {} | {} | {} | {} |",
+            "| {} | {} | {}→{} | {} | {} | {} | {} / {} | {} | {} | {} |",
             sb.spec,
             sb.scene,
+            g3(d_full),
+            g3(d_pruned),
             g3(ns(t_generic)),
             g3(ns(t_gen)),
             g3(ns(t_pruned)),

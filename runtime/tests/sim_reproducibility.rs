@@ -31,10 +31,12 @@ fn full_model() -> GyroModel {
         GaussMarkov {
             sigma_rad_s: 1e-5,
             tau_s: 30.0,
+            update_every: 1,
         },
         GaussMarkov {
             sigma_rad_s: 2e-5,
             tau_s: 0.05,
+            update_every: 1,
         },
     ];
     m.output.filter_hz = Some(4.0);
@@ -122,17 +124,37 @@ fn batch_equals_step() {
 /// boundaries of its internal buffers (40 000 samples = 2.4 internal chunks).
 #[test]
 fn thread_count_does_not_change_samples() {
-    let model = full_model();
+    for model in [full_model(), multirate_model()] {
+        thread_count_case(&model);
+    }
+}
+
+/// The full model with multi-rate GM terms between exact ones (periods 1, 7, 64, 1), so the
+/// batch path's held runs cross its chunk boundaries at odd offsets.
+fn multirate_model() -> GyroModel {
+    let mut m = full_model();
+    for (tc, every) in [(300.0, 7), (3000.0, 64), (2.0, 1)] {
+        m.noise.gauss_markov.push(GaussMarkov {
+            sigma_rad_s: 3e-5,
+            tau_s: tc,
+            update_every: every,
+        });
+    }
+    m.noise.gauss_markov[0].update_every = 3;
+    m
+}
+
+fn thread_count_case(model: &GyroModel) {
     let n = 40_000;
     let rate: Vec<f64> = (0..n).map(|k| 0.1 * (k as f64 * 1e-3).sin()).collect();
     let temp: Vec<f64> = (0..n).map(|k| 280.0 + k as f64 * 1e-4).collect();
     let mut serial = vec![Output::default(); n];
-    Simulator::new(&model, 4, 0.01)
+    Simulator::new(model, 4, 0.01)
         .unwrap()
         .fill(&rate, &temp, &mut serial)
         .unwrap();
     for threads in [1, 2, 3] {
-        let mut sim = Simulator::new(&model, 4, 0.01).unwrap();
+        let mut sim = Simulator::new(model, 4, 0.01).unwrap();
         let mut par = vec![Output::default(); n];
         // Two calls: the split point must not matter either.
         sim.fill_parallel(&rate[..777], &temp[..777], &mut par[..777], threads)

@@ -1,7 +1,11 @@
-//! `sagnac sim SPEC --scene NAME [--seed S] [--duration D] --out FILE [--terms]`: the generic
-//! model (the runtime's interpreter) over one scene, streamed to CSV or `.npy`.
+//! `sagnac sim SPEC --scene NAME [--seed S] [--duration D] --out FILE [--terms] [--full]
+//! [--threads N]`: the scene's plan (the planner's pruned model within the scene's budget,
+//! as `sagnac plan` reports it; `--full` for the spec's whole model) run by the runtime's
+//! batch interpreter, streamed to CSV or `.npy`.
 //!
-//! Memory does not depend on the duration: samples are simulated and written in chunks.
+//! Memory does not depend on the duration: samples are simulated and written in chunks; a
+//! `.npy` chunk is written as its little-endian bytes at once (no per-value calls). Output
+//! is bit-identical for any `--threads` (each noise term has its own random stream).
 //! The file is written to a temporary name beside the target and renamed when complete, so
 //! a failed or interrupted run never leaves a truncated file under the requested name.
 
@@ -12,6 +16,8 @@ use std::path::{Path, PathBuf};
 use sagnac_runtime::model::{GyroModel, Scene};
 use sagnac_runtime::scene::{Sample, SceneSim};
 use sagnac_runtime::simulator::Terms;
+
+use sagnac_compiler::plan;
 
 use crate::args::{C0, DEG};
 use crate::error::{Error, Result};
@@ -43,6 +49,13 @@ pub struct Args {
     /// Also write each term's contribution (rate terms in deg/s, S in V/(deg/s)).
     #[arg(long)]
     terms: bool,
+    /// Simulate the spec's whole model instead of the scene's plan (every bias-instability
+    /// section every sample; slower, the reference).
+    #[arg(long)]
+    full: bool,
+    /// Threads for the noise generators (default: all cores); the samples do not depend on it.
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=256))]
+    threads: Option<u32>,
 }
 
 const BASE_COLUMNS: [&str; 6] = [
@@ -101,7 +114,11 @@ enum Format {
 
 enum Sink<'f> {
     Csv(BufWriter<&'f mut File>),
-    Npy(npyz::NpyWriter<f64, BufWriter<&'f mut File>>),
+    /// Raw `<f8` rows after the header; `bytes` collects one chunk.
+    Npy {
+        w: BufWriter<&'f mut File>,
+        bytes: Vec<u8>,
+    },
 }
 
 impl Sink<'_> {
@@ -117,16 +134,45 @@ impl Sink<'_> {
                 }
                 w.write_all(b"\n")
             }
-            Sink::Npy(w) => values.iter().try_for_each(|v| w.push(v)),
+            Sink::Npy { bytes, .. } => {
+                values
+                    .iter()
+                    .for_each(|v| bytes.extend_from_slice(&v.to_le_bytes()));
+                Ok(())
+            }
         }
     }
 
-    fn finish(self) -> std::io::Result<()> {
+    /// End of a chunk: hand the collected bytes to the file.
+    fn flush_chunk(&mut self) -> std::io::Result<()> {
+        if let Sink::Npy { w, bytes } = self {
+            w.write_all(bytes)?;
+            bytes.clear();
+        }
+        Ok(())
+    }
+
+    fn finish(mut self) -> std::io::Result<()> {
+        self.flush_chunk()?;
         match self {
-            Sink::Csv(mut w) => w.flush(),
-            Sink::Npy(w) => w.finish(),
+            Sink::Csv(mut w) | Sink::Npy { mut w, .. } => w.flush(),
         }
     }
+}
+
+/// The NPY 1.0 header of a C-order `<f8` array `rows × cols`: magic, version, header length,
+/// the dict padded with spaces to a 64-byte boundary, newline. Written by hand (not npyz's
+/// writer) so the rows can follow as raw bytes, chunk by chunk.
+fn npy_header(rows: u64, cols: usize) -> Vec<u8> {
+    let dict = format!("{{'descr': '<f8', 'fortran_order': False, 'shape': ({rows}, {cols}), }}");
+    let unpadded = 10 + dict.len() + 1;
+    let len = unpadded.div_ceil(64) * 64 - 10;
+    let mut h = b"\x93NUMPY\x01\x00".to_vec();
+    h.extend_from_slice(&(len as u16).to_le_bytes());
+    h.extend_from_slice(dict.as_bytes());
+    h.resize(10 + len - 1, b' ');
+    h.push(b'\n');
+    h
 }
 
 /// Parse `--duration` with the spec language; it must be a positive time.
@@ -168,8 +214,8 @@ fn out_format(out: &Path) -> Result<Format> {
     }
 }
 
-/// The model and scene the arguments ask for.
-fn model_and_scene(args: &Args) -> Result<(GyroModel, Scene)> {
+/// The model to simulate (the scene's plan unless `--full`) and the scene, with `--duration`.
+fn model_and_scene(args: &Args, duration: Option<f64>) -> Result<(GyroModel, Scene)> {
     let checked = crate::spec::compile_file(&args.spec).map_err(|d| {
         eprint!("{}", d.render(std::io::stderr().is_terminal()));
         Error::Diagnosed { unreadable: false }
@@ -181,10 +227,19 @@ fn model_and_scene(args: &Args) -> Result<(GyroModel, Scene)> {
         );
     }
     let ir = &checked.ir;
-    let Some(scene) = ir.scene(&args.scene) else {
+    let Some(mut scene) = ir.scene(&args.scene) else {
         return Err(crate::spec::no_scene(&args.scene, &args.spec, ir));
     };
-    Ok((ir.model(), scene))
+    if args.full {
+        return Ok((ir.model(), scene));
+    }
+    if let Some(d) = duration {
+        scene.duration_s = d;
+    }
+    let budget = plan::scene_budget(ir, &args.scene).unwrap_or_default();
+    let p = plan::plan(&ir.model(), &scene, budget)
+        .map_err(|e| Error::Input(format!("cannot plan scene `{}`: {e}", args.scene)))?;
+    Ok((p.pruned, scene))
 }
 
 /// Simulate and stream the samples into `file`.
@@ -211,13 +266,12 @@ fn stream(
             Sink::Csv(w)
         }
         Format::Npy => {
-            use npyz::WriterBuilder;
-            let w = npyz::WriteOptions::new()
-                .default_dtype()
-                .shape(&[sim.len(), columns.len() as u64])
-                .writer(file)
-                .begin_nd()?;
-            Sink::Npy(w)
+            let mut w = file;
+            w.write_all(&npy_header(sim.len(), columns.len()))?;
+            Sink::Npy {
+                w,
+                bytes: Vec::with_capacity(CHUNK * columns.len() * 8),
+            }
         }
     };
     let bar = if sim.len() >= PROGRESS_MIN_SAMPLES && std::io::stderr().is_terminal() {
@@ -229,7 +283,10 @@ fn stream(
     let mut terms = vec![Terms::default(); if args.terms { CHUNK } else { 0 }];
     let mut values = Vec::with_capacity(columns.len());
     // Output is bit-identical for any thread count (one random stream per term).
-    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let threads = args.threads.map_or_else(
+        || std::thread::available_parallelism().map_or(1, |n| n.get()),
+        |t| t as usize,
+    );
     loop {
         let n = if args.terms {
             sim.fill_terms(&mut samples, &mut terms)
@@ -243,6 +300,7 @@ fn stream(
             row(sample, terms.get(i), &mut values);
             sink.write_row(&values)?;
         }
+        sink.flush_chunk()?;
         bar.inc(n as u64);
     }
     bar.finish_and_clear();
@@ -258,13 +316,13 @@ pub fn run(args: Args) -> Result<()> {
             args.out.display()
         )));
     }
-    let (model, scene) = model_and_scene(&args)?;
     let duration = args
         .duration
         .as_deref()
         .map(parse_duration)
         .transpose()
         .map_err(Error::Input)?;
+    let (model, scene) = model_and_scene(&args, duration)?;
     let mut sim = SceneSim::new(&model, &scene, args.seed, duration)
         .map_err(|e| Error::Input(format!("cannot simulate: {e}")))?;
     atomic::write_with(&args.out, |f| stream(&args, &format, &mut sim, f))
@@ -299,6 +357,19 @@ mod tests {
             v.iter().zip(want).all(|(a, b)| (a - b).abs() < 1e-9),
             "{v:?}"
         );
+    }
+
+    #[test]
+    fn npy_header_is_aligned_and_readable() {
+        let mut bytes = npy_header(3, 2);
+        assert_eq!(bytes.len() % 64, 0);
+        for v in [1.0f64, 2.0, 3.0, 4.0, 5.0, -6.5] {
+            bytes.extend_from_slice(&v.to_le_bytes());
+        }
+        let npy = npyz::NpyFile::new(&bytes[..]).unwrap();
+        assert_eq!(npy.shape(), &[3, 2]);
+        let v: Vec<f64> = npy.into_vec().unwrap();
+        assert_eq!(v, [1.0, 2.0, 3.0, 4.0, 5.0, -6.5]);
     }
 
     #[test]

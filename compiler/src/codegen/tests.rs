@@ -74,15 +74,18 @@ fn gm_sections_are_unrolled_and_terms_keep_their_stream_ids() {
         GaussMarkov {
             sigma_rad_s: 1e-6,
             tau_s: 10.0,
+            update_every: 1,
         },
         // σ = 0 is absent, but the next term keeps its spec index (its stream id).
         GaussMarkov {
             sigma_rad_s: 0.0,
             tau_s: 10.0,
+            update_every: 1,
         },
         GaussMarkov {
             sigma_rad_s: 2e-6,
             tau_s: 100.0,
+            update_every: 1,
         },
     ];
     let code = text(&m, None, &Options::new("t"));
@@ -153,6 +156,7 @@ fn non_finite_or_rejected_models_are_diagnostics_not_panics() {
     m.noise.gauss_markov = vec![GaussMarkov {
         sigma_rad_s: 1.0,
         tau_s: 0.0,
+            update_every: 1,
     }];
     assert!(generate_model(&m, None, &Docs::default(), &Options::new("t")).is_err());
 }

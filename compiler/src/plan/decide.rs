@@ -5,6 +5,7 @@ use sagnac_runtime::poly::horner;
 
 use super::terms::*;
 use super::theory::Stat;
+use sagnac_runtime::theory;
 use super::types::*;
 
 /// Fixed inputs of the decision.
@@ -89,7 +90,7 @@ impl Delta {
         th: Option<&ThermalScene>,
     ) -> Option<Delta> {
         if fate == Fate::Kept {
-            return None;
+            return held(ctx, term);
         }
         let len = ctx.taus_m.len();
         let mut d = Delta {
@@ -146,6 +147,80 @@ impl Delta {
             }
         }
         Some(d)
+    }
+}
+
+/// The change a multi-rate GM unit makes (`every > 1`), `None` for any other kept term.
+///
+/// Model error: the held sequence's exact AVAR ([`theory::gm_held`]) against the AR(1)'s,
+/// and the change of its scene-mean variance. Same seed: both start from the same `x_0` and
+/// draw their innovations from the one stream at different paces, so the innovations are
+/// taken as independent — the difference has about twice the unit's AVAR, drift and spread.
+fn held(ctx: &Ctx, term: &Term) -> Option<Delta> {
+    let (Some(s @ Stat::Gm { sigma, tc }), true) = (term.stat, term.every > 1) else {
+        return None;
+    };
+    let k = u64::from(term.every);
+    // The runtime's k-step pole: GmSection::new(σ, Tc, k·dt) takes x = (k·dt)/Tc.
+    let u = (f64::from(term.every) * ctx.dt) / tc;
+    let mut loss = Vec::with_capacity(ctx.taus_m.len());
+    let mut diff = Vec::with_capacity(ctx.taus_m.len());
+    for &m in ctx.taus_m {
+        let (exact, h) = (s.avar(m, ctx.dt), theory::gm_held(sigma, u, k, m));
+        loss.push(exact - h);
+        diff.push(exact + h);
+    }
+    let mean_held = theory::gm_held_mean_var(sigma, u, k, ctx.n);
+    Some(Delta {
+        loss,
+        diff,
+        bias_var: 2.0 * s.drift_var(ctx.n, ctx.dt),
+        model_bias_var: (s.mean_var(ctx.n, ctx.dt) - mean_held).abs(),
+        rate_var: 2.0 * s.var_about_mean(ctx.n, ctx.dt),
+        ..Accepted::new(0)
+    })
+}
+
+/// Stage 1 (before the prunings): update slow GM units every k samples. Units that would
+/// otherwise be dropped or kept (`dt ≪ Tc`, `duration > Tc`) get, longest Tc first, the
+/// largest power-of-two period k ≤ min(Tc/dt, N/8, [`MAX_EVERY`]) whose predicted change,
+/// with the periods already chosen, stays within [`MULTIRATE_SHARE`] of the budget.
+pub(super) fn multirate(ctx: &Ctx, terms: &mut [Term], duration: f64, th: Option<&ThermalScene>) {
+    let share = Ctx {
+        budget: Budget {
+            adev_rel: ctx.budget.adev_rel * MULTIRATE_SHARE,
+            bias_rad_s: ctx.budget.bias_rad_s * MULTIRATE_SHARE,
+            ..ctx.budget
+        },
+        ..*ctx
+    };
+    let mut slow: Vec<(f64, usize)> = terms
+        .iter()
+        .enumerate()
+        .filter_map(|(i, t)| match t.stat {
+            Some(Stat::Gm { tc, .. })
+                if candidate(t, ctx.dt, duration, th) == Some(Fate::Dropped) =>
+            {
+                Some((tc, i))
+            }
+            _ => None,
+        })
+        .collect();
+    slow.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+    for (tc, i) in slow {
+        let top = (tc / ctx.dt).min(ctx.n as f64 / 8.0).min(f64::from(MAX_EVERY));
+        if !(top >= 2.0) {
+            continue;
+        }
+        let mut k = 1u32 << (top.log2().floor() as u32);
+        while k >= 2 {
+            terms[i].every = k;
+            if share.fits(&Accepted::from_terms(&share, terms, th)) {
+                break;
+            }
+            k /= 2;
+        }
+        terms[i].every = k.max(1);
     }
 }
 
@@ -234,10 +309,14 @@ pub(super) fn candidate(
 }
 
 /// Greedy: exact folds always; then the cheapest prunings first while the budget holds.
+/// Multi-rate units (chosen before) stay: pruning them would save under one draw in k.
 pub(super) fn decide(ctx: &Ctx, terms: &mut [Term], duration: f64, th: Option<&ThermalScene>) {
-    let mut acc = Accepted::new(ctx.taus_m.len());
+    let mut acc = Accepted::from_terms(ctx, terms, th);
     let mut order: Vec<(f64, usize, Fate)> = Vec::new();
     for (i, t) in terms.iter().enumerate() {
+        if t.every > 1 {
+            continue;
+        }
         let Some(f) = candidate(t, ctx.dt, duration, th) else {
             continue;
         };
@@ -280,5 +359,11 @@ pub(super) fn decide(ctx: &Ctx, terms: &mut [Term], duration: f64, th: Option<&T
             ctx.full_avar,
             th.and_then(|x| x.constant_k),
         );
+        if t.every > 1 {
+            t.why = format!(
+                "multi-rate: exact {}-step update, held in between; {}",
+                t.every, t.why
+            );
+        }
     }
 }

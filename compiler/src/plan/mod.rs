@@ -38,7 +38,7 @@ use sagnac_runtime::model::{GyroModel, Scene};
 pub use theory::Stat;
 pub use types::*;
 
-use decide::{Accepted, Ctx, decide};
+use decide::{Accepted, Ctx, decide, multirate};
 pub use prune::draws;
 use prune::pruned_model;
 use terms::{ThermalScene, full_model, noise_terms, tau_grid, thermal_terms};
@@ -107,6 +107,7 @@ pub fn plan(model: &GyroModel, scene: &Scene, spec: BudgetSpec) -> Result<Plan, 
         arw: model.noise.arw_rad_per_sqrt_s,
         budget,
     };
+    multirate(&ctx, &mut terms, duration, thermal.as_ref());
     decide(&ctx, &mut terms, duration, thermal.as_ref());
     let acc = Accepted::from_terms(&ctx, &terms, thermal.as_ref());
     let (curve_err, diff_ratio) = ctx.curve(&acc);
@@ -144,10 +145,20 @@ mod tests;
 /// `None` if there is no such scene.
 pub fn plan_scene(ir: &crate::Ir, name: &str) -> Option<Result<Plan, String>> {
     let s = ir.scenes.iter().find(|s| s.name == name)?;
+    Some(plan(
+        &ir.model(),
+        &crate::ir::lower::lower_scene(s),
+        scene_budget(ir, name)?,
+    ))
+}
+
+/// The budget the spec's scene `name` asks for (defaults where absent); `None` if there is
+/// no such scene.
+pub fn scene_budget(ir: &crate::Ir, name: &str) -> Option<BudgetSpec> {
+    let s = ir.scenes.iter().find(|s| s.name == name)?;
     let b = s.budget.as_ref();
-    let budget = BudgetSpec::new(
+    Some(BudgetSpec::new(
         b.and_then(|b| b.adev.as_ref()).map(|q| q.si),
         b.and_then(|b| b.bias.as_ref()).map(|q| q.si),
-    );
-    Some(plan(&ir.model(), &crate::ir::lower::lower_scene(s), budget))
+    ))
 }

@@ -17,6 +17,11 @@ pub(super) fn pruned_model(
 ) -> GyroModel {
     let mut p = full.clone();
     let nz = &mut p.noise;
+    for t in terms.iter() {
+        if let (Fate::Kept, Slot::Gm(i)) = (t.fate, t.slot) {
+            nz.gauss_markov[i].update_every = t.every;
+        }
+    }
     for t in terms.iter().filter(|t| t.fate != Fate::Kept) {
         match t.slot {
             Slot::Quantization => nz.quantization_rad = 0.0,
@@ -63,8 +68,9 @@ pub(super) fn pruned_model(
     p
 }
 
-/// Normal draws per sample of a model (Q, N: one; K: two; each GM with σ > 0: one).
-pub fn draws(m: &GyroModel) -> usize {
+/// Normal draws per sample of a model (Q, N: one; K: two; each GM with σ > 0: one, or 1/k
+/// when it is updated every k samples).
+pub fn draws(m: &GyroModel) -> f64 {
     let nz = &m.noise;
     let bi = if nz.bias_instability_rad_s > 0.0 {
         let g = nz.bias_instability_generator;
@@ -72,12 +78,15 @@ pub fn draws(m: &GyroModel) -> usize {
     } else {
         0
     };
-    usize::from(nz.quantization_rad > 0.0)
+    let whole = usize::from(nz.quantization_rad > 0.0)
         + usize::from(nz.arw_rad_per_sqrt_s > 0.0)
         + 2 * usize::from(nz.rrw_rad_per_s_sqrt_s > 0.0)
-        + nz.gauss_markov
-            .iter()
-            .filter(|g| g.sigma_rad_s > 0.0)
-            .count()
-        + bi
+        + bi;
+    let gm: f64 = nz
+        .gauss_markov
+        .iter()
+        .filter(|g| g.sigma_rad_s > 0.0)
+        .map(|g| 1.0 / f64::from(g.update_every.max(1)))
+        .sum();
+    whole as f64 + gm
 }

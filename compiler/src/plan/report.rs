@@ -229,11 +229,12 @@ impl Plan {
             count(Fate::FoldedWhite) + count(Fate::FoldedTurnOn) + count(Fate::FoldedConstant);
         let _ = writeln!(
             o,
-            "cost: {} -> {} normal draws per sample; {} terms: {} kept, {} folded, {} dropped",
-            self.draws.0,
-            self.draws.1,
+            "cost: {} -> {} normal draws per sample; {} terms: {} kept ({} multi-rate), {} folded, {} dropped",
+            g3(self.draws.0),
+            g3(self.draws.1),
             self.terms.len(),
             count(Fate::Kept),
+            self.terms.iter().filter(|t| t.every > 1).count(),
             folded,
             count(Fate::Dropped)
         );

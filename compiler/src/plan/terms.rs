@@ -50,6 +50,7 @@ pub(super) fn full_model(
         .extend(tcs.iter().map(|&tc| GaussMarkov {
             sigma_rad_s: sigma,
             tau_s: tc,
+            update_every: 1,
         }));
     full.noise.bias_instability_rad_s = 0.0;
     Ok((
@@ -80,6 +81,7 @@ pub(super) fn noise_terms(
             slot,
             stat: Some(stat),
             fate: Fate::Kept,
+            every: 1,
             why: String::new(),
             adev: char_m.iter().map(|&m| stat.avar(m, dt).sqrt()).collect(),
             bias: stat.mean_var(n, dt).sqrt(),
@@ -243,6 +245,7 @@ pub(super) fn thermal_terms(th: &Thermal, ts: &ThermalScene) -> Vec<Term> {
             slot,
             stat: None,
             fate: Fate::Kept,
+            every: 1,
             why: String::new(),
             adev: Vec::new(),
             bias: max,

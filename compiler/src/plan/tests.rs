@@ -103,6 +103,7 @@ fn fast_sections_fold_into_arw_with_the_variance_kept() {
     n.gauss_markov.push(GaussMarkov {
         sigma_rad_s: 1e-4,
         tau_s: 1e-4,
+            update_every: 1,
     });
     let p = plan(&model(n), &scene(100.0, 60.0), BudgetSpec::default()).unwrap();
     let t = p.terms.iter().find(|t| t.slot == Slot::Gm(0)).unwrap();
@@ -118,6 +119,7 @@ fn slow_sections_fold_into_the_turn_on_bias() {
     n.gauss_markov.push(GaussMarkov {
         sigma_rad_s: 1e-7,
         tau_s: 1e9,
+            update_every: 1,
     });
     let p = plan(
         &model(n),
@@ -165,4 +167,31 @@ fn bad_input_is_an_error() {
         )
         .is_err()
     );
+}
+
+/// Issue 16: the VG910Q's noise at rest, 24 h at 1 kHz. Multi-rate updates bring the draws
+/// per sample to what the fast terms need (Q 1, N 1, K 2, a few short sections), with the
+/// predicted ADEV change and bias error still inside the default budget.
+#[test]
+fn slow_sections_go_multirate_within_the_budget() {
+    let deg = std::f64::consts::PI / 180.0;
+    let mut nz = noise(0.04 * deg / 60.0, deg / 3600.0);
+    nz.quantization_rad = 0.14 * deg / 3600.0;
+    nz.rrw_rad_per_s_sqrt_s = 1.25 * deg / 3600.0 / 60.0;
+    let p = plan(&model(nz), &scene(1000.0, 86_400.0), BudgetSpec::default()).unwrap();
+    assert!(p.draws.0 >= 20.0, "full draws {}", p.draws.0);
+    assert!(p.draws.1 <= 6.0, "pruned draws {}", p.draws.1);
+    assert!(p.terms.iter().any(|t| t.every > 1));
+    let (e, _) = p.max_curve_err();
+    assert!(e <= p.budget.adev_rel, "{e}");
+    assert!(p.bias_3sigma() <= p.budget.bias_rad_s);
+    // Periods are powers of two and reach the pruned model's GM list.
+    for t in p.terms.iter().filter(|t| t.every > 1) {
+        assert!(t.every.is_power_of_two());
+        let Slot::Gm(i) = t.slot else {
+            panic!("{}: only GM units go multi-rate", t.name)
+        };
+        assert_eq!(p.pruned.noise.gauss_markov[i].update_every, t.every);
+        assert_eq!(t.fate, Fate::Kept);
+    }
 }

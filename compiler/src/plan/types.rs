@@ -16,6 +16,10 @@ pub const DEFAULT_BIAS_REL: f64 = 0.01;
 pub(super) const FAST_X: f64 = 1.0;
 /// Below this `duration/Tc` a GM unit is a candidate for the turn-on bias.
 pub(super) const SLOW_U: f64 = 1.0;
+/// Share of the ADEV and bias budgets the multi-rate stage may use (the rest is the prunings').
+pub(super) const MULTIRATE_SHARE: f64 = 0.5;
+/// Longest multi-rate update period, samples (a power of two).
+pub(super) const MAX_EVERY: u32 = 1 << 24;
 /// Steps of the temperature trajectory the planner evaluates the thermal terms on.
 pub(super) const THERMAL_STEPS: u64 = 100_000;
 
@@ -123,6 +127,9 @@ pub struct Term {
     pub stat: Option<Stat>,
     /// What the plan does with it.
     pub fate: Fate,
+    /// Update period in samples of a kept Gauss–Markov unit (multi-rate: the exact k-step
+    /// transition every `every` samples, held in between); 1 for every other term.
+    pub every: u32,
     /// Why, in one line.
     pub why: String,
     /// The term's own ADEV at the plan's characteristic τs (rad/s); empty for thermal terms.
@@ -193,8 +200,8 @@ pub struct Plan {
     pub bias_spread: f64,
     /// Predicted rms of the same-seed rate difference about its mean, rad/s.
     pub rate_rms: f64,
-    /// Normal draws per sample: full, pruned.
-    pub draws: (usize, usize),
+    /// Normal draws per sample (on average: a multi-rate unit counts 1/k): full, pruned.
+    pub draws: (f64, f64),
 }
 
 impl Plan {

@@ -48,6 +48,65 @@ pub fn gm_discrete(s: f64, x: f64, m: u64) -> f64 {
     s * s * inner / (mf * mf)
 }
 
+/// Exact AVAR of a multi-rate GM section (stationary variance `s²`) that takes the exact
+/// k-step AR(1) transition every `k` samples (`u = k·dt/Tc`, pole `ρ = e^−u`) and holds its
+/// value in between, at cluster size `m`, averaged over the phase of the clusters against the
+/// update grid (what the overlapping estimator averages over). With that phase average the
+/// held sequence is stationary with the autocovariance of the AR(1) blocks interpolated
+/// linearly between multiples of k: `R(qk + r) = s²ρ^q (1 − r(1−ρ)/k)`, `0 ≤ r < k`; then
+/// `A(m) = (4S(m) − S(2m))/(2m²)` with `S(j) = Σ_{|d|<j} (j − |d|) R(d)` in closed form.
+/// `k = 1` is [`gm_discrete`] (same value to rounding).
+pub fn gm_held(s: f64, u: f64, k: u64, m: u64) -> f64 {
+    let sum = |j: u64| 2.0 * held_weighted_sum(u, k, j) - j as f64;
+    let mf = m as f64;
+    s * s * (4.0 * sum(m) - sum(2 * m)) / (2.0 * mf * mf)
+}
+
+/// Variance of the mean of `n` samples of the held sequence of [`gm_held`] (phase-averaged):
+/// `S(n)/n²`.
+pub fn gm_held_mean_var(s: f64, u: f64, k: u64, n: u64) -> f64 {
+    let nf = n as f64;
+    s * s * (2.0 * held_weighted_sum(u, k, n) - nf) / (nf * nf)
+}
+
+/// `T(j) = Σ_{d<j} (j − d)·R(d)/s²` for the held autocovariance of [`gm_held`]: full blocks
+/// `q < Q = ⌊j/k⌋` in closed form (geometric sums via expm1), the partial block by its
+/// polynomial sums.
+fn held_weighted_sum(u: f64, k: u64, j: u64) -> f64 {
+    let (q, p) = (j / k, (j % k) as f64);
+    let kf = k as f64;
+    let white = u > crate::kernel::gm::PHI_CLAMP_X;
+    let rho = if white { 0.0 } else { libm::exp(-u) };
+    let a1 = if white { 1.0 } else { -libm::expm1(-u) }; // 1 − ρ
+    let beta = a1 / kf;
+    // Σ_{r<k} r and Σ r², and the per-block coefficients of Σ_r (J − r)(1 − βr) = J·a − c.
+    let s1 = kf * (kf - 1.0) / 2.0;
+    let s2 = (kf - 1.0) * kf * (2.0 * kf - 1.0) / 6.0;
+    let (a, c) = (kf - beta * s1, s1 - beta * s2);
+    // G0 = Σ_{q<Q} ρ^q, H = Σ_{q<Q} (Q − q) ρ^q; ρ^Q.
+    let (g0, h, rho_q) = if q == 0 {
+        (0.0, 0.0, 1.0)
+    } else if white {
+        (1.0, q as f64, 0.0)
+    } else if q <= 64 {
+        // Short sums directly: the closed form of H cancels when Q(1 − ρ) is small.
+        let (mut g0, mut h, mut r) = (0.0, 0.0, 1.0);
+        for i in 0..q {
+            g0 += r;
+            h += (q - i) as f64 * r;
+            r *= rho;
+        }
+        (g0, h, libm::exp(-(q as f64) * u))
+    } else {
+        let qf = q as f64;
+        let aq = -libm::expm1(-qf * u); // 1 − ρ^Q
+        (aq / a1, qf / a1 - rho * aq / (a1 * a1), 1.0 - aq)
+    };
+    let t1 = p * (p - 1.0) / 2.0;
+    let t2 = (p - 1.0) * p * (2.0 * p - 1.0) / 6.0;
+    kf * a * h + (p * a - c) * g0 + rho_q * (p * p - t1 - beta * (p * t1 - t2))
+}
+
 /// Continuous-time GM AVAR `s²(2u − 3 + 4e^−u − e^−2u)/u²`, `u = τ/Tc` (series below 1e-3).
 pub fn gm_continuous(s: f64, tau: f64, tc: f64) -> f64 {
     let u = tau / tc;
@@ -99,5 +158,44 @@ mod tests {
         // m = 1: AVAR = s²(1 − φ).
         let x = 0.3;
         assert!((gm_discrete(1.0, x, 1) - (1.0 - libm::exp(-x))).abs() < 1e-15);
+    }
+
+    /// Brute force for [`gm_held`]: the exact covariance of the held sequence at each phase
+    /// of the update grid, the Allan weights applied, averaged over the phases.
+    fn held_brute(u: f64, k: usize, m: usize) -> f64 {
+        let rho = libm::exp(-u);
+        let mut total = 0.0;
+        for phase in 0..k {
+            let block = |i: usize| ((i + phase) / k) as i64;
+            let w = |i: usize| if i < m { -1.0 } else { 1.0 } / m as f64;
+            let mut v = 0.0;
+            for i in 0..2 * m {
+                for j in 0..2 * m {
+                    let d = (block(i) - block(j)).unsigned_abs() as i32;
+                    v += w(i) * w(j) * libm::pow(rho, d as f64);
+                }
+            }
+            total += v / 2.0;
+        }
+        total / k as f64
+    }
+
+    #[test]
+    fn held_gm_matches_brute_force() {
+        for (u, k) in [(0.3, 1usize), (0.05, 4), (1e-3, 7), (0.8, 16), (2e-4, 3)] {
+            for m in [1usize, 2, 3, 5, 8, 13, 40, 100] {
+                let got = gm_held(1.0, u, k as u64, m as u64);
+                let want = held_brute(u, k, m);
+                assert!(
+                    (got / want - 1.0).abs() < 1e-8,
+                    "u {u} k {k} m {m}: {got} vs {want}"
+                );
+            }
+        }
+        // k = 1 is the plain AR(1) sequence; long sums take the closed form.
+        for m in [1u64, 10, 1000, 100_000] {
+            let (a, b) = (gm_held(2.0, 1e-3, 1, m), gm_discrete(2.0, 1e-3, m));
+            assert!((a / b - 1.0).abs() < 1e-9, "m {m}: {a} vs {b}");
+        }
     }
 }

@@ -59,6 +59,11 @@ pub struct GaussMarkov {
     pub sigma_rad_s: f64,
     /// Correlation time Tc, s.
     pub tau_s: f64,
+    /// Update period in samples (≥ 1). 1: every sample (the exact AR(1) sequence). k > 1:
+    /// the exact k-step transition at samples 0, k, 2k, … and the value held in between
+    /// (the planner's multi-rate rule for sections whose Tc spans many samples; one normal
+    /// draw per k samples). The spec language has no such field: only plans set it.
+    pub update_every: u32,
 }
 
 /// Run-to-run (turn-on) draws, 1σ. Drawn once per run.

@@ -130,8 +130,14 @@ pub fn validate_simulator(model: &GyroModel, dt: f64) -> Result<(), SimError> {
     }
     for g in &nz.gauss_markov {
         check_intensity(g.sigma_rad_s, "Gauss-Markov sigma")?;
+        if g.update_every == 0 {
+            return Err(SimError::Invalid(
+                "a Gauss-Markov term's update period must be at least 1 sample".into(),
+            ));
+        }
         if g.sigma_rad_s > 0.0 {
             GmSection::new(g.sigma_rad_s, g.tau_s, dt)?;
+            GmSection::new(g.sigma_rad_s, g.tau_s, g.update_every as f64 * dt)?;
         }
     }
     let out = &model.output;

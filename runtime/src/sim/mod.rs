@@ -2,6 +2,7 @@
 //! generators ([`noise`], [`kasdin`]), the generic [`simulator`] of one run and the
 //! [`scene`] driver over profiles. Feature `sim` (rand, realfft).
 
+mod batch;
 pub mod kasdin;
 pub mod noise;
 pub mod scene;

@@ -109,12 +109,20 @@ impl Rrw {
 }
 
 /// A GM section with its own stream, started stationary (`x_0 = σ·w_0`, first draw).
+///
+/// Multi-rate (`every = k > 1`): the section steps with the exact k-step transition
+/// (`GmSection::new(σ, Tc, k·dt)`) at samples 0, k, 2k, … and holds its value in between;
+/// `left` counts the samples until the next update. `every = 1` is the plain AR(1) sequence.
 #[derive(Debug, Clone)]
 pub struct GmTerm {
     /// The term's random stream.
     pub stream: Stream,
-    /// The GM recursion.
+    /// The GM recursion (pole and drive of one update period).
     pub section: GmSection,
+    /// Update period, samples (≥ 1).
+    pub every: u32,
+    /// Samples left before the next update (0: update on the next step).
+    pub left: u32,
 }
 
 impl GmTerm {
@@ -125,21 +133,47 @@ impl GmTerm {
 
     /// [`GmTerm::new`] on a stream already derived (e.g. by [`StreamSeq`], for many terms).
     pub fn with_stream(
-        mut stream: Stream,
+        stream: Stream,
         sigma: f64,
         tc: f64,
         dt: f64,
     ) -> Result<Self, KernelError> {
-        let mut section = GmSection::new(sigma, tc, dt)?;
-        section.start_stationary(sigma, stream.normal());
-        Ok(Self { stream, section })
+        Self::multirate(stream, sigma, tc, dt, 1)
     }
 
-    /// One draw; returns the new state `φ·x + drive·w`.
+    /// [`GmTerm::with_stream`] updated every `every` samples (see the type's docs).
+    pub fn multirate(
+        mut stream: Stream,
+        sigma: f64,
+        tc: f64,
+        dt: f64,
+        every: u32,
+    ) -> Result<Self, KernelError> {
+        if every == 0 {
+            return Err(KernelError::NotPositive("GM update period"));
+        }
+        let mut section = GmSection::new(sigma, tc, every as f64 * dt)?;
+        section.start_stationary(sigma, stream.normal());
+        Ok(Self {
+            stream,
+            section,
+            every,
+            left: 0,
+        })
+    }
+
+    /// One sample: on an update sample one draw and the new state `φ·x + drive·w`, else the
+    /// held state.
     #[inline(always)]
     pub fn step(&mut self) -> f64 {
-        let w = self.stream.normal();
-        self.section.step(w)
+        if self.left == 0 {
+            self.left = self.every - 1;
+            let w = self.stream.normal();
+            self.section.step(w)
+        } else {
+            self.left -= 1;
+            self.section.x
+        }
     }
 }
 
@@ -185,6 +219,30 @@ pub fn bias_instability(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A multi-rate term is the k-step AR(1) chain on its own stream, each value held for k
+    /// samples from sample 0; period 1 is the plain section.
+    #[test]
+    fn multirate_gm_holds_the_k_step_chain() {
+        let (sigma, tc, dt, k) = (2.0, 50.0, 0.1, 5u32);
+        let stream = Stream::new(3, TermId::GaussMarkov(0));
+        let mut held = GmTerm::multirate(stream.clone(), sigma, tc, dt, k).unwrap();
+        let mut chain = GmSection::new(sigma, tc, k as f64 * dt).unwrap();
+        let mut s = stream;
+        chain.start_stationary(sigma, s.normal());
+        for block in 0..20 {
+            let want = chain.step(s.normal());
+            for j in 0..k {
+                assert_eq!(held.step().to_bits(), want.to_bits(), "block {block} sample {j}");
+            }
+        }
+        let mut one = GmTerm::multirate(Stream::new(3, TermId::Arw), sigma, tc, dt, 1).unwrap();
+        let mut plain = GmTerm::new(3, TermId::Arw, sigma, tc, dt).unwrap();
+        for _ in 0..10 {
+            assert_eq!(one.step().to_bits(), plain.step().to_bits());
+        }
+        assert!(GmTerm::multirate(Stream::new(3, TermId::Arw), sigma, tc, dt, 0).is_err());
+    }
 
     #[test]
     fn placement_covers_the_window() {

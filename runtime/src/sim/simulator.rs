@@ -42,6 +42,7 @@ use crate::kernel::lag::Lag;
 use crate::kernel::output::{Bandwidth, adc, saturate};
 use crate::kernel::thermal::{ThermalCoeffs, add};
 use crate::model::{GyroModel, validate_simulator};
+use crate::sim::batch::{self, ChunkNoise, Units};
 use crate::sim::noise::{Arw, GmSum, GmTerm, Quantization, Rrw, bias_instability};
 use crate::sim::stream::{Stream, StreamSeq, TermId};
 
@@ -152,64 +153,32 @@ impl NoiseSrc for Gens {
     }
 }
 
-/// One chunk of pre-generated samples per random unit (Q, N, K, each BI section, each GM).
-#[derive(Default)]
-struct Buffers {
-    q: Option<Vec<f64>>,
-    arw: Option<Vec<f64>>,
-    rrw: Option<Vec<f64>>,
-    bi: Vec<Vec<f64>>,
-    gm: Vec<Vec<f64>>,
-}
-
+/// A chunk's buffered random terms, read at sample index `i`.
 struct BufSrc<'a> {
-    b: &'a Buffers,
+    b: &'a ChunkNoise,
     i: usize,
-}
-
-/// Left fold over the units' buffers at index i, in unit order: the same arithmetic as
-/// [`GmSum::step`].
-#[inline(always)]
-fn fold_at(units: &[Vec<f64>], i: usize) -> Option<f64> {
-    let (first, rest) = units.split_first()?;
-    let mut acc = first[i];
-    for u in rest {
-        acc += u[i];
-    }
-    Some(acc)
 }
 
 impl NoiseSrc for BufSrc<'_> {
     #[inline(always)]
     fn draw(&mut self) -> Draws {
         let (b, i) = (self.b, self.i);
+        let at = |v: &Option<Vec<f64>>| v.as_ref().map(|v| v[i]);
         Draws {
-            q: b.q.as_ref().map(|v| v[i]),
-            arw: b.arw.as_ref().map(|v| v[i]),
-            rrw: b.rrw.as_ref().map(|v| v[i]),
-            bi: fold_at(&b.bi, i),
-            gm: fold_at(&b.gm, i),
+            q: at(&b.q),
+            arw: at(&b.arw),
+            rrw: at(&b.rrw),
+            bi: at(&b.bi),
+            gm: at(&b.gm),
         }
     }
 }
 
-/// A random unit that can be advanced on any thread.
-trait Unit: Send {
-    fn next(&mut self) -> f64;
-}
-macro_rules! unit_by_step {
-    ($($t:ty),*) => {$(
-        impl Unit for $t {
-            fn next(&mut self) -> f64 {
-                self.step()
-            }
-        }
-    )*};
-}
-unit_by_step!(Quantization, Arw, Rrw, GmTerm);
-
-/// Samples per chunk of the parallel path (bounds its buffer memory: units × 16384 × 8 B).
+/// Samples per chunk of the batch path on one thread (bounds its buffer memory: units ×
+/// 16384 × 8 B, in L2).
 const PAR_CHUNK: usize = 1 << 14;
+/// On more threads: long enough that spawning a thread per chunk costs under 1 %.
+const PAR_CHUNK_MT: usize = 1 << 16;
 
 impl Simulator {
     /// Build the simulator of `model` for one run with `seed`, sampled every `dt` seconds.
@@ -259,11 +228,12 @@ impl Simulator {
         let mut gm_streams = StreamSeq::new(seed, TermId::GaussMarkov(0));
         for (i, g) in nz.gauss_markov.iter().enumerate() {
             if g.sigma_rad_s > 0.0 {
-                gm_terms.push(GmTerm::with_stream(
+                gm_terms.push(GmTerm::multirate(
                     gm_streams.at(TermId::GaussMarkov(i as u32)),
                     g.sigma_rad_s,
                     g.tau_s,
                     dt,
+                    g.update_every,
                 )?);
             }
         }
@@ -353,10 +323,11 @@ impl Simulator {
         Ok(())
     }
 
-    /// [`Simulator::fill`] with the random units (Q, N, K, each BI section, each GM term)
-    /// generated on up to `threads` threads, chunk by chunk, into per-unit buffers; the
-    /// samples are then combined serially in the documented order. Each unit draws only
-    /// from its own stream, so the output is bit-identical to `fill` for any thread count.
+    /// [`Simulator::fill`] through the batch path ([`crate::sim::batch`]): per chunk, the
+    /// random units (Q, N, K, each exact GM section) generated into per-unit buffers on up to
+    /// `threads` threads, the GM sums folded lane-wise, then the samples combined serially in
+    /// the documented order. Each unit draws only from its own stream, so the output is
+    /// bit-identical to `fill` for any thread count and any batch length.
     pub fn fill_parallel(
         &mut self,
         rate: &[f64],
@@ -365,33 +336,24 @@ impl Simulator {
         threads: usize,
     ) -> Result<(), SimError> {
         check_batch(rate, temp_ambient_k, out)?;
-        let threads = threads.max(1);
-        let chunk = PAR_CHUNK.min(out.len());
-        let g = &self.gens;
-        let mut bufs = Buffers {
-            q: g.q.as_ref().map(|_| vec![0.0; chunk]),
-            arw: g.n.as_ref().map(|_| vec![0.0; chunk]),
-            rrw: g.rrw.as_ref().map(|_| vec![0.0; chunk]),
-            bi: vec![vec![0.0; chunk]; g.bi.as_ref().map_or(0, |s| s.terms.len())],
-            gm: vec![vec![0.0; chunk]; g.gm.as_ref().map_or(0, |s| s.terms.len())],
+        let g = &mut self.gens;
+        let units = Units {
+            q: g.q.as_mut(),
+            n: g.n.as_mut(),
+            rrw: g.rrw.as_mut(),
+            bi: g.bi.as_mut(),
+            gm: g.gm.as_mut(),
         };
+        let core = &mut self.core;
         let mut scratch = Terms::default();
-        let mut start = 0;
-        while start < out.len() {
-            let n = chunk.min(out.len() - start);
-            generate(&mut self.gens, &mut bufs, n, threads);
+        let chunk = if threads > 1 { PAR_CHUNK_MT } else { PAR_CHUNK };
+        batch::run(units, out.len(), chunk, threads, |noise, start, n| {
             for i in 0..n {
                 let j = start + i;
-                let mut src = BufSrc { b: &bufs, i };
-                out[j] = self.core.advance::<false, _>(
-                    &mut src,
-                    rate[j],
-                    temp_ambient_k[j],
-                    &mut scratch,
-                );
+                let mut src = BufSrc { b: noise, i };
+                out[j] = core.advance::<false, _>(&mut src, rate[j], temp_ambient_k[j], &mut scratch);
             }
-            start += n;
-        }
+        });
         Ok(())
     }
 }
@@ -406,57 +368,6 @@ fn check_batch(rate: &[f64], temp_ambient_k: &[f64], out: &[Output]) -> Result<(
         )));
     }
     Ok(())
-}
-
-/// Fill the first `n` values of every unit's buffer, units spread round-robin over threads.
-fn generate(gens: &mut Gens, bufs: &mut Buffers, n: usize, threads: usize) {
-    let mut jobs: Vec<(&mut dyn Unit, &mut [f64])> = Vec::new();
-    if let (Some(g), Some(b)) = (gens.q.as_mut(), bufs.q.as_mut()) {
-        jobs.push((g, &mut b[..n]));
-    }
-    if let (Some(g), Some(b)) = (gens.n.as_mut(), bufs.arw.as_mut()) {
-        jobs.push((g, &mut b[..n]));
-    }
-    if let (Some(g), Some(b)) = (gens.rrw.as_mut(), bufs.rrw.as_mut()) {
-        jobs.push((g, &mut b[..n]));
-    }
-    for (sum, b) in [
-        (gens.bi.as_mut(), &mut bufs.bi),
-        (gens.gm.as_mut(), &mut bufs.gm),
-    ] {
-        if let Some(sum) = sum {
-            for (t, buf) in sum.terms.iter_mut().zip(b.iter_mut()) {
-                jobs.push((t, &mut buf[..n]));
-            }
-        }
-    }
-    let run = |group: Vec<(&mut dyn Unit, &mut [f64])>| {
-        for (unit, buf) in group {
-            for x in buf.iter_mut() {
-                *x = unit.next();
-            }
-        }
-    };
-    let threads = threads.min(jobs.len()).max(1);
-    if threads == 1 {
-        run(jobs);
-        return;
-    }
-    let mut groups: Vec<Vec<(&mut dyn Unit, &mut [f64])>> =
-        (0..threads).map(|_| Vec::new()).collect();
-    for (i, job) in jobs.into_iter().enumerate() {
-        groups[i % threads].push(job);
-    }
-    std::thread::scope(|s| {
-        let mut groups = groups.into_iter();
-        let here = groups.next();
-        for g in groups {
-            s.spawn(move || run(g));
-        }
-        if let Some(g) = here {
-            run(g);
-        }
-    });
 }
 
 /// Add a present noise term to the running sum `n` (and report it when `TERMS`).

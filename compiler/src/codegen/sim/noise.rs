@@ -176,10 +176,10 @@ fn bias_instability(p: &mut Parts, s: Stage<'_>, nz: &Noise) -> Result<(), Strin
     let g = &nz.bias_instability_generator;
     let tcs = bi_correlation_times(g.tau_lo_s, g.tau_hi_s, g.sections_per_decade).map_err(kerr)?;
     let sigma = bi_section_sigma(nz.bias_instability_rad_s, g.sections_per_decade);
-    let sections: Vec<(u32, f64, f64)> = tcs
+    let sections: Vec<Section> = tcs
         .iter()
         .enumerate()
-        .map(|(j, &tc)| (j as u32, sigma, tc))
+        .map(|(j, &tc)| (j as u32, sigma, tc, 1))
         .collect();
     gm_sum(
         p,
@@ -216,12 +216,12 @@ fn bias_instability(p: &mut Parts, s: Stage<'_>, nz: &Noise) -> Result<(), Strin
 /// The model's Gauss–Markov terms with a non-zero σ, summed.
 fn gauss_markov(p: &mut Parts, s: Stage<'_>, nz: &Noise) -> Result<(), String> {
     let Stage { rt, dt, docs } = s;
-    let gms: Vec<(u32, f64, f64)> = nz
+    let gms: Vec<Section> = nz
         .gauss_markov
         .iter()
         .enumerate()
         .filter(|(_, g)| g.sigma_rad_s > 0.0)
-        .map(|(i, g)| (i as u32, g.sigma_rad_s, g.tau_s))
+        .map(|(i, g)| (i as u32, g.sigma_rad_s, g.tau_s, g.update_every))
         .collect();
     if !gms.is_empty() {
         gm_sum(
@@ -234,7 +234,7 @@ fn gauss_markov(p: &mut Parts, s: Stage<'_>, nz: &Noise) -> Result<(), String> {
             "Gauss–Markov term",
         )?;
         p.noise.push(format_ident!("n_gm"));
-        for &(i, sigma, tc) in &gms {
+        for &(i, sigma, tc, _) in &gms {
             let (ts, tt) = docs
                 .gauss_markov
                 .get(i as usize)
@@ -258,15 +258,20 @@ fn known_dt(dt: Dt) -> Option<f64> {
     }
 }
 
+/// One GM section to generate: stream index, σ, Tc, update period (samples).
+type Section = (u32, f64, f64, u32);
+
 /// A sum of GM sections with their own streams, unrolled: each `x ← φ·x + drive·w`, then
-/// `n = x_0 + x_1 + …` (left to right, as `GmSum::step`).
+/// `n = x_0 + x_1 + …` (left to right, as `GmSum::step`). A multi-rate section (period k > 1)
+/// steps with its k-step pole and drive when its countdown is 0 and holds otherwise, exactly
+/// as `GmTerm::step`.
 fn gm_sum(
     p: &mut Parts,
     rt: &TokenStream,
     dt: Dt,
     prefix: &str,
     id: TokenStream,
-    sections: &[(u32, f64, f64)],
+    sections: &[Section],
     what: &str,
 ) -> Result<(), String> {
     let count = idx(sections.len());
@@ -281,12 +286,12 @@ fn gm_sum(
     let mut drives = Vec::new();
     match dt {
         Dt::Known(dt) => {
-            for &(_, sigma, tc) in sections {
-                let g = GmSection::new(sigma, tc, dt).map_err(kerr)?;
+            for &(_, sigma, tc, every) in sections {
+                let g = GmSection::new(sigma, tc, every as f64 * dt).map_err(kerr)?;
                 phis.push(l(g.phi));
                 drives.push(l(g.drive));
             }
-            let sigmas = sections.iter().map(|&(_, s, _)| l(s));
+            let sigmas = sections.iter().map(|&(_, s, _, _)| l(s));
             p.init.push(quote! {
                 let mut #streams = [#(#rt::stream::Stream::new(seed, #rt::stream::TermId::#id(#ids))),*];
                 let #xs = [#(#sigmas * #streams[#js].normal()),*];
@@ -296,10 +301,17 @@ fn gm_sum(
             let locals: Vec<Ident> = (0..sections.len())
                 .map(|j| format_ident!("{prefix}_{j}"))
                 .collect();
-            for ((&(_, sigma, tc), local), i) in sections.iter().zip(&locals).zip(&ids) {
+            for ((&(_, sigma, tc, every), local), i) in sections.iter().zip(&locals).zip(&ids) {
                 let (sl, tl) = (l(sigma), l(tc));
-                p.init.push(quote! {
-                    let #local = #rt::noise::GmTerm::new(seed, #rt::stream::TermId::#id(#i), #sl, #tl, dt_s)?;
+                p.init.push(if every == 1 {
+                    quote! {
+                        let #local = #rt::noise::GmTerm::new(seed, #rt::stream::TermId::#id(#i), #sl, #tl, dt_s)?;
+                    }
+                } else {
+                    let k = Literal::u32_unsuffixed(every);
+                    quote! {
+                        let #local = #rt::noise::GmTerm::multirate(#rt::stream::Stream::new(seed, #rt::stream::TermId::#id(#i)), #sl, #tl, dt_s, #k)?;
+                    }
                 });
             }
             p.init.push(quote! {
@@ -328,9 +340,32 @@ fn gm_sum(
         quote!([f64; #count]),
         &format!("State of each {what}, rad/s."),
     );
-    for ((j, phi), drive) in js.iter().zip(&phis).zip(&drives) {
-        p.step.push(quote! {
+    let multirate = sections.iter().any(|s| s.3 > 1);
+    let lefts = format_ident!("{prefix}_left");
+    if multirate {
+        p.init.push(quote!(let #lefts = [0u32; #count];));
+        p.field(
+            &format!("{prefix}_left"),
+            quote!([u32; #count]),
+            &format!("Samples before each multi-rate {what}'s next update."),
+        );
+    }
+    for (((j, phi), drive), s) in js.iter().zip(&phis).zip(&drives).zip(sections) {
+        let update = quote! {
             self.#xs[#j] = #phi * self.#xs[#j] + #drive * self.#streams[#j].normal();
+        };
+        p.step.push(if s.3 > 1 {
+            let k1 = Literal::u32_unsuffixed(s.3 - 1);
+            quote! {
+                if self.#lefts[#j] == 0 {
+                    self.#lefts[#j] = #k1;
+                    #update
+                } else {
+                    self.#lefts[#j] -= 1;
+                }
+            }
+        } else {
+            update
         });
     }
     let n = format_ident!("n_{prefix}");
