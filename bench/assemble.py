@@ -113,7 +113,7 @@ def plots(sec, root):
             ("Kasdin FFT (table bound)", "#2ca02c", kas)]):
         links["1"] = "![BI generator: cost against error](bench/plots/bias_instability.svg)\n"
     sc = rows(sec["6"], "")
-    pr = [(num(r[2]), num(r[10]), r[0]) for r in sc if len(r) > 10 and r[1] == "pruned"]
+    pr = [(num(r[2]), num(r[12]), r[0]) for r in sc if len(r) > 12 and r[1] == "pruned"]
     if svg(f"{root}/bench/plots/scaling.svg", "Simulate + OADEV + identify at 1 kHz (pruned, generated)",
            "samples", "wall time [s]", [("total", "#d62728", pr)]):
         links["6"] = "![Scaling](bench/plots/scaling.svg)\n"
@@ -156,7 +156,7 @@ MISSES = """### Where a goal is missed: by how much, why, what would close it
 
 def main():
     out, target = sys.argv[1], sys.argv[2]
-    sec = {k: open(f"{out}/{k}.md").read() for k in ["1", "2", "4", "5", "6"]}
+    sec = {k: open(f"{out}/{k}.md").read() for k in ["1", "2", "4", "5", "6", "7"]}
     global LOAD6
     m = re.search(r"load average ([0-9.]+)", sec["6"])
     LOAD6 = m.group(1) if m else "?"
@@ -175,13 +175,30 @@ def main():
         goals.append(f"| OADEV ≥ 10× faster than allantools at ≤ 1e-9 relative, 1e7 samples "
                      f"| {r[4]} on 1 thread (CPU time), {r[6]} with 2 threads (wall, same load); "
                      f"max relative difference {r[8]} | {verdict} |")
+    for variant in ["pruned", "batch2"]:
+        r = cells(sec["6"], f"| 24h | {variant}")
+        if r and len(r) > 16:
+            ratio = num(r[14])
+            goals.append(f"| 24 h at 1 kHz: simulate + all-octave OADEV + identify ≤ 8× the "
+                         f"normal-draw floor ({variant}) | {r[12]} s wall ({r[9]} + {r[10]} + "
+                         f"{r[11]} s) = {r[14]}× the floor's {r[13]} s, side by side; predicted "
+                         f"ADEV change {r[6]}, measured {r[7]}; peak RSS {r[15]} MB "
+                         f"| {'met' if ratio <= 8 else 'missed (see §6)'} |")
     r = cells(sec["6"], "| 24h | pruned")
     if r:
-        total = num(r[10])
-        goals.append(f"| 24 h at 1 kHz: simulate + all-octave OADEV + identify < 10 s wall "
-                     f"| {r[10]} s wall ({r[7]} + {r[8]} + {r[9]} s) at load {LOAD6}; process CPU "
-                     f"{r[12] if len(r) > 12 else '?'} s per run; peak RSS {r[11]} MB "
-                     f"| {'met' if total < 10 else 'missed (see §6)'} |")
+        goals.append(f"| normal draws per sample of vg910q static_day at 1 kHz ≤ 6 (default "
+                     f"budget) | {r[3]} | {'met' if num(r[3]) <= 6 else 'missed'} |")
+    a, b = cells(sec["6"], "| 24h | batch1"), cells(sec["6"], "| 24h | batch2")
+    if a and b:
+        s = num(a[9]) / num(b[9])
+        goals.append(f"| simulator scaling ≥ 1.8× on 2 threads, bit-identical | simulate + θ "
+                     f"{a[9]} s → {b[9]} s: {s:.2f}× (wall, shared machine) "
+                     f"| {'met' if s >= 1.8 else 'missed (see §6)'} |")
+    r = cells(sec["7"], "| sagnac sim (plan)")
+    if r:
+        goals.append(f"| `sagnac sim` 24 h static_day to .npy ≥ 10× faster than numpy + scipy "
+                     f"| {r[1]} s, numpy + scipy ÷ sagnac = {r[4]} (median of pairs) "
+                     f"| {'met' if num(r[4]) >= 10 else 'missed (see §7)'} |")
     with open(target, "w") as f:
         f.write("# Benchmarks: speed against error\n\n"
                 "Regenerate everything with **`bash bench/run.sh`** (from the repository root; "
@@ -199,7 +216,7 @@ def main():
         f.write(MISSES)
         import os
         links = plots(sec, os.path.dirname(os.path.abspath(target)))
-        for k in ["1", "2", "4", "5", "6"]:
+        for k in ["1", "2", "4", "5", "6", "7"]:
             f.write(sec[k].rstrip() + "\n\n")
             if k in links:
                 f.write(links[k] + "\n")

@@ -53,7 +53,7 @@ pub struct Cli {
 pub enum Command {
     /// Check a gyro spec and print a summary of the checked model (engineering units and SI).
     Check(check::Args),
-    /// Simulate a scene of a spec with the generic model; write CSV or .npy.
+    /// Simulate a scene of a spec (its plan, or --full the whole model); write CSV or .npy.
     Sim(sim::Args),
     /// Allan deviation (and friends) of a recording, with confidence intervals.
     Allan(allan::Args),

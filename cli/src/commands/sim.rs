@@ -30,6 +30,17 @@ const PROGRESS_MIN_SAMPLES: u64 = 2_000_000;
 
 /// `sagnac sim`'s arguments.
 #[derive(clap::Args, Debug)]
+#[command(after_help = "\
+Examples:
+  sagnac sim spec/vg910q.yaml --scene static_day --out sd.npy
+  sagnac sim spec/vg910q.yaml --scene static_day --duration 1h --full --out sd_full.csv
+  sagnac sim spec/vg910q.yaml --scene ins_flight --threads 1 --terms --out flight.csv
+
+By default the scene's plan runs: the model `sagnac plan` reports, within the scene's budget \
+(slow bias-instability sections updated every k samples, terms below the budget folded or \
+dropped). --full runs the spec's whole model. The samples are the same for any --threads.
+
+Exit codes: 0 ok, 1 bad input, 2 usage, 3 I/O failure.")]
 pub struct Args {
     /// The gyro spec (YAML).
     spec: PathBuf,

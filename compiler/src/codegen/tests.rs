@@ -156,7 +156,7 @@ fn non_finite_or_rejected_models_are_diagnostics_not_panics() {
     m.noise.gauss_markov = vec![GaussMarkov {
         sigma_rad_s: 1.0,
         tau_s: 0.0,
-            update_every: 1,
+        update_every: 1,
     }];
     assert!(generate_model(&m, None, &Docs::default(), &Options::new("t")).is_err());
 }

@@ -60,7 +60,7 @@ impl Ir {
                     .map(|g| rt::GaussMarkov {
                         sigma_rad_s: g.sigma.si,
                         tau_s: g.correlation_time.si,
-            update_every: 1,
+                        update_every: 1,
                     })
                     .collect(),
             },

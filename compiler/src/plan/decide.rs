@@ -5,8 +5,8 @@ use sagnac_runtime::poly::horner;
 
 use super::terms::*;
 use super::theory::Stat;
-use sagnac_runtime::theory;
 use super::types::*;
+use sagnac_runtime::theory;
 
 /// Fixed inputs of the decision.
 pub(super) struct Ctx<'a> {
@@ -181,8 +181,8 @@ fn held(ctx: &Ctx, term: &Term) -> Option<Delta> {
     })
 }
 
-/// Stage 1 (before the prunings): update slow GM units every k samples. Units that would
-/// otherwise be dropped or kept (`dt ≪ Tc`, `duration > Tc`) get, longest Tc first, the
+/// Stage 1 (before the prunings): update slow GM units every k samples. Units that are not
+/// white at this rate (`dt < Tc`) get, longest Tc first, the
 /// largest power-of-two period k ≤ min(Tc/dt, N/8, [`MAX_EVERY`]) whose predicted change,
 /// with the periods already chosen, stays within [`MULTIRATE_SHARE`] of the budget.
 pub(super) fn multirate(ctx: &Ctx, terms: &mut [Term], duration: f64, th: Option<&ThermalScene>) {
@@ -199,7 +199,10 @@ pub(super) fn multirate(ctx: &Ctx, terms: &mut [Term], duration: f64, th: Option
         .enumerate()
         .filter_map(|(i, t)| match t.stat {
             Some(Stat::Gm { tc, .. })
-                if candidate(t, ctx.dt, duration, th) == Some(Fate::Dropped) =>
+                if matches!(
+                    candidate(t, ctx.dt, duration, th),
+                    Some(Fate::Dropped | Fate::FoldedTurnOn)
+                ) =>
             {
                 Some((tc, i))
             }
@@ -208,7 +211,9 @@ pub(super) fn multirate(ctx: &Ctx, terms: &mut [Term], duration: f64, th: Option
         .collect();
     slow.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
     for (tc, i) in slow {
-        let top = (tc / ctx.dt).min(ctx.n as f64 / 8.0).min(f64::from(MAX_EVERY));
+        let top = (tc / ctx.dt)
+            .min(ctx.n as f64 / 8.0)
+            .min(f64::from(MAX_EVERY));
         if !(top >= 2.0) {
             continue;
         }

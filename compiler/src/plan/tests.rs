@@ -103,7 +103,7 @@ fn fast_sections_fold_into_arw_with_the_variance_kept() {
     n.gauss_markov.push(GaussMarkov {
         sigma_rad_s: 1e-4,
         tau_s: 1e-4,
-            update_every: 1,
+        update_every: 1,
     });
     let p = plan(&model(n), &scene(100.0, 60.0), BudgetSpec::default()).unwrap();
     let t = p.terms.iter().find(|t| t.slot == Slot::Gm(0)).unwrap();
@@ -119,7 +119,7 @@ fn slow_sections_fold_into_the_turn_on_bias() {
     n.gauss_markov.push(GaussMarkov {
         sigma_rad_s: 1e-7,
         tau_s: 1e9,
-            update_every: 1,
+        update_every: 1,
     });
     let p = plan(
         &model(n),

@@ -190,7 +190,16 @@ pub(crate) fn run(
     // Shares: heaviest first to the least loaded; share 0 (this thread) starts with the
     // serial part when there is a pipeline.
     let mut shares: Vec<(usize, Vec<&mut Gen>)> = (0..threads)
-        .map(|i| (if i == 0 && threads > 1 { SERIAL_COST } else { 0 }, Vec::new()))
+        .map(|i| {
+            (
+                if i == 0 && threads > 1 {
+                    SERIAL_COST
+                } else {
+                    0
+                },
+                Vec::new(),
+            )
+        })
         .collect();
     let mut by_cost: Vec<&mut Gen> = gens.iter_mut().collect();
     by_cost.sort_by_key(|g| std::cmp::Reverse(g.cost()));
@@ -244,7 +253,11 @@ pub(crate) fn run(
 }
 
 /// Slots of `buf` per share, in each share's generator order.
-fn split_slots<'b>(shares: &[Vec<&mut Gen<'_>>], buf: &'b mut ChunkNoise, n: usize) -> Vec<Vec<Option<&'b mut [f64]>>> {
+fn split_slots<'b>(
+    shares: &[Vec<&mut Gen<'_>>],
+    buf: &'b mut ChunkNoise,
+    n: usize,
+) -> Vec<Vec<Option<&'b mut [f64]>>> {
     let mut s = buf.slots(n);
     shares
         .iter()

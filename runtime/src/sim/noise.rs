@@ -132,12 +132,7 @@ impl GmTerm {
     }
 
     /// [`GmTerm::new`] on a stream already derived (e.g. by [`StreamSeq`], for many terms).
-    pub fn with_stream(
-        stream: Stream,
-        sigma: f64,
-        tc: f64,
-        dt: f64,
-    ) -> Result<Self, KernelError> {
+    pub fn with_stream(stream: Stream, sigma: f64, tc: f64, dt: f64) -> Result<Self, KernelError> {
         Self::multirate(stream, sigma, tc, dt, 1)
     }
 
@@ -233,7 +228,11 @@ mod tests {
         for block in 0..20 {
             let want = chain.step(s.normal());
             for j in 0..k {
-                assert_eq!(held.step().to_bits(), want.to_bits(), "block {block} sample {j}");
+                assert_eq!(
+                    held.step().to_bits(),
+                    want.to_bits(),
+                    "block {block} sample {j}"
+                );
             }
         }
         let mut one = GmTerm::multirate(Stream::new(3, TermId::Arw), sigma, tc, dt, 1).unwrap();

@@ -351,7 +351,8 @@ impl Simulator {
             for i in 0..n {
                 let j = start + i;
                 let mut src = BufSrc { b: noise, i };
-                out[j] = core.advance::<false, _>(&mut src, rate[j], temp_ambient_k[j], &mut scratch);
+                out[j] =
+                    core.advance::<false, _>(&mut src, rate[j], temp_ambient_k[j], &mut scratch);
             }
         });
         Ok(())
