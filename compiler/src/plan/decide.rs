@@ -211,6 +211,17 @@ pub(super) fn multirate(ctx: &Ctx, terms: &mut [Term], duration: f64, th: Option
         .collect();
     slow.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
     for (tc, i) in slow {
+        // A unit the turn-on fold can take within the share costs no draws at all: the
+        // prunings fold it.
+        if candidate(&terms[i], ctx.dt, duration, th) == Some(Fate::FoldedTurnOn)
+            && let Some(d) = Delta::of(&share, &terms[i], Fate::FoldedTurnOn, th)
+        {
+            let mut trial = Accepted::from_terms(&share, terms, th);
+            trial.add(&d);
+            if share.fits(&trial) {
+                continue;
+            }
+        }
         let top = (tc / ctx.dt)
             .min(ctx.n as f64 / 8.0)
             .min(f64::from(MAX_EVERY));
