@@ -82,7 +82,7 @@ struct Slots<'b> {
     lanes: Vec<Option<&'b mut [f64]>>,
 }
 
-fn take<'b>(v: &'b mut Option<Vec<f64>>, n: usize) -> Option<&'b mut [f64]> {
+fn take(v: &mut Option<Vec<f64>>, n: usize) -> Option<&mut [f64]> {
     v.as_mut().map(|v| &mut v[..n])
 }
 
