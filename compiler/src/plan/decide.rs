@@ -182,9 +182,9 @@ fn held(ctx: &Ctx, term: &Term) -> Option<Delta> {
 }
 
 /// Stage 1 (before the prunings): update slow GM units every k samples. Units that are not
-/// white at this rate (`dt < Tc`) get, longest Tc first, the
-/// largest power-of-two period k ≤ min(Tc/dt, N/8, [`MAX_EVERY`]) whose predicted change,
-/// with the periods already chosen, stays within [`MULTIRATE_SHARE`] of the budget.
+/// white at this rate (`dt < Tc`) get power-of-two periods k ≤ min(Tc/dt, N/8, [`MAX_EVERY`]),
+/// doubled in rounds while the predicted change of all of them stays within
+/// [`MULTIRATE_SHARE`] of the budget.
 pub(super) fn multirate(ctx: &Ctx, terms: &mut [Term], duration: f64, th: Option<&ThermalScene>) {
     let share = Ctx {
         budget: Budget {
@@ -209,10 +209,11 @@ pub(super) fn multirate(ctx: &Ctx, terms: &mut [Term], duration: f64, th: Option
             _ => None,
         })
         .collect();
-    slow.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+    slow.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    // Each unit's largest period; units the turn-on fold can take within the share cost no
+    // draws at all and are left to the prunings.
+    let mut tops: Vec<(usize, u32)> = Vec::new();
     for (tc, i) in slow {
-        // A unit the turn-on fold can take within the share costs no draws at all: the
-        // prunings fold it.
         if candidate(&terms[i], ctx.dt, duration, th) == Some(Fate::FoldedTurnOn)
             && let Some(d) = Delta::of(&share, &terms[i], Fate::FoldedTurnOn, th)
         {
@@ -225,18 +226,27 @@ pub(super) fn multirate(ctx: &Ctx, terms: &mut [Term], duration: f64, th: Option
         let top = (tc / ctx.dt)
             .min(ctx.n as f64 / 8.0)
             .min(f64::from(MAX_EVERY));
-        if !(top >= 2.0) {
-            continue;
+        if top >= 2.0 {
+            tops.push((i, 1u32 << (top.log2().floor() as u32)));
         }
-        let mut k = 1u32 << (top.log2().floor() as u32);
-        while k >= 2 {
-            terms[i].every = k;
-            if share.fits(&Accepted::from_terms(&share, terms, th)) {
-                break;
+    }
+    // Rounds of doubling, shortest Tc first: every round offers each unit one more halving
+    // of its draws, so the share is spread over the units instead of spent on the first.
+    let mut grew = true;
+    while grew {
+        grew = false;
+        for &(i, top) in &tops {
+            let k = terms[i].every;
+            if k >= top {
+                continue;
             }
-            k /= 2;
+            terms[i].every = k * 2;
+            if share.fits(&Accepted::from_terms(&share, terms, th)) {
+                grew = true;
+            } else {
+                terms[i].every = k;
+            }
         }
-        terms[i].every = k.max(1);
     }
 }
 
