@@ -156,7 +156,11 @@ MISSES = """### Where a goal is missed: by how much, why, what would close it
 
 def main():
     out, target = sys.argv[1], sys.argv[2]
-    sec = {k: open(f"{out}/{k}.md").read() for k in ["1", "2", "4", "5", "6", "7"]}
+    sec = {k: open(f"{out}/{k}.md").read() for k in ["1", "2", "4", "5", "6", "6b"]}
+    try:
+        sec["5b"] = open(f"{out}/5b.md").read()
+    except FileNotFoundError:
+        sec["5b"] = ""
     global LOAD6
     m = re.search(r"load average ([0-9.]+)", sec["6"])
     LOAD6 = m.group(1) if m else "?"
@@ -175,6 +179,16 @@ def main():
         goals.append(f"| OADEV ≥ 10× faster than allantools at ≤ 1e-9 relative, 1e7 samples "
                      f"| {r[4]} on 1 thread (CPU time), {r[6]} with 2 threads (wall, same load); "
                      f"max relative difference {r[8]} | {verdict} |")
+    r = cells(sec["5b"], "1e7 f64 .npy")
+    if r:
+        goals.append(f"| `sagnac allan` whole process on 1e7 samples ≥ 30× allantools in-process "
+                     f"(load + oadev), ≤ 1e-9 relative | {r[5]} ({r[2]} s vs {r[4]} s wall); max "
+                     f"relative difference {r[6]} | {'met' if num(r[5]) >= 30 else 'missed'} |")
+    r = cells(sec["5b"], "ADIS16405 CSV")
+    if r:
+        goals.append(f"| ADIS16405 CSV within 2× of the same data as .npy | CSV ÷ .npy = "
+                     f"{1 / num(r[5]):.3g} ({r[2]} s vs {r[4]} s wall) "
+                     f"| {'met' if 1 / num(r[5]) <= 2 else 'missed'} |")
     for variant in ["pruned", "batch2"]:
         r = cells(sec["6"], f"| 24h | {variant}")
         if r and len(r) > 16:
@@ -194,11 +208,11 @@ def main():
         goals.append(f"| simulator scaling ≥ 1.8× on 2 threads, bit-identical | simulate + θ "
                      f"{a[9]} s → {b[9]} s: {s:.2f}× (wall, shared machine) "
                      f"| {'met' if s >= 1.8 else 'missed (see §6)'} |")
-    r = cells(sec["7"], "| sagnac sim (plan)")
+    r = cells(sec["6b"], "| sagnac sim (plan)")
     if r:
         goals.append(f"| `sagnac sim` 24 h static_day to .npy ≥ 10× faster than numpy + scipy "
                      f"| {r[1]} s, numpy + scipy ÷ sagnac = {r[4]} (median of pairs) "
-                     f"| {'met' if num(r[4]) >= 10 else 'missed (see §7)'} |")
+                     f"| {'met' if num(r[4]) >= 10 else 'missed (see §6b)'} |")
     with open(target, "w") as f:
         f.write("# Benchmarks: speed against error\n\n"
                 "Regenerate everything with **`bash bench/run.sh`** (from the repository root; "
@@ -216,7 +230,9 @@ def main():
         f.write(MISSES)
         import os
         links = plots(sec, os.path.dirname(os.path.abspath(target)))
-        for k in ["1", "2", "4", "5", "6", "7"]:
+        for k in ["1", "2", "4", "5", "5b", "6", "6b"]:
+            if not sec[k]:
+                continue
             f.write(sec[k].rstrip() + "\n\n")
             if k in links:
                 f.write(links[k] + "\n")

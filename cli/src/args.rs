@@ -3,7 +3,7 @@
 
 use sagnac_runtime::analysis::TauSet;
 
-pub use crate::io::recording::ColumnSel;
+pub use crate::io::recording::{ColumnSel, Gaps};
 
 /// 180/π: degrees per radian.
 pub const DEG: f64 = 180.0 / std::f64::consts::PI;
@@ -24,6 +24,11 @@ pub struct SampledColumn {
     /// Multiply every sample by X first (a number or a fraction such as 1/0.007).
     #[arg(long, default_value = "1", value_parser = parse_scale)]
     pub scale: f64,
+    /// Time gaps (steps of several periods in the time column): `refuse` names the first;
+    /// `skip` computes every deviation over the contiguous segments, leaving out the
+    /// differences that straddle a gap (counts, EDF and intervals follow).
+    #[arg(long, value_enum, default_value_t = Gaps::Refuse)]
+    pub gaps: Gaps,
 }
 
 /// Time and output columns of a loop recording (calibrate, compensate, compare).
@@ -164,6 +169,35 @@ pub fn parse_level(s: &str) -> Result<f64, String> {
         }
         _ => Err(format!("`{s}` must be a probability in (0, 1), e.g. 0.95")),
     }
+}
+
+/// Parse a time in the spec language (`2h`, `10 min`, `7200 s`) for option `flag`; it must
+/// be positive and finite.
+pub fn parse_time(flag: &str, src: &str) -> Result<f64, String> {
+    let value =
+        sagnac_compiler::expr::parse_value(src).map_err(|e| format!("{flag} `{src}`: {e}"))?;
+    let q = value.as_quantity().ok_or_else(|| {
+        format!(
+            "{flag} `{src}`: expected a time such as `2 h`, found {}",
+            value.kind()
+        )
+    })?;
+    let time = sagnac_compiler::expr::dim_of("s").map_err(|e| e.to_string())?;
+    if q.dim != time {
+        return Err(format!(
+            "{flag} `{src}`: expected a time such as `2 h` or `7200 s`, found dimension {}",
+            q.dim
+        ));
+    }
+    if !(q.value > 0.0 && q.value.is_finite()) {
+        return Err(format!("{flag} `{src}`: must be positive"));
+    }
+    Ok(q.value)
+}
+
+/// A comma-separated list of times (`60s,10min,1h`), each as [`parse_time`].
+pub fn parse_times(flag: &str, src: &str) -> Result<Vec<f64>, String> {
+    src.split(',').map(|t| parse_time(flag, t.trim())).collect()
 }
 
 #[cfg(test)]

@@ -2,7 +2,10 @@
 
 mod sim_support;
 
-use sagnac_runtime::model::{AmbientProfile, GaussMarkov, GyroModel, RateProfile, Scene};
+use sagnac_runtime::model::{
+    AmbientProfile, Decimation, Digital, DigitalQuantity, GaussMarkov, GyroModel, RateProfile,
+    Scene,
+};
 use sagnac_runtime::scene::{Sample, SceneSim};
 use sagnac_runtime::simulator::{Output, Simulator, Terms};
 use sim_support::*;
@@ -124,7 +127,7 @@ fn batch_equals_step() {
 /// boundaries of its internal buffers (40 000 samples = 2.4 internal chunks).
 #[test]
 fn thread_count_does_not_change_samples() {
-    for model in [full_model(), multirate_model()] {
+    for model in [full_model(), multirate_model(), digital_model()] {
         thread_count_case(&model);
     }
 }
@@ -141,6 +144,27 @@ fn multirate_model() -> GyroModel {
         });
     }
     m.noise.gauss_markov[0].update_every = 3;
+    m
+}
+
+/// The multi-rate model behind a digital Δθ output at 3 internal samples per output sample
+/// (a CIC decimator, a 12-bit register): the batch path's chunks (16383 internal samples on
+/// one thread) hold whole output samples, and the internal draws keep their order.
+fn digital_model() -> GyroModel {
+    let mut m = multirate_model();
+    m.output.adc_lsb_v = None;
+    // 2e-7 rad per count: the 0.1 rad/s peak is 5000 counts per 10 ms sample, so the
+    // register (±2047) clamps around the peaks and the saturation flags are compared too.
+    m.scale_factor_v_per_rad_s = 1.0 / 2e-7;
+    m.output.digital = Some(Digital {
+        quantity: DigitalQuantity::DeltaTheta,
+        register_bits: Some(12),
+        internal_rate_hz: Some(300.0),
+        decimation: Some(Decimation::Cic {
+            order: 2,
+            length: 3,
+        }),
+    });
     m
 }
 

@@ -62,8 +62,10 @@ for 7 mV per deg/s).
 
 Input: CSV with a header (a column named t_s gives the rate) or one number per line, `#` lines \
 skipped; or .npy (1-D, or 2-D with one row per sample, column 0 taken as t_s when --rate is \
-absent; f64, f32 or integer — integers take the exact i64 path). NaN, inf and time gaps are \
-errors naming the sample.
+absent; f64, f32 or integer — integers take the exact i64 path). NaN and inf are errors naming \
+the sample; a time gap is one too, unless --gaps skip analyses the segments between gaps:
+
+  sagnac allan day.csv --gaps skip --format csv
 
 Exit codes: 0 ok, 1 bad input, 2 usage, 3 I/O failure.")]
 pub struct Args {
@@ -84,6 +86,9 @@ pub struct Args {
     /// Write a log-log SVG plot of the deviation with confidence bars (and the fit with --fit).
     #[arg(long, value_name = "FILE.svg")]
     plot: Option<PathBuf>,
+    /// Unit of the input after --scale, for the plot's y axis (e.g. deg/h; a label only).
+    #[arg(long, default_value = "input units")]
+    unit: String,
     /// Identify Q, N, B, K, R (weighted NNLS on the Allan polynomial, τ ≤ T/4) and use the
     /// fitted model's dominant noise type for the confidence intervals.
     #[arg(long)]
@@ -113,18 +118,20 @@ struct Analysis {
 }
 
 /// `--taus` as averaging factors, with the time estimate and its refusal for every τ set
-/// (`--force` skips it; `all` under `--force` is every m up to the estimator's limit).
+/// (`--force` skips it; `all` under `--force` is every m up to the estimator's limit). τ is
+/// bounded by the longest segment of a gapped record.
 fn resolve(
     args: &Args,
-    n_rate: usize,
-    dt: f64,
+    theta: &analysis::Theta,
     kind: Kind,
 ) -> Result<Vec<usize>, analysis::AnalysisError> {
+    let n_rate = theta.len_rate();
+    let longest = theta.longest_segment();
     let set = match (&args.taus, args.force) {
-        (TauSet::All, true) => TauSet::Factors((1..=analysis::max_m(kind, n_rate)).collect()),
+        (TauSet::All, true) => TauSet::Factors((1..=analysis::max_m(kind, longest)).collect()),
         (s, _) => s.clone(),
     };
-    let ms = analysis::resolve_taus(&set, n_rate, dt, kind)?;
+    let ms = analysis::resolve_taus_for(&set, theta, kind)?;
     if !args.force {
         analysis::check_time(kind, n_rate, &ms)?;
     }
@@ -143,7 +150,7 @@ fn analyse(args: &Args, rec: &Loaded) -> Result<Analysis> {
     };
     let kind: Kind = args.kind.into();
     let n_rate = rec.theta.len_rate();
-    let ms = resolve(args, n_rate, rec.dt, kind).map_err(input)?;
+    let ms = resolve(args, &rec.theta, kind).map_err(input)?;
     let compute = |ms: &[usize]| match args.stride {
         Some(s) => analysis::deviations_strided(&rec.theta, kind, ms, args.threads, s),
         None => analysis::deviations(&rec.theta, kind, ms, args.threads),
@@ -151,7 +158,7 @@ fn analyse(args: &Args, rec: &Loaded) -> Result<Analysis> {
     // EDF, interval and bias correction; with --stride the EDF of the strided estimator.
     let finish = |raw: &[analysis::RawPoint], alphas: &[i32], bias: bool| {
         let mut pts =
-            analysis::finish_points(raw, alphas, kind, n_rate, args.ci, bias).map_err(input)?;
+            analysis::finish_points(raw, alphas, kind, &rec.theta, args.ci, bias).map_err(input)?;
         if let Some(s) = args.stride {
             for p in &mut pts {
                 p.edf = analysis::edf_strided(kind, p.alpha, p.m, n_rate, s);
@@ -169,7 +176,7 @@ fn analyse(args: &Args, rec: &Loaded) -> Result<Analysis> {
         return Ok(Analysis { points, fit: None });
     }
     // Fit on octave-spaced points with m ≤ N/4, whatever τ set is displayed.
-    let fit_ms = analysis::resolve_taus(&TauSet::Octave, n_rate, rec.dt, kind).map_err(input)?;
+    let fit_ms = analysis::resolve_taus_for(&TauSet::Octave, &rec.theta, kind).map_err(input)?;
     let fit_raw = if fit_ms == ms {
         raw.clone()
     } else {
@@ -192,22 +199,35 @@ fn analyse(args: &Args, rec: &Loaded) -> Result<Analysis> {
 
 /// Analyse the recording; print the result, write the plot.
 pub fn run(args: Args) -> Result<()> {
-    let rec = load_theta(
+    let mut rec = load_theta(
         &args.file,
         &ReadOptions {
             column: args.sampled.column.clone(),
             rate: args.sampled.rate,
             scale: args.sampled.scale,
+            gaps: args.sampled.gaps,
         },
     )?;
     let kind: Kind = args.kind.into();
-    let Analysis { points, fit } = analyse(&args, &rec)?;
+    // The estimators work on a power-of-two normalised record (exact); results come back in
+    // the input's units, so rates near the f64 limits neither overflow nor underflow.
+    let shown = args.file.display();
+    let e =
+        analysis::normalize(&mut rec.theta).map_err(|e| Error::Input(format!("{shown}: {e}")))?;
+    let Analysis {
+        mut points,
+        mut fit,
+    } = analyse(&args, &rec)?;
+    analysis::unscale_points(&mut points, e);
+    if let Some(f) = &mut fit {
+        analysis::unscale_fit(f, e);
+    }
     let header = format!(
         "{} [{}], {} samples at {} Hz, {}, {:.1} % confidence{}",
         args.file.display(),
         rec.column,
         rec.samples,
-        1.0 / rec.dt,
+        crate::number::sig6(1.0 / rec.dt),
         kind.name(),
         args.ci * 100.0,
         if rec.theta.is_exact() {
@@ -239,14 +259,14 @@ pub fn run(args: Args) -> Result<()> {
             kind.name().to_uppercase(),
             file_name(&args.file)
         );
-        let svg = plot::allan_svg(
-            &points,
-            fit.as_ref(),
-            &title,
-            "deviation [input units]",
-            kind.name(),
-        )
-        .map_err(Error::Io)?;
+        let y_label = format!("{} [{}]", kind.name().to_uppercase(), args.unit);
+        let labels = plot::AllanLabels {
+            title: &title,
+            y_label: &y_label,
+            curve: &kind.name().to_uppercase(),
+            level: Some(args.ci),
+        };
+        let svg = plot::allan_plot(&points, fit.as_ref(), &labels).map_err(Error::Io)?;
         atomic::write(path, svg.as_bytes()).map_err(|e| writing(path, e))?;
     }
     stdout::print(&out)

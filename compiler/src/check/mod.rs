@@ -5,10 +5,15 @@
 //! need the whole model (scale-factor excursion, datasheet vs model, sampling vs bandwidth).
 
 mod csv;
+mod datasheet;
+#[cfg(test)]
+mod datasheet_tests;
+mod output;
 mod reader;
 mod rules;
 mod runs;
 mod scenes;
+mod spread;
 mod value;
 
 use std::path::Path;
@@ -19,6 +24,8 @@ use crate::ir::{
     BiasInstability, Datasheet, GaussMarkov, Interval, Ir, Model, Noise, Output, Poly, Quantity,
     Thermal, TurnOn,
 };
+use datasheet::TEMPERATURE_RANGE;
+use datasheet::{ARW, check_datasheet};
 use reader::{Ctx, Fields};
 use value::{Expect, PolyExpect, Sign, interval, poly, quantity};
 
@@ -96,6 +103,7 @@ fn check_root(ctx: &mut Ctx, root: &Node, base_dir: &Path) -> Option<Ir> {
         return None;
     }
     let top = Fields::read(ctx, root, "", 0..0, TOP_KEYS)?;
+    let digital = output::peek_digital(root);
     let version = format_version(ctx, &top);
     let gyro = top
         .req(ctx, "gyro", "VG910Q")
@@ -109,10 +117,18 @@ fn check_root(ctx: &mut Ctx, root: &Node, base_dir: &Path) -> Option<Ir> {
             "datasheet",
             "{range: 150 deg/s, scale_factor: 7 mV/(deg/s)}",
         )
-        .and_then(|n| check_datasheet(ctx, n, top.key_span("datasheet")));
+        .and_then(|n| check_datasheet(ctx, n, top.key_span("datasheet"), digital));
     let model = top
         .req(ctx, "model", "{noise: {arw: 0.04 deg/sqrt(h)}}")
         .and_then(|n| check_model(ctx, n, top.key_span("model"), datasheet.as_ref()));
+    // A digital gyro's scale factor is 1/LSB (datasheet and model must agree).
+    let mut datasheet = datasheet;
+    if let (Some(ds), Some(Some(d))) = (
+        datasheet.as_mut(),
+        model.as_ref().map(|m| m.output.digital.as_ref()),
+    ) {
+        output::digital_scale_factor(ctx, ds, d);
+    }
     let scenes = match (top.opt("scenes"), &model) {
         (Some(n), Some(m)) => scenes::check_scenes(ctx, n, top.key_span("scenes"), base_dir, m),
         (Some(n), None) => {
@@ -195,67 +211,6 @@ fn name_text(ctx: &mut Ctx, n: &Node, what: &str) -> Option<String> {
     Some(s)
 }
 
-const DATASHEET_KEYS: &[&str] = &[
-    "range",
-    "scale_factor",
-    "bandwidth",
-    "arw",
-    "bias_drift",
-    "sf_stability",
-    "operating_temperature",
-];
-
-pub(crate) const RATE_RANGE: Expect = Expect::new("rate range", "rad/s", "150 deg/s", Sign::Pos);
-const SCALE_FACTOR: Expect = Expect::new("scale factor", "V/(rad/s)", "7 mV/(deg/s)", Sign::Pos);
-const BANDWIDTH: Expect = Expect::new("bandwidth", "Hz", "450 Hz", Sign::Pos);
-const ARW: Expect = Expect::new("ARW", "rad/sqrt(s)", "0.04 deg/sqrt(h)", Sign::NonNeg);
-const BIAS_DRIFT: Expect = Expect::new("bias drift", "rad/s", "10 deg/h", Sign::NonNeg);
-const SF_STABILITY: Expect = Expect::new("scale-factor stability", "1", "0.1 %", Sign::NonNeg);
-pub(crate) const TEMPERATURE_RANGE: Expect =
-    Expect::new("temperature range", "K", "-40 degC .. 60 degC", Sign::Pos);
-
-fn check_datasheet(ctx: &mut Ctx, node: &Node, owner: std::ops::Range<usize>) -> Option<Datasheet> {
-    let f = Fields::read(ctx, node, "datasheet", owner, DATASHEET_KEYS)?;
-    let range = req_q(ctx, &f, "range", &RATE_RANGE);
-    let scale_factor = req_q(ctx, &f, "scale_factor", &SCALE_FACTOR);
-    let mut ok = true;
-    let mut opt = |ctx: &mut Ctx, key: &str, ex: &Expect| match f.opt(key) {
-        Some(n) => {
-            let q = quantity(ctx, n, &f.child(key), ex);
-            ok &= q.is_some();
-            q
-        }
-        None => None,
-    };
-    let bandwidth = opt(ctx, "bandwidth", &BANDWIDTH);
-    let arw = opt(ctx, "arw", &ARW);
-    let bias_drift = opt(ctx, "bias_drift", &BIAS_DRIFT);
-    let sf_stability = opt(ctx, "sf_stability", &SF_STABILITY);
-    let operating_temperature = match f.opt("operating_temperature") {
-        Some(n) => {
-            let r = interval(
-                ctx,
-                n,
-                "datasheet.operating_temperature",
-                &TEMPERATURE_RANGE,
-            );
-            ok &= r.is_some();
-            r
-        }
-        None => None,
-    };
-    let (range, scale_factor) = (range?, scale_factor?);
-    ok.then_some(Datasheet {
-        range,
-        scale_factor,
-        bandwidth,
-        arw,
-        bias_drift,
-        sf_stability,
-        operating_temperature,
-    })
-}
-
 /// A required quantity key.
 fn req_q(ctx: &mut Ctx, f: &Fields, key: &str, ex: &Expect) -> Option<Quantity> {
     let n = f.req(ctx, key, ex.example)?;
@@ -270,7 +225,7 @@ fn opt_q(ctx: &mut Ctx, f: &Fields, key: &str, ex: &Expect) -> Result<Option<Qua
     }
 }
 
-const MODEL_KEYS: &[&str] = &["noise", "turn_on", "thermal", "output"];
+const MODEL_KEYS: &[&str] = &["noise", "turn_on", "thermal", "output", "spread"];
 
 fn check_model(
     ctx: &mut Ctx,
@@ -295,18 +250,31 @@ fn check_model(
         None => Some(None),
     };
     let output = match f.opt("output") {
-        Some(n) => check_output(ctx, n, f.key_span("output"), ds),
+        Some(n) => output::check_output(ctx, n, f.key_span("output"), ds),
         None => Some(Output {
             saturation: true,
             adc_resolution: None,
             filter: None,
+            digital: None,
         }),
+    };
+    let spread = match f.opt("spread") {
+        Some(n) => spread::check_spread(
+            ctx,
+            n,
+            f.key_span("spread"),
+            noise.as_ref(),
+            thermal.as_ref().map(Option::as_ref),
+        )
+        .map(Some),
+        None => Some(None),
     };
     Some(Model {
         noise: noise?,
         turn_on: turn_on?,
         thermal: thermal?,
         output: output?,
+        spread: spread?,
     })
 }
 
@@ -334,7 +302,9 @@ fn dummy_model() -> Model {
             saturation: true,
             adc_resolution: None,
             filter: None,
+            digital: None,
         },
+        spread: None,
     }
 }
 
@@ -621,71 +591,7 @@ fn check_thermal(ctx: &mut Ctx, node: &Node, owner: std::ops::Range<usize>) -> O
     })
 }
 
-const ADC: Expect = Expect::new("ADC resolution", "V", "0.1 mV", Sign::Pos);
-const FILTER: Expect = Expect::new("filter bandwidth", "Hz", "450 Hz", Sign::Pos);
-
-fn check_output(
-    ctx: &mut Ctx,
-    node: &Node,
-    owner: std::ops::Range<usize>,
-    ds: Option<&Datasheet>,
-) -> Option<Output> {
-    let f = Fields::read(
-        ctx,
-        node,
-        "model.output",
-        owner,
-        &["saturation", "adc_resolution", "filter"],
-    )?;
-    let saturation = match f.opt("saturation") {
-        None => Some(true),
-        Some(Node {
-            kind: Kind::Bool(b),
-            ..
-        }) => Some(*b),
-        Some(n) => {
-            ctx.wrong_type(n, "model.output.saturation", "`true` or `false`");
-            None
-        }
-    };
-    let adc = opt_q(ctx, &f, "adc_resolution", &ADC);
-    let filter = match f.opt("filter") {
-        None => Ok(None),
-        Some(Node {
-            kind: Kind::Bool(false),
-            ..
-        }) => Ok(None),
-        Some(
-            n @ Node {
-                kind: Kind::Str(s), ..
-            },
-        ) if s.trim() == "datasheet" => match ds.and_then(|d| d.bandwidth.as_ref()) {
-            Some(bw) => Ok(Some(Quantity {
-                si: bw.si,
-                span: n.span.clone(),
-                text: format!("datasheet ({})", bw.text),
-            })),
-            None if ds.is_none() => Err(()),
-            None => {
-                ctx.error(
-                    n.span.clone(),
-                    "`filter: datasheet` needs `datasheet.bandwidth`, which is not given",
-                )
-                .help
-                .push("add `bandwidth: 450 Hz` to the datasheet, or give the corner here".into());
-                Err(())
-            }
-        },
-        Some(n) => quantity(ctx, n, "model.output.filter", &FILTER)
-            .map(Some)
-            .ok_or(()),
-    };
-    Some(Output {
-        saturation: saturation?,
-        adc_resolution: adc.ok()?,
-        filter: filter.ok()?,
-    })
-}
-
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod tests_digital;

@@ -4,7 +4,8 @@
 use std::fmt::{self, Write as _};
 
 use super::{
-    AmbientProfile, Datasheet, Interval, Ir, Model, Poly, Quantity, RateProfile, Scene, Table,
+    AmbientProfile, BiasConvention, Datasheet, Interval, Ir, Model, Poly, Quantity, RateProfile,
+    Scene, Table,
 };
 
 fn num(x: f64) -> String {
@@ -96,7 +97,10 @@ impl fmt::Display for Ir {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let mut o = Out { s: String::new() };
         o.header(self);
-        o.datasheet(&self.datasheet);
+        o.datasheet(
+            &self.datasheet,
+            self.model.output.digital.as_ref().map(|d| d.quantity),
+        );
         o.model(&self.model);
         for s in &self.scenes {
             o.scene(s);
@@ -122,11 +126,16 @@ impl Out {
         o.line(0, &format!("files_read [{}]", files.join(", ")));
     }
 
-    fn datasheet(&mut self, d: &Datasheet) {
+    fn datasheet(&mut self, d: &Datasheet, self_digital: Option<crate::ir::DigitalQuantity>) {
         let o = self;
         o.line(0, "datasheet");
         o.q(1, "range", &d.range, "rad/s");
-        o.q(1, "scale_factor", &d.scale_factor, "V/(rad/s)");
+        let sf_unit = match self_digital {
+            None => "V/(rad/s)",
+            Some(crate::ir::DigitalQuantity::Rate) => "counts/(rad/s)",
+            Some(crate::ir::DigitalQuantity::DeltaTheta) => "counts/rad",
+        };
+        o.q(1, "scale_factor", &d.scale_factor, sf_unit);
         o.oq(1, "bandwidth", &d.bandwidth, "Hz");
         o.oq(1, "arw", &d.arw, "rad/√s");
         o.oq(1, "bias_drift", &d.bias_drift, "rad/s");
@@ -134,6 +143,32 @@ impl Out {
         match &d.operating_temperature {
             Some(r) => o.interval(1, "operating_temperature", r, "K"),
             None => o.line(1, "operating_temperature = none"),
+        }
+        // Keys added with format 1's datasheet vocabulary print only when given.
+        if let Some(b) = &d.bias_instability {
+            let key = match b.convention {
+                BiasConvention::AllanMinimum => "bias_instability.allan_minimum",
+                BiasConvention::Floor => "bias_instability.floor",
+            };
+            o.q(1, key, &b.stated, "rad/s");
+            o.line(2, &format!("B = {} rad/s", num(b.b)));
+        }
+        for (key, q, unit) in [
+            ("bias_repeatability", &d.bias_repeatability, "rad/s"),
+            ("sf_nonlinearity", &d.sf_nonlinearity, ""),
+            ("output_data_rate", &d.output_data_rate, "Hz"),
+            ("g_sensitivity", &d.g_sensitivity, "rad/s/(m/s²)"),
+        ] {
+            if q.is_some() {
+                o.oq(1, key, q, unit);
+            }
+        }
+        for (key, w) in &d.notation {
+            let parts: Vec<&str> = [w.plus_minus.then_some("±"), w.qualifier.map(|q| q.text())]
+                .into_iter()
+                .flatten()
+                .collect();
+            o.line(1, &format!("written {key}: {}", parts.join(" ")));
         }
     }
 
@@ -184,6 +219,48 @@ impl Out {
         o.line(2, &format!("saturation = {}", m.output.saturation));
         o.oq(2, "adc_resolution", &m.output.adc_resolution, "V");
         o.oq(2, "filter", &m.output.filter, "Hz");
+        // Printed only when written, so analog specs print as before.
+        if let Some(d) = &m.output.digital {
+            let (what, unit) = match d.quantity {
+                crate::ir::DigitalQuantity::Rate => ("rate", "rad/s"),
+                crate::ir::DigitalQuantity::DeltaTheta => ("delta_theta", "rad"),
+            };
+            o.line(2, "digital");
+            o.line(3, &format!("quantity = {what}"));
+            o.q(3, "lsb", &d.lsb, unit);
+            if let Some(b) = d.register_bits {
+                o.line(3, &format!("register_bits = {b}"));
+            }
+            o.oq(3, "internal_rate", &d.internal_rate, "Hz");
+            if let Some((f, _, _)) = &d.decimation {
+                o.line(3, &format!("decimation = {f:?}"));
+            }
+        }
+        // Printed only when present, so specs without a spread keep their snapshots.
+        if let Some(sp) = &m.spread {
+            o.line(1, "spread");
+            o.oq(2, "quantization", &sp.quantization, "rad");
+            o.oq(2, "arw", &sp.arw, "rad/√s");
+            o.oq(2, "bias_instability", &sp.bias_instability, "rad/s");
+            o.oq(2, "rrw", &sp.rrw, "rad/s/√s");
+            o.oq(2, "rate_ramp", &sp.rate_ramp, "rad/s²");
+            let polys: [(&str, &Option<Poly>, &[&str]); 4] = [
+                (
+                    "bias_t",
+                    &sp.bias_t,
+                    &["rad/s", "rad/s/K", "rad/s/K²", "rad/s/K³"],
+                ),
+                ("bias_tdot", &sp.bias_tdot, &["rad/s", "rad/s/(K/s)"]),
+                ("sf_t", &sp.sf_t, &["", "1/K", "1/K²", "1/K³"]),
+                ("sf_tdot", &sp.sf_tdot, &["", "1/(K/s)"]),
+            ];
+            for (key, p, units) in polys {
+                match p {
+                    Some(p) => o.poly(2, key, p, units),
+                    None => o.line(2, &format!("{key} = none")),
+                }
+            }
+        }
     }
 
     fn scene(&mut self, s: &Scene) {

@@ -3,6 +3,7 @@
 //! [`scene`] driver over profiles. Feature `sim` (rand, realfft).
 
 mod batch;
+pub mod fleet;
 pub mod kasdin;
 pub mod noise;
 pub mod scene;
