@@ -330,7 +330,8 @@ fn calibrate_on_12_h_at_1_khz_refuses_before_starting() {
             root().join("spec/vg910q.yaml").to_str().unwrap(),
             rec.to_str().unwrap(),
         ])
-        .env("SAGNAC_MEMORY_LIMIT", "4000000000")
+        // The fit streams its design (issue 16): the columns alone need ≈ 3.5 GB here.
+        .env("SAGNAC_MEMORY_LIMIT", "1000000000")
         .output()
         .unwrap();
     assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));

@@ -123,7 +123,7 @@ pub fn run(args: Args) -> Result<()> {
         crate::io::recording::rows_at_most(&args.recording)?,
         calibrate::BYTES_PER_SAMPLE,
     )?;
-    let data = load_columns(
+    let mut data = load_columns(
         &args.recording,
         &args.columns.time,
         &[
@@ -132,10 +132,12 @@ pub fn run(args: Args) -> Result<()> {
             ("temperature", &args.temperature.temperature),
         ],
     )?;
+    // Units converted in place: no second copy of a long record.
     let k_rate = args.rate_unit.to_rad_s();
-    let w: Vec<f64> = data.cols[0].iter().map(|v| v * k_rate).collect();
+    data.cols[0].iter_mut().for_each(|v| *v *= k_rate);
     let unit = args.temperature.temp_unit;
-    let temp: Vec<f64> = data.cols[2].iter().map(|v| unit.to_k(*v)).collect();
+    data.cols[2].iter_mut().for_each(|v| *v = unit.to_k(*v));
+    let (w, temp) = (&data.cols[0], &data.cols[2]);
     let half_width = half_width(args.window)?;
     let (t_ref, tau_warmup, has_thermal) = match &model.thermal {
         Some(th) => (th.t_ref_k, th.tau_warmup_s, true),
@@ -153,9 +155,9 @@ pub fn run(args: Args) -> Result<()> {
     };
     let rec = Recording {
         t_s: &data.t,
-        rate_rad_s: &w,
+        rate_rad_s: w,
         u_v: &data.cols[1],
-        temp_k: &temp,
+        temp_k: temp,
     };
     let shown = args.recording.display().to_string();
     let cal = calibrate::calibrate(&rec, &opts).map_err(|e| match e {

@@ -49,9 +49,11 @@ pub fn load_columns_gapped(
     gaps: Gaps,
 ) -> Result<Columns, Error> {
     let shown = path.display().to_string();
-    let table = read_table(path)?;
+    let mut table = read_table(path)?;
     if gaps == Gaps::Refuse {
-        return columns_of(&shown, &table, time, wanted);
+        // Moved out of the table, not copied: the peak memory of a long record is the table.
+        let (tc, idx, dt) = checked(&shown, &table, time, wanted, uniform_check(&shown, &table))?;
+        return Ok(take_columns(&mut table, tc, &idx, dt));
     }
     // The same checks (finite, increasing), then the steps against the shortest one.
     let mut c = columns_of_checked(&shown, &table, time, wanted, |_, _, _| Ok(()))?;
@@ -74,15 +76,40 @@ pub fn columns_of(
     time: &ColumnSel,
     wanted: &[(&str, &ColumnSel)],
 ) -> Result<Columns, Error> {
-    // Every step within 1 % of the median step.
-    let uniform = |i: usize, step: f64, dt: f64| {
+    columns_of_checked(shown, table, time, wanted, uniform_check(shown, table))
+}
+
+/// Every step within 1 % of the median step.
+fn uniform_check<'a>(
+    shown: &'a str,
+    table: &'a Table,
+) -> impl Fn(usize, f64, f64) -> Result<(), Error> + 'a {
+    move |i: usize, step: f64, dt: f64| {
         if regular_step(step, dt) {
             Ok(())
         } else {
             Err(irregular(&at(shown, table, i), step, dt))
         }
-    };
-    columns_of_checked(shown, table, time, wanted, uniform)
+    }
+}
+
+/// The columns at `tc` and `idx` moved out of `table`; one asked for again later (or the
+/// time column) is copied until its last use.
+fn take_columns(table: &mut Table, tc: usize, idx: &[usize], dt: f64) -> Columns {
+    let mut cols = Vec::with_capacity(idx.len());
+    for (k, &c) in idx.iter().enumerate() {
+        cols.push(if c != tc && !idx[k + 1..].contains(&c) {
+            std::mem::take(&mut table.columns[c])
+        } else {
+            table.columns[c].clone()
+        });
+    }
+    Columns {
+        t: std::mem::take(&mut table.columns[tc]),
+        cols,
+        dt,
+        gaps: Vec::new(),
+    }
 }
 
 /// [`columns_of`] with `steps(row, step, median step)` checking each time step.
@@ -93,6 +120,23 @@ fn columns_of_checked(
     wanted: &[(&str, &ColumnSel)],
     steps: impl Fn(usize, f64, f64) -> Result<(), Error>,
 ) -> Result<Columns, Error> {
+    let (tc, idx, dt) = checked(shown, table, time, wanted, steps)?;
+    Ok(Columns {
+        t: table.columns[tc].clone(),
+        cols: idx.iter().map(|&c| table.columns[c].clone()).collect(),
+        dt,
+        gaps: Vec::new(),
+    })
+}
+
+/// The checks of [`columns_of_checked`]: (time column, wanted columns, mean period).
+fn checked(
+    shown: &str,
+    table: &Table,
+    time: &ColumnSel,
+    wanted: &[(&str, &ColumnSel)],
+    steps: impl Fn(usize, f64, f64) -> Result<(), Error>,
+) -> Result<(usize, Vec<usize>, f64), Error> {
     if table.rows() == 0 {
         return Err(Error::Input(format!("{shown}: no data rows")));
     }
@@ -116,15 +160,8 @@ fn columns_of_checked(
             )));
         }
     }
-    let t = table.columns[tc].clone();
-    let dt = uniform_period(shown, table, &t, steps)?;
-    let cols = idx.iter().map(|(_, c)| table.columns[*c].clone()).collect();
-    Ok(Columns {
-        t,
-        cols,
-        dt,
-        gaps: Vec::new(),
-    })
+    let dt = uniform_period(shown, table, &table.columns[tc], steps)?;
+    Ok((tc, idx.iter().map(|(_, c)| *c).collect(), dt))
 }
 
 /// [`load_columns`] for a recording without a time column, sampled at `rate_hz`
@@ -219,6 +256,20 @@ mod tests {
             lines: (2..2 + t.len()).collect(),
             named: true,
         }
+    }
+
+    /// Moving the columns out gives what copying them gives, a column asked for twice and
+    /// the time column asked for as data included.
+    #[test]
+    fn moved_columns_equal_the_copied_ones() {
+        let mut tb = table(&[0.0, 1.0, 2.0], &[5.0, 6.0, 7.0]);
+        tb.names.push("b".into());
+        tb.columns.push(vec![8.0, 9.0, 10.0]);
+        let copy = tb.clone();
+        let c = take_columns(&mut tb, 0, &[1, 1, 0, 2], 1.0);
+        assert_eq!(c.t, copy.columns[0]);
+        let want: Vec<&Vec<f64>> = [1, 1, 0, 2].iter().map(|&i| &copy.columns[i]).collect();
+        assert_eq!(c.cols.iter().collect::<Vec<_>>(), want);
     }
 
     #[test]

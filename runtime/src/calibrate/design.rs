@@ -1,10 +1,8 @@
 //! The Gauss–Newton design of the thermal fit: model residual and Jacobian in the z/r basis,
 //! column equilibration, the z → dT change of polynomial basis, and how independent Ṫ is of T.
 
-use std::vec;
-use std::vec::Vec;
-
-use crate::math::qr;
+#[cfg(test)]
+use {crate::math::qr, std::vec, std::vec::Vec};
 
 /// Coefficients of `P(a·x + c)` in powers of x from those of `P(z)`:
 /// `M[k][j] = C(j,k)·a^k·c^(j−k)` for j ≥ k.
@@ -24,7 +22,9 @@ pub(super) fn shift_matrix(a: f64, c: f64) -> [[f64; 4]; 4] {
     m
 }
 
-/// Columns of ∂f/∂θ and the residual `y − f(θ)`, zero on excluded samples.
+/// Columns of ∂f/∂θ and the residual (the in-memory design: the reference of the tests;
+/// the fit builds the same rows one by one, `fit::Design::row`) `y − f(θ)`, zero on excluded samples.
+#[cfg(test)]
 pub(super) fn jacobian(
     theta: &[f64],
     z: &[f64],
@@ -79,6 +79,7 @@ pub(super) fn jacobian(
 }
 
 /// Columns scaled to unit norm (zero columns left as they are) and the norms.
+#[cfg(test)]
 pub(super) fn equilibrate(mut cols: Vec<Vec<f64>>) -> (Vec<Vec<f64>>, Vec<f64>) {
     let norms: Vec<f64> = cols.iter().map(|c| qr::norm2(c)).collect();
     for (c, &s) in cols.iter_mut().zip(&norms) {

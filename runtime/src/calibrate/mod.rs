@@ -12,7 +12,8 @@
 //! Method:
 //! 1. Ṫ by a Savitzky–Golay derivative ([`savgol`]), window by the §4.3 rule unless given.
 //! 2. Centred/scaled basis `z = (T − T_c)/T_h ∈ [−1, 1]`, `r = Ṫ/|Ṫ|_max`; columns equilibrated
-//!    to unit norm; f64 Householder QR ([`qr`]). The product `ΔS_T·ΔS_Ṫ·ω` is kept exactly by
+//!    to unit norm; f64 Householder QR ([`qr`]), block by block over rows built on the fly
+//!    ([`fit`]: the design matrix is never held). The product `ΔS_T·ΔS_Ṫ·ω` is kept exactly by
 //!    Gauss–Newton on the bilinear model (it converges in 2–3 steps; the linearised first step
 //!    is the §4.1 linear fit).
 //! 3. Refusal when the equilibrated condition number shows that T and Ṫ (or ω and the bias)
@@ -28,6 +29,9 @@
 #![allow(clippy::needless_range_loop)]
 
 mod design;
+mod fit;
+#[cfg(test)]
+mod fit_tests;
 pub mod noise_cov;
 pub mod savgol;
 
@@ -38,7 +42,8 @@ use std::vec::Vec;
 
 use crate::model::{Noise, Thermal};
 pub use design::tdot_independence;
-use design::{equilibrate, jacobian, range, shift_matrix};
+use design::{range, shift_matrix};
+use fit::{covariance, gauss_newton};
 
 pub use savgol::WindowChoice;
 
@@ -51,9 +56,11 @@ pub use crate::math::qr;
 /// coefficients is ≥ 20× less determined than the best one, which in these designs only
 /// happens when Ṫ is (nearly) a function of T, the rate never changes, or T barely moves.
 pub const MAX_CONDITION: f64 = 1e3;
-/// Peak memory of [`calibrate`] per recording sample, bytes (design matrix and work arrays;
-/// measured ≈ 365 B on a 12 h / 1 kHz run), for a caller's check before loading.
-pub const BYTES_PER_SAMPLE: u64 = 400;
+/// Peak memory of a calibration per recording sample, bytes, for a caller's check before
+/// loading: the recording's columns as the caller holds them (a `sagnac sim` file: 6 × 8 B)
+/// and [`calibrate`]'s own per-sample arrays (Ṫ, z: 2 × 8 B; the sample selection) — the
+/// design is streamed ([`fit`]). Measured: see BENCHMARKS.md (12 h at 1 kHz).
+pub const BYTES_PER_SAMPLE: u64 = 80;
 
 /// The columns of a recording, all the same length, SI units.
 #[derive(Debug, Clone, Copy)]
@@ -215,11 +222,18 @@ pub fn calibrate(rec: &Recording, opts: &Options) -> Result<Calibration, CalibEr
     } else {
         NAMES.iter().copied().filter(|n| !n.contains('Ṫ')).collect()
     };
-    let y: Vec<f64> = rec.u_v.iter().map(|u| u / opts.s0).collect();
-    let gn = gauss_newton(&reg, rec.rate_rad_s, &y, &sel.keep, opts.tdot_terms, &names)?;
+    let d = reg.design(
+        &tdot,
+        rec.rate_rad_s,
+        rec.u_v,
+        opts.s0,
+        &sel.keep,
+        opts.tdot_terms,
+    );
+    let gn = gauss_newton(&d, &names)?;
     // A noise model without any term would give zero standard errors: use the residual.
     let noise = opts.noise.as_ref().filter(|nz| !noise_is_empty(nz));
-    let cov = covariance(&gn, &reg, rec.rate_rad_s, &y, &sel, opts, noise, dt, &names)?;
+    let cov = covariance(&gn, &d, &sel, noise, dt, &names)?;
     let (sf_t, bias_t, sf_tdot, bias_tdot) = spec_coefficients(&gn.theta, &cov.cov, &reg, opts);
     let scale_factor = Coef {
         value: opts.s0 * (1.0 + sf_t[0].value),
@@ -402,7 +416,6 @@ struct Regressors {
     tdot_max: f64,
     tdot_independent: f64,
     z: Vec<f64>,
-    r: Vec<f64>,
 }
 
 /// Step 3: z and r, refusing a recording that cannot separate T from Ṫ.
@@ -460,10 +473,6 @@ fn regressors(
             ),
         });
     }
-    let r: Vec<f64> = tdot
-        .iter()
-        .map(|v| if opts.tdot_terms { v / tdot_max } else { 0.0 })
-        .collect();
     Ok(Regressors {
         t_min,
         t_max,
@@ -472,142 +481,6 @@ fn regressors(
         tdot_max,
         tdot_independent,
         z,
-        r,
-    })
-}
-
-/// The converged Gauss–Newton fit.
-struct GaussNewton {
-    theta: Vec<f64>,
-    steps: usize,
-    /// Equilibrated design of the last step, its column norms and QR factor.
-    eq: Vec<Vec<f64>>,
-    norms: Vec<f64>,
-    qr: qr::Qr,
-}
-
-/// Step 4: Gauss–Newton on θ = [p0..p3, ρ, c0..c3, β] (ρ, β only with Ṫ terms).
-fn gauss_newton(
-    reg: &Regressors,
-    w: &[f64],
-    y: &[f64],
-    keep: &[bool],
-    tdot_terms: bool,
-    names: &[&str],
-) -> Result<GaussNewton, CalibError> {
-    let (z, r) = (&reg.z, &reg.r);
-    let p = names.len();
-    let mut theta = vec![0.0; p];
-    let mut steps = 0;
-    let mut last = None;
-    for it in 0..12 {
-        let (cols, resid) = jacobian(&theta, z, r, w, y, keep, tdot_terms);
-        let (eq, norms) = equilibrate(cols);
-        if norms.contains(&0.0) {
-            let k = norms.iter().position(|&s| s == 0.0).unwrap_or(0);
-            return Err(inseparable(f64::INFINITY, &[names[k]]));
-        }
-        let qr = qr::householder(eq.clone(), resid.clone())
-            .ok_or_else(|| CalibError::Input("design matrix has bad shape".into()))?;
-        let delta_eq =
-            qr::solve_upper(&qr.r, &qr.qtb).ok_or_else(|| inseparable(f64::INFINITY, names))?;
-        if it == 0 {
-            let sv = qr::singular_values(&qr.r);
-            let cond = sv[0] / sv[p - 1];
-            if !(cond <= MAX_CONDITION) {
-                let v = qr::weakest_direction(&qr.r);
-                let involved: Vec<&str> = v
-                    .iter()
-                    .zip(names)
-                    .filter(|(c, _)| c.abs() >= 0.25)
-                    .map(|(_, n)| *n)
-                    .collect();
-                return Err(inseparable(cond, &involved));
-            }
-        }
-        for j in 0..p {
-            theta[j] += delta_eq[j] / norms[j];
-        }
-        steps = it + 1;
-        let change = qr::norm2(&delta_eq);
-        let converged = change <= 1e-9 * qr.rss.sqrt().max(f64::MIN_POSITIVE);
-        last = Some((eq, norms, qr));
-        if converged {
-            break;
-        }
-    }
-    let Some((eq, norms, qr)) = last else {
-        return Err(CalibError::Input("no Gauss–Newton step was taken".into()));
-    };
-    Ok(GaussNewton {
-        theta,
-        steps,
-        eq,
-        norms,
-        qr,
-    })
-}
-
-/// The parameter covariance and the fit's diagnostics.
-struct Covariance {
-    cov: Vec<Vec<f64>>,
-    method: StdErrMethod,
-    condition: f64,
-    residual_rms: f64,
-}
-
-/// Step 5: covariance in the equilibrated basis (noise-model sandwich or white residual),
-/// then unscaled.
-#[allow(clippy::too_many_arguments)] // the step's inputs are the outputs of four steps
-fn covariance(
-    gn: &GaussNewton,
-    reg: &Regressors,
-    w: &[f64],
-    y: &[f64],
-    sel: &Selection,
-    opts: &Options,
-    noise: Option<&Noise>,
-    dt: f64,
-    names: &[&str],
-) -> Result<Covariance, CalibError> {
-    let p = names.len();
-    let (eq, norms, used) = (&gn.eq, &gn.norms, sel.used);
-    // Final residual and design at the converged θ (the last step changed nothing visible).
-    let (_, resid) = jacobian(&gn.theta, &reg.z, &reg.r, w, y, &sel.keep, opts.tdot_terms);
-    let rss: f64 = resid.iter().map(|e| e * e).sum();
-    let residual_rms = (rss / used as f64).sqrt();
-    let sv = qr::singular_values(&gn.qr.r);
-    let condition = sv[0] / sv[p - 1];
-
-    let ginv = qr::gram_inverse(&gn.qr.r).ok_or_else(|| inseparable(condition, names))?;
-    let (cov_eq, method) = match noise {
-        Some(noise) => {
-            let m = noise_cov::jt_sigma_j(noise, eq, dt).ok_or_else(|| {
-                CalibError::Input("the noise model's bias-instability settings are unusable".into())
-            })?;
-            (qr::abat(&ginv, &m), StdErrMethod::NoiseModel)
-        }
-        None => {
-            let s2 = rss / (used - p) as f64;
-            let c = ginv
-                .iter()
-                .map(|row| row.iter().map(|v| v * s2).collect())
-                .collect();
-            (c, StdErrMethod::WhiteResidual)
-        }
-    };
-    let mut cov = vec![vec![0.0; p]; p];
-    for i in 0..p {
-        for j in 0..p {
-            cov[i][j] = cov_eq[i][j] / (norms[i] * norms[j]);
-        }
-    }
-
-    Ok(Covariance {
-        cov,
-        method,
-        condition,
-        residual_rms,
     })
 }
 

@@ -25,14 +25,24 @@ use crate::model::{bi_correlation_times, bi_section_sigma};
 /// Accumulate `JᵀΣJ` for `noise` over the columns `cols` (equal length, period `dt`).
 /// Returns `None` if the bias-instability generator settings are unusable.
 pub fn jt_sigma_j(noise: &Noise, cols: &[Vec<f64>], dt: f64) -> Option<Vec<Vec<f64>>> {
-    let p = cols.len();
     let n = cols.first().map_or(0, Vec::len);
-    let mut m = vec![vec![0.0; p]; p];
-    let row = |i: usize, x: &mut [f64]| {
+    jt_sigma_j_rows(noise, n, cols.len(), dt, |i, x| {
         for (j, c) in cols.iter().enumerate() {
             x[j] = c[i];
         }
-    };
+    })
+}
+
+/// [`jt_sigma_j`] of the `n × p` matrix whose row i `row(i, x)` writes into `x`: no matrix is
+/// held (bounded memory); rows are asked for once forward, and once backward with RRW.
+pub fn jt_sigma_j_rows(
+    noise: &Noise,
+    n: usize,
+    p: usize,
+    dt: f64,
+    mut row: impl FnMut(usize, &mut [f64]),
+) -> Option<Vec<Vec<f64>>> {
+    let mut m = vec![vec![0.0; p]; p];
     let mut x = vec![0.0; p];
     let add_outer = |m: &mut [Vec<f64>], w: f64, a: &[f64], b: &[f64]| {
         for i in 0..p {

@@ -18,8 +18,9 @@ pub fn derivative(temp: &[f64], dt: f64, h: usize) -> Option<Vec<f64>> {
         return None;
     }
     // Work relative to the first sample: the window sums then carry kelvin offsets, not ~300 K.
+    // (Computed where used, not held: the record may be 1e8 samples.)
     let t0 = temp[0];
-    let x: Vec<f64> = temp.iter().map(|t| t - t0).collect();
+    let x = |i: usize| temp[i] - t0;
     let hf = h as f64;
     let sum_i2 = hf * (hf + 1.0) * (2.0 * hf + 1.0) / 3.0;
     let mut out = vec![0.0; n];
@@ -29,7 +30,7 @@ pub fn derivative(temp: &[f64], dt: f64, h: usize) -> Option<Vec<f64>> {
     let direct = |k: usize| -> (f64, f64) {
         let mut a = 0.0;
         let mut b = 0.0;
-        for (j, v) in x[k - h..=k + h].iter().enumerate() {
+        for (j, v) in (k - h..=k + h).map(x).enumerate() {
             a += v;
             b += (j as f64 - hf) * v;
         }
@@ -43,15 +44,15 @@ pub fn derivative(temp: &[f64], dt: f64, h: usize) -> Option<Vec<f64>> {
         out[k] = b / (sum_i2 * dt);
         if k + h + 1 < n {
             // B_{k+1} = B_k − A_k + (h+1)·T_{k−h} + h·T_{k+h+1}; A slides by one.
-            let old = x[k - h];
-            let new = x[k + h + 1];
+            let old = x(k - h);
+            let new = x(k + h + 1);
             b = b - a + (hf + 1.0) * old + hf * new;
             a = a - old + new;
         }
     }
     // Ends: quadratic fit over the first / last L samples, derivative at each sample.
-    let head = quadratic_fit(&x[..l]);
-    let tail = quadratic_fit(&x[n - l..]);
+    let head = quadratic_fit(&(0..l).map(x).collect::<Vec<_>>());
+    let tail = quadratic_fit(&(n - l..n).map(x).collect::<Vec<_>>());
     for k in 0..h {
         out[k] = slope_at(head, k as f64) / dt;
         let j = n - h + k;

@@ -1,0 +1,302 @@
+//! The fit in bounded memory: the Gauss–Newton design is never held. Each pass builds the
+//! rows of the Jacobian from the recording on the fly ([`Design::row`]); a step takes one pass
+//! for the column norms (equilibration) and one for a block Householder QR (the R factor of
+//! the rows so far stacked on the next [`BLOCK`] rows, factored again: `p × (p + BLOCK)` f64 in
+//! memory, whatever the record length); the noise-model sandwich asks for the rows again
+//! ([`noise_cov::jt_sigma_j_rows`]). The in-memory QR of the whole design (before issue 16)
+//! gives the same coefficients to rounding (test `streamed_fit_equals_the_in_memory_fit`).
+
+use std::vec;
+use std::vec::Vec;
+
+use super::{CalibError, MAX_CONDITION, Regressors, Selection, StdErrMethod, inseparable};
+use super::{noise_cov, qr};
+use crate::model::Noise;
+
+/// Rows per block of the streamed QR: R (p rows) on 4096 new rows, 330 kB for p = 10.
+pub(super) const BLOCK: usize = 4096;
+
+/// The recording's columns the design rows are built from.
+pub(super) struct Design<'a> {
+    /// Normalised temperature `z = (T − T_c)/T_h`.
+    pub(super) z: &'a [f64],
+    /// Ṫ, K/s, and its largest |value| (`r = Ṫ/|Ṫ|_max` with the Ṫ terms, else 0).
+    pub(super) tdot: &'a [f64],
+    pub(super) tdot_max: f64,
+    pub(super) w: &'a [f64],
+    pub(super) u: &'a [f64],
+    pub(super) s0: f64,
+    pub(super) keep: &'a [bool],
+    pub(super) tdot_terms: bool,
+}
+
+impl Design<'_> {
+    fn len(&self) -> usize {
+        self.z.len()
+    }
+
+    /// Row i of ∂f/∂θ into `x` and the residual `y − f(θ)`; zeros for an excluded sample.
+    /// The same arithmetic, term for term, as the in-memory Jacobian (`design::jacobian`).
+    pub(super) fn row(&self, theta: &[f64], i: usize, x: &mut [f64]) -> f64 {
+        if !self.keep[i] {
+            x.iter_mut().for_each(|v| *v = 0.0);
+            return 0.0;
+        }
+        let t = self.tdot_terms;
+        let (rho, beta) = if t { (theta[4], theta[9]) } else { (0.0, 0.0) };
+        let sf = &theta[0..4];
+        let bias = if t { &theta[5..9] } else { &theta[4..8] };
+        let (zi, wi) = (self.z[i], self.w[i]);
+        let ri = if t { self.tdot[i] / self.tdot_max } else { 0.0 };
+        let pw = [1.0, zi, zi * zi, zi * zi * zi];
+        let pz: f64 = sf.iter().zip(&pw).map(|(c, q)| c * q).sum();
+        let bz: f64 = bias.iter().zip(&pw).map(|(c, q)| c * q).sum();
+        let gain_r = 1.0 + rho * ri;
+        let f = wi * (1.0 + pz) * gain_r + bz + beta * ri;
+        for j in 0..4 {
+            x[j] = wi * pw[j] * gain_r;
+        }
+        if t {
+            x[4] = wi * ri * (1.0 + pz);
+            x[5..9].copy_from_slice(&pw);
+            x[9] = ri;
+        } else {
+            x[4..8].copy_from_slice(&pw);
+        }
+        self.u[i] / self.s0 - f
+    }
+
+    /// Row i equilibrated: divided by the column norms (as `design::equilibrate` does).
+    fn row_eq(&self, theta: &[f64], norms: &[f64], i: usize, x: &mut [f64]) -> f64 {
+        let e = self.row(theta, i, x);
+        for (v, &s) in x.iter_mut().zip(norms) {
+            if s > 0.0 {
+                *v /= s;
+            }
+        }
+        e
+    }
+}
+
+/// Column 2-norms of the design at θ, scaled against overflow like [`qr::norm2`].
+fn column_norms(d: &Design, theta: &[f64]) -> Vec<f64> {
+    let p = theta.len();
+    let (mut big, mut s) = (vec![0.0f64; p], vec![0.0f64; p]);
+    let mut x = vec![0.0; p];
+    for i in 0..d.len() {
+        if !d.keep[i] {
+            continue;
+        }
+        d.row(theta, i, &mut x);
+        for j in 0..p {
+            let a = x[j].abs();
+            if a > big[j] {
+                s[j] = if big[j] > 0.0 {
+                    s[j] * (big[j] / a) * (big[j] / a) + 1.0
+                } else {
+                    1.0
+                };
+                big[j] = a;
+            } else if a > 0.0 {
+                s[j] += (a / big[j]) * (a / big[j]);
+            }
+        }
+    }
+    big.iter().zip(&s).map(|(b, s)| b * s.sqrt()).collect()
+}
+
+/// Householder QR of the equilibrated design and its residual, block by block.
+fn streamed_qr(d: &Design, theta: &[f64], norms: &[f64]) -> Option<qr::Qr> {
+    let p = theta.len();
+    let mut acc: Option<qr::Qr> = None;
+    let mut rss = 0.0;
+    let mut x = vec![0.0; p];
+    let mut i = 0;
+    let n = d.len();
+    while i < n {
+        // This block: R so far on top, then up to BLOCK kept rows.
+        let top = acc.as_ref().map_or(0, |_| p);
+        let mut cols = vec![Vec::with_capacity(top + BLOCK); p];
+        let mut b = Vec::with_capacity(top + BLOCK);
+        if let Some(q) = &acc {
+            for (j, c) in cols.iter_mut().enumerate() {
+                c.extend((0..p).map(|k| q.r[k][j]));
+            }
+            b.extend_from_slice(&q.qtb);
+        }
+        while i < n && b.len() < top + BLOCK {
+            if d.keep[i] {
+                let e = d.row_eq(theta, norms, i, &mut x);
+                for (c, v) in cols.iter_mut().zip(&x) {
+                    c.push(*v);
+                }
+                b.push(e);
+            }
+            i += 1;
+        }
+        if b.len() < p {
+            // Fewer kept rows than columns in the whole record.
+            return None;
+        }
+        let q = qr::householder(cols, b)?;
+        rss += q.rss;
+        acc = Some(q);
+    }
+    acc.map(|mut q| {
+        q.rss = rss;
+        q
+    })
+}
+
+/// The converged Gauss–Newton fit.
+pub(super) struct GaussNewton {
+    pub(super) theta: Vec<f64>,
+    pub(super) steps: usize,
+    /// θ of the last step's design, its column norms and QR factor.
+    theta_design: Vec<f64>,
+    norms: Vec<f64>,
+    qr: qr::Qr,
+}
+
+/// Step 4: Gauss–Newton on θ = [p0..p3, ρ, c0..c3, β] (ρ, β only with Ṫ terms).
+pub(super) fn gauss_newton(d: &Design, names: &[&str]) -> Result<GaussNewton, CalibError> {
+    let p = names.len();
+    let mut theta = vec![0.0; p];
+    let mut steps = 0;
+    let mut last = None;
+    for it in 0..12 {
+        let norms = column_norms(d, &theta);
+        if let Some(k) = norms.iter().position(|&s| s == 0.0) {
+            return Err(inseparable(f64::INFINITY, &[names[k]]));
+        }
+        let qr = streamed_qr(d, &theta, &norms)
+            .ok_or_else(|| CalibError::Input("design matrix has bad shape".into()))?;
+        let delta_eq =
+            qr::solve_upper(&qr.r, &qr.qtb).ok_or_else(|| inseparable(f64::INFINITY, names))?;
+        if it == 0 {
+            let sv = qr::singular_values(&qr.r);
+            let cond = sv[0] / sv[p - 1];
+            if !(cond <= MAX_CONDITION) {
+                let v = qr::weakest_direction(&qr.r);
+                let involved: Vec<&str> = v
+                    .iter()
+                    .zip(names)
+                    .filter(|(c, _)| c.abs() >= 0.25)
+                    .map(|(_, n)| *n)
+                    .collect();
+                return Err(inseparable(cond, &involved));
+            }
+        }
+        let theta_design = theta.clone();
+        for j in 0..p {
+            theta[j] += delta_eq[j] / norms[j];
+        }
+        steps = it + 1;
+        let change = qr::norm2(&delta_eq);
+        let converged = change <= 1e-9 * qr.rss.sqrt().max(f64::MIN_POSITIVE);
+        last = Some((theta_design, norms, qr));
+        if converged {
+            break;
+        }
+    }
+    let Some((theta_design, norms, qr)) = last else {
+        return Err(CalibError::Input("no Gauss–Newton step was taken".into()));
+    };
+    Ok(GaussNewton {
+        theta,
+        steps,
+        theta_design,
+        norms,
+        qr,
+    })
+}
+
+/// The parameter covariance and the fit's diagnostics.
+pub(super) struct Covariance {
+    pub(super) cov: Vec<Vec<f64>>,
+    pub(super) method: StdErrMethod,
+    pub(super) condition: f64,
+    pub(super) residual_rms: f64,
+}
+
+/// Step 5: covariance in the equilibrated basis (noise-model sandwich or white residual),
+/// then unscaled.
+pub(super) fn covariance(
+    gn: &GaussNewton,
+    d: &Design,
+    sel: &Selection,
+    noise: Option<&Noise>,
+    dt: f64,
+    names: &[&str],
+) -> Result<Covariance, CalibError> {
+    let p = names.len();
+    let (norms, used) = (&gn.norms, sel.used);
+    // Final residual at the converged θ (the last step changed nothing visible).
+    let mut x = vec![0.0; p];
+    let rss: f64 = (0..d.len())
+        .map(|i| {
+            let e = d.row(&gn.theta, i, &mut x);
+            e * e
+        })
+        .sum();
+    let residual_rms = (rss / used as f64).sqrt();
+    let sv = qr::singular_values(&gn.qr.r);
+    let condition = sv[0] / sv[p - 1];
+
+    let ginv = qr::gram_inverse(&gn.qr.r).ok_or_else(|| inseparable(condition, names))?;
+    let (cov_eq, method) = match noise {
+        Some(noise) => {
+            let rows = |i: usize, x: &mut [f64]| {
+                d.row_eq(&gn.theta_design, norms, i, x);
+            };
+            let m = noise_cov::jt_sigma_j_rows(noise, d.len(), p, dt, rows).ok_or_else(|| {
+                CalibError::Input("the noise model's bias-instability settings are unusable".into())
+            })?;
+            (qr::abat(&ginv, &m), StdErrMethod::NoiseModel)
+        }
+        None => {
+            let s2 = rss / (used - p) as f64;
+            let c = ginv
+                .iter()
+                .map(|row| row.iter().map(|v| v * s2).collect())
+                .collect();
+            (c, StdErrMethod::WhiteResidual)
+        }
+    };
+    let mut cov = vec![vec![0.0; p]; p];
+    for i in 0..p {
+        for j in 0..p {
+            cov[i][j] = cov_eq[i][j] / (norms[i] * norms[j]);
+        }
+    }
+    Ok(Covariance {
+        cov,
+        method,
+        condition,
+        residual_rms,
+    })
+}
+
+impl Regressors {
+    /// The design over these regressors and the recording's columns.
+    pub(super) fn design<'a>(
+        &'a self,
+        tdot: &'a [f64],
+        w: &'a [f64],
+        u: &'a [f64],
+        s0: f64,
+        keep: &'a [bool],
+        tdot_terms: bool,
+    ) -> Design<'a> {
+        Design {
+            z: &self.z,
+            tdot,
+            tdot_max: self.tdot_max,
+            w,
+            u,
+            s0,
+            keep,
+            tdot_terms,
+        }
+    }
+}
