@@ -223,11 +223,13 @@ fn model_and_scene(args: &Args, duration: Option<f64>) -> Result<(GyroModel, Sce
     let Some(mut scene) = ir.scene(&args.scene) else {
         return Err(crate::spec::no_scene(&args.scene, &args.spec, ir));
     };
-    if args.full {
-        return Ok((ir.model(), scene));
-    }
     if let Some(d) = duration {
         scene.duration_s = d;
+    }
+    // A scene too short to plan (under 4 samples) has nothing to save: the whole model runs,
+    // and the scene driver says what is wrong if it cannot run at all.
+    if args.full || plan::scene_samples(&scene).is_err() {
+        return Ok((ir.model(), scene));
     }
     let budget = plan::scene_budget(ir, &args.scene).unwrap_or_default();
     let p = plan::plan(&ir.model(), &scene, budget)

@@ -9,8 +9,9 @@
 use std::vec;
 use std::vec::Vec;
 
-use super::{CalibError, MAX_CONDITION, Regressors, Selection, StdErrMethod, inseparable};
-use super::{noise_cov, qr};
+use super::error::{CalibError, MAX_CONDITION, StdErrMethod, inseparable};
+use super::noise_cov;
+use crate::math::qr;
 use crate::model::Noise;
 
 /// Rows per block of the streamed QR: R (p rows) on 4096 new rows, 330 kB for p = 10.
@@ -224,13 +225,13 @@ pub(super) struct Covariance {
 pub(super) fn covariance(
     gn: &GaussNewton,
     d: &Design,
-    sel: &Selection,
+    used: usize,
     noise: Option<&Noise>,
     dt: f64,
     names: &[&str],
 ) -> Result<Covariance, CalibError> {
     let p = names.len();
-    let (norms, used) = (&gn.norms, sel.used);
+    let norms = &gn.norms;
     // Final residual at the converged θ (the last step changed nothing visible).
     let mut x = vec![0.0; p];
     let rss: f64 = (0..d.len())
@@ -275,28 +276,4 @@ pub(super) fn covariance(
         condition,
         residual_rms,
     })
-}
-
-impl Regressors {
-    /// The design over these regressors and the recording's columns.
-    pub(super) fn design<'a>(
-        &'a self,
-        tdot: &'a [f64],
-        w: &'a [f64],
-        u: &'a [f64],
-        s0: f64,
-        keep: &'a [bool],
-        tdot_terms: bool,
-    ) -> Design<'a> {
-        Design {
-            z: &self.z,
-            tdot,
-            tdot_max: self.tdot_max,
-            w,
-            u,
-            s0,
-            keep,
-            tdot_terms,
-        }
-    }
 }

@@ -5,6 +5,7 @@ use std::vec;
 use std::vec::Vec;
 
 use super::design::{equilibrate, jacobian};
+use super::error::inseparable;
 use super::*;
 
 /// The converged Gauss–Newton fit.
@@ -262,9 +263,9 @@ fn streamed_fit_equals_the_in_memory_fit() {
             &names,
         )
         .unwrap();
-        let d = reg.design(&tdot, &w, &u, opts.s0, &sel.keep, tdot_terms);
+        let d = reg.design(&tdot, &rec, &opts, &sel.keep);
         let b = gauss_newton(&d, &names).unwrap();
-        let cb = covariance(&b, &d, &sel, noise.as_ref(), dt, &names).unwrap();
+        let cb = covariance(&b, &d, sel.used, noise.as_ref(), dt, &names).unwrap();
         assert_eq!(a.steps, b.steps);
         for j in 0..names.len() {
             assert!(

@@ -29,6 +29,7 @@
 #![allow(clippy::needless_range_loop)]
 
 mod design;
+mod error;
 mod fit;
 #[cfg(test)]
 mod fit_tests;
@@ -36,7 +37,6 @@ pub mod noise_cov;
 pub mod savgol;
 
 use std::format;
-use std::string::String;
 use std::vec;
 use std::vec::Vec;
 
@@ -50,12 +50,8 @@ pub use savgol::WindowChoice;
 /// Dense least squares; kept at its former path `calibrate::qr`.
 pub use crate::math::qr;
 
-/// Equilibrated condition number above which the fit is refused. A well-designed chamber run
-/// (soaks at both ends, ramps at two rates and both signs, rate steps of both signs) gives
-/// ~10–50 (math-reference §4.2: 6.7 for the bias block alone); 1e3 means some combination of
-/// coefficients is ≥ 20× less determined than the best one, which in these designs only
-/// happens when Ṫ is (nearly) a function of T, the rate never changes, or T barely moves.
-pub const MAX_CONDITION: f64 = 1e3;
+pub use error::{CalibError, MAX_CONDITION, StdErrMethod};
+
 /// Peak memory of a calibration per recording sample, bytes, for a caller's check before
 /// loading: the recording's columns as the caller holds them (a `sagnac sim` file: 6 × 8 B)
 /// and [`calibrate`]'s own per-sample arrays (Ṫ, z: 2 × 8 B; the sample selection) — the
@@ -102,15 +98,6 @@ pub struct Coef {
     pub value: f64,
     /// Its 1σ standard error.
     pub std_err: f64,
-}
-
-/// How the standard errors were obtained.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum StdErrMethod {
-    /// Sandwich with the given noise model's covariance (correlated noise respected).
-    NoiseModel,
-    /// `s²(JᵀJ)⁻¹` with the residual variance: valid only for white residuals.
-    WhiteResidual,
 }
 
 /// The result of [`calibrate`]: the thermal coefficients with their standard errors and the diagnostics of the fit.
@@ -162,31 +149,6 @@ pub struct Calibration {
     pub tdot_k_s: Vec<f64>,
 }
 
-/// Why a calibration could not be made (Display: the message for the user).
-#[derive(Debug, Clone, PartialEq)]
-pub enum CalibError {
-    /// The recording itself is unusable (index is 0-based in the samples).
-    Input(String),
-    /// The data cannot determine the model; the message says what to record.
-    Inseparable {
-        /// Equilibrated condition number of the design.
-        condition: f64,
-        /// What is inseparable and what to record instead.
-        message: String,
-    },
-}
-
-impl core::fmt::Display for CalibError {
-    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-        match self {
-            CalibError::Input(s) => write!(f, "{s}"),
-            CalibError::Inseparable { message, .. } => write!(f, "{message}"),
-        }
-    }
-}
-
-impl std::error::Error for CalibError {}
-
 /// Relative tolerance on the sample spacing: logger jitter passes, gaps do not.
 const DT_TOLERANCE: f64 = 0.01;
 
@@ -222,18 +184,11 @@ pub fn calibrate(rec: &Recording, opts: &Options) -> Result<Calibration, CalibEr
     } else {
         NAMES.iter().copied().filter(|n| !n.contains('Ṫ')).collect()
     };
-    let d = reg.design(
-        &tdot,
-        rec.rate_rad_s,
-        rec.u_v,
-        opts.s0,
-        &sel.keep,
-        opts.tdot_terms,
-    );
+    let d = reg.design(&tdot, rec, opts, &sel.keep);
     let gn = gauss_newton(&d, &names)?;
     // A noise model without any term would give zero standard errors: use the residual.
     let noise = opts.noise.as_ref().filter(|nz| !noise_is_empty(nz));
-    let cov = covariance(&gn, &d, &sel, noise, dt, &names)?;
+    let cov = covariance(&gn, &d, sel.used, noise, dt, &names)?;
     let (sf_t, bias_t, sf_tdot, bias_tdot) = spec_coefficients(&gn.theta, &cov.cov, &reg, opts);
     let scale_factor = Coef {
         value: opts.s0 * (1.0 + sf_t[0].value),
@@ -418,6 +373,28 @@ struct Regressors {
     z: Vec<f64>,
 }
 
+impl Regressors {
+    /// The fit's design over these regressors and the recording's columns.
+    fn design<'a>(
+        &'a self,
+        tdot: &'a [f64],
+        rec: &Recording<'a>,
+        opts: &Options,
+        keep: &'a [bool],
+    ) -> fit::Design<'a> {
+        fit::Design {
+            z: &self.z,
+            tdot,
+            tdot_max: self.tdot_max,
+            w: rec.rate_rad_s,
+            u: rec.u_v,
+            s0: opts.s0,
+            keep,
+            tdot_terms: opts.tdot_terms,
+        }
+    }
+}
+
 /// Step 3: z and r, refusing a recording that cannot separate T from Ṫ.
 fn regressors(
     rec: &Recording,
@@ -598,46 +575,6 @@ pub fn uniform_dt(t: &[f64]) -> Result<f64, CalibError> {
         }
     }
     Ok(dt)
-}
-
-/// Turn the weak direction of the design into advice on what to record.
-fn inseparable(condition: f64, involved: &[&str]) -> CalibError {
-    let has = |pat: &str| involved.iter().any(|n| n.contains(pat));
-    let tdot = has("Ṫ");
-    let sf = has("ΔS");
-    let bias = has("b_");
-    let advice = if tdot {
-        "Ṫ cannot be told apart from T in this recording (along a single ramp Ṫ is a function of \
-         T). Record ramps at two or more different rates in both directions (e.g. +1, −1, +2, \
-         −2 K/min) with soaks at both ends of the range"
-    } else if sf && bias {
-        "the scale-factor terms cannot be told apart from the bias terms: the table rate must \
-         change during the run. Cycle the rate table through several rates of both signs \
-         (e.g. 0, ±10, ±50, ±100 deg/s) at every temperature"
-    } else if sf {
-        "the scale-factor terms are not determined: the table rate is (nearly) zero or constant. \
-         Cycle the rate table through several rates of both signs at every temperature"
-    } else {
-        "the temperature polynomial is not determined: the gyro temperature covers too little \
-         of the range. Record soaks at both ends of the range with ramps between them"
-    };
-    let cond = if condition.is_finite() {
-        format!("{condition:.3e}")
-    } else {
-        "infinite".into()
-    };
-    CalibError::Inseparable {
-        condition,
-        message: format!(
-            "calibration refused: the data cannot separate the model's terms (equilibrated \
-             condition number {cond}, limit {MAX_CONDITION:e}; weakest combination: {}). {advice}.",
-            if involved.is_empty() {
-                String::from("all terms")
-            } else {
-                involved.join(", ")
-            }
-        ),
-    }
 }
 
 #[cfg(test)]

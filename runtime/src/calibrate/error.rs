@@ -1,0 +1,86 @@
+//! The calibration's errors, how its standard errors were obtained, and the refusal of a
+//! design that cannot separate the model's terms (shared by the steps and the streamed fit).
+
+use std::format;
+use std::string::String;
+
+/// Equilibrated condition number above which the fit is refused. A well-designed chamber run
+/// (soaks at both ends, ramps at two rates and both signs, rate steps of both signs) gives
+/// ~10–50 (math-reference §4.2: 6.7 for the bias block alone); 1e3 means some combination of
+/// coefficients is ≥ 20× less determined than the best one, which in these designs only
+/// happens when Ṫ is (nearly) a function of T, the rate never changes, or T barely moves.
+pub const MAX_CONDITION: f64 = 1e3;
+
+/// How the standard errors were obtained.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StdErrMethod {
+    /// Sandwich with the given noise model's covariance (correlated noise respected).
+    NoiseModel,
+    /// `s²(JᵀJ)⁻¹` with the residual variance: valid only for white residuals.
+    WhiteResidual,
+}
+
+/// Why a calibration could not be made (Display: the message for the user).
+#[derive(Debug, Clone, PartialEq)]
+pub enum CalibError {
+    /// The recording itself is unusable (index is 0-based in the samples).
+    Input(String),
+    /// The data cannot determine the model; the message says what to record.
+    Inseparable {
+        /// Equilibrated condition number of the design.
+        condition: f64,
+        /// What is inseparable and what to record instead.
+        message: String,
+    },
+}
+
+impl core::fmt::Display for CalibError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            CalibError::Input(s) => write!(f, "{s}"),
+            CalibError::Inseparable { message, .. } => write!(f, "{message}"),
+        }
+    }
+}
+
+impl std::error::Error for CalibError {}
+
+/// Turn the weak direction of the design into advice on what to record.
+pub(super) fn inseparable(condition: f64, involved: &[&str]) -> CalibError {
+    let has = |pat: &str| involved.iter().any(|n| n.contains(pat));
+    let tdot = has("Ṫ");
+    let sf = has("ΔS");
+    let bias = has("b_");
+    let advice = if tdot {
+        "Ṫ cannot be told apart from T in this recording (along a single ramp Ṫ is a function of \
+         T). Record ramps at two or more different rates in both directions (e.g. +1, −1, +2, \
+         −2 K/min) with soaks at both ends of the range"
+    } else if sf && bias {
+        "the scale-factor terms cannot be told apart from the bias terms: the table rate must \
+         change during the run. Cycle the rate table through several rates of both signs \
+         (e.g. 0, ±10, ±50, ±100 deg/s) at every temperature"
+    } else if sf {
+        "the scale-factor terms are not determined: the table rate is (nearly) zero or constant. \
+         Cycle the rate table through several rates of both signs at every temperature"
+    } else {
+        "the temperature polynomial is not determined: the gyro temperature covers too little \
+         of the range. Record soaks at both ends of the range with ramps between them"
+    };
+    let cond = if condition.is_finite() {
+        format!("{condition:.3e}")
+    } else {
+        "infinite".into()
+    };
+    CalibError::Inseparable {
+        condition,
+        message: format!(
+            "calibration refused: the data cannot separate the model's terms (equilibrated \
+             condition number {cond}, limit {MAX_CONDITION:e}; weakest combination: {}). {advice}.",
+            if involved.is_empty() {
+                String::from("all terms")
+            } else {
+                involved.join(", ")
+            }
+        ),
+    }
+}
