@@ -19,7 +19,8 @@
 //!   wherever ν ≥ 100 (relative σ of a deviation ≈ 1/√(2ν) ≤ 7 %, so a factor 2 is > 9σ).
 //! * Bias over the scene: the scene mean of `e_F − e_P`, minus the per-run constants the folds
 //!   re-draw (turn-on draw difference, start values of the sections folded into it), within
-//!   the bias budget, and within 4σ (+ the deterministic part) of the prediction.
+//!   4σ (+ the deterministic part) of the same-seed prediction; within the bias budget with
+//!   the multi-rate units made exact again (their held path is another realization).
 //! * Rate error in time: rms of `e_F − e_P` about its mean within a factor 2 of the prediction
 //!   (with N ≥ 1e5 samples its relative σ is ≲ 1 % when white parts dominate).
 //!
@@ -63,6 +64,15 @@ fn run(model: &GyroModel, scene: &Scene) -> (Vec<f64>, Vec<f64>, (f64, f64)) {
     (noise, err, sim.turn_on())
 }
 
+/// `model` with every Gauss–Markov unit updated every sample.
+fn exact_rate(model: &GyroModel) -> GyroModel {
+    let mut m = model.clone();
+    for g in &mut m.noise.gauss_markov {
+        g.update_every = 1;
+    }
+    m
+}
+
 fn avars(y: &[f64], dt: f64, ms: &[usize]) -> Vec<f64> {
     let th = Theta::from_rate(y, dt).expect("theta");
     deviations(&th, Kind::Oadev, ms, 1)
@@ -81,7 +91,7 @@ struct Measured {
     plan: Plan,
     /// Worst measured curve error over the τs with ν ≥ 100.
     curve: f64,
-    /// Measured bias error over the scene, rad/s.
+    /// Measured bias error over the scene (multi-rate units exact), rad/s.
     bias: f64,
     summary: String,
 }
@@ -161,9 +171,22 @@ fn measure(label: &str, model: &GyroModel, scene: &Scene, budget: BudgetSpec) ->
         constants += start.section.x;
     }
     let bias = mean(&diff_e) - constants;
+    // Multi-rate units draw their innovations at another pace, so their same-seed path is
+    // another realization: no systematic bias (the budgeted change of the scene mean's
+    // variance is `theory::gm_held_mean_var`'s), but a large same-seed difference, which the
+    // plan predicts in `seed_bias_rms` (checked below). The budget is checked on what folding
+    // and dropping change: against the pruned model with those units exact again (the same
+    // draws as the full model's).
+    let exact = exact_rate(&p.pruned);
+    let bias_exact = if exact == p.pruned {
+        bias
+    } else {
+        let (_, ex, _) = run(&exact, scene);
+        ef.iter().zip(&ex).map(|(a, b)| a - b).sum::<f64>() / n as f64 - constants
+    };
     assert!(
-        bias.abs() <= p.budget.bias_rad_s.max(1e-300),
-        "{label}: bias error {bias:e} rad/s > budget {:e}",
+        bias_exact.abs() <= p.budget.bias_rad_s.max(1e-300),
+        "{label}: bias error {bias_exact:e} rad/s > budget {:e}",
         p.budget.bias_rad_s
     );
     assert!(
@@ -196,13 +219,13 @@ fn measure(label: &str, model: &GyroModel, scene: &Scene, budget: BudgetSpec) ->
         p.budget.adev_rel,
         worst_ratio.0,
         worst_ratio.1,
-        bias * deg_h,
+        bias_exact * deg_h,
         p.budget.bias_rad_s * deg_h
     );
     Measured {
         plan: p,
         curve: worst_curve,
-        bias,
+        bias: bias_exact,
         summary,
     }
 }
