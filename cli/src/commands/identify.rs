@@ -7,9 +7,7 @@ use std::path::{Path, PathBuf};
 
 use sagnac_compiler::emit;
 use sagnac_compiler::writeback::from_analysis::{bi_is_map, spec_noise};
-use sagnac_runtime::analysis::{
-    self, AllanOptions, AllanPoint, Component, FitPoint, Kind, NoiseFit, NoiseSpec, TauSet,
-};
+use sagnac_runtime::analysis::{self, AllanPoint, Component, FitPoint, Kind, NoiseFit};
 
 use crate::args::{DEG, parse_level, parse_rate, parse_scale};
 use crate::error::{Error, Result, writing};
@@ -18,7 +16,7 @@ use crate::io::recording::{ColumnSel, Gaps, ReadOptions, load_theta};
 use crate::io::{atomic, plot, stdout};
 use crate::number::fmt4;
 use crate::spec::{file_name, load_spec, not_an_input};
-use crate::steps::noise::{FitWindow, identify_theta_in, report};
+use crate::steps::noise::{FitWindow, identify_with_points, report};
 
 /// `--format`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -263,17 +261,9 @@ fn recording_axes(args: &Args, path: &Path, s0: Option<f64>) -> Result<Vec<Axis>
             },
         )?;
         let input = |e: String| Error::Input(format!("{shown} [{}]: {e}", rec.column));
-        let fit = identify_theta_in(&rec.theta, args.threads, &window(args)).map_err(input)?;
+        let (fit, pts) = identify_with_points(&rec.theta, args.threads, &window(args), args.ci)
+            .map_err(input)?;
         let n = rec.theta.len_rate();
-        let opts = AllanOptions {
-            kind: Kind::Oadev,
-            taus: TauSet::Octave,
-            ci_level: args.ci,
-            noise: NoiseSpec::Model(Box::new(fit.clone())),
-            totdev_bias_correction: false,
-            threads: args.threads,
-        };
-        let pts = analysis::allan(&rec.theta, &opts).map_err(|e| input(e.to_string()))?;
         let fit_points = window(args).keep(analysis::fit_points(&pts, n));
         let shown_pts = pts.into_iter().filter(|p| 4 * p.m <= n).collect();
         out.push(Axis {

@@ -5,8 +5,8 @@
 use std::fmt::Write as _;
 
 use sagnac_runtime::analysis::{
-    self, FitPoint, IdentifyOptions, Kind, NoiseFit, NoiseSpec, ONE_SIGMA, Status, TauSet, Term,
-    Theta,
+    self, AllanPoint, FitPoint, IdentifyOptions, Kind, NoiseFit, NoiseSpec, ONE_SIGMA, Status,
+    TauSet, Term, Theta,
 };
 
 use crate::number::fmt4;
@@ -96,11 +96,23 @@ pub fn identify_theta(theta: &Theta, threads: usize) -> Result<NoiseFit, String>
 
 /// [`identify_theta`] within a τ window / with a forced structure.
 pub fn identify_theta_in(theta: &Theta, threads: usize, w: &FitWindow) -> Result<NoiseFit, String> {
+    identify_with_points(theta, threads, w, ONE_SIGMA).map(|r| r.0)
+}
+
+/// [`identify_theta_in`], and the octave points with their intervals at level `ci` (EDFs
+/// from the fitted model's noise types), from the same deviations: the record is read once.
+pub fn identify_with_points(
+    theta: &Theta,
+    threads: usize,
+    w: &FitWindow,
+    ci: f64,
+) -> Result<(NoiseFit, Vec<AllanPoint>), String> {
     // On a power-of-two normalised copy when the record's squares would leave f64 (exact).
     if let Some((scaled, e)) = analysis::normalized(theta).map_err(|e| e.to_string())? {
-        let mut fit = identify_theta_in(&scaled, threads, w)?;
+        let (mut fit, mut pts) = identify_with_points(&scaled, threads, w, ci)?;
         analysis::unscale_fit(&mut fit, e);
-        return Ok(fit);
+        analysis::unscale_points(&mut pts, e);
+        return Ok((fit, pts));
     }
     let kind = Kind::Oadev;
     let n = theta.len_rate();
@@ -116,14 +128,18 @@ pub fn identify_theta_in(theta: &Theta, threads: usize, w: &FitWindow) -> Result
         .map_err(err)?;
     let alphas = analysis::noise_alphas(theta, &raw, &NoiseSpec::Model(Box::new(first.clone())));
     let pts = analysis::finish_points(&raw, &alphas, kind, theta, ONE_SIGMA, false).map_err(err)?;
-    w.identify_after(
-        analysis::fit_points(&pts, n),
-        kind,
-        dt,
-        Some(n),
-        Some(&first),
-    )
-    .map_err(err)
+    let fit = w
+        .identify_after(
+            analysis::fit_points(&pts, n),
+            kind,
+            dt,
+            Some(n),
+            Some(&first),
+        )
+        .map_err(err)?;
+    let alphas = analysis::noise_alphas(theta, &raw, &NoiseSpec::Model(Box::new(fit.clone())));
+    let shown = analysis::finish_points(&raw, &alphas, kind, theta, ci, false).map_err(err)?;
+    Ok((fit, shown))
 }
 
 fn status_text(t: &Term) -> &'static str {
