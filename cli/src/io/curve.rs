@@ -92,7 +92,7 @@ pub fn read_curve(path: &Path, o: &CurveOptions) -> Result<Curve, Error> {
         let line = t.lines.get(r).copied().unwrap_or(r + 1);
         let tau = t.columns[tau_i][r];
         let raw = t.columns[dev_i][r];
-        if !(tau > 0.0 && tau.is_finite()) || !(raw >= 0.0 && raw.is_finite()) {
+        if !(tau > 0.0 && tau.is_finite() && raw >= 0.0 && raw.is_finite()) {
             return Err(Error::Input(format!(
                 "{shown}:{line}: tau {tau} and deviation {raw} must be positive and finite"
             )));
@@ -106,7 +106,7 @@ pub fn read_curve(path: &Path, o: &CurveOptions) -> Result<Curve, Error> {
         };
         points.push(CurvePoint { tau, dev, interval });
     }
-    if points.windows(2).any(|w| !(w[1].tau > w[0].tau)) {
+    if points.windows(2).any(|w| w[1].tau <= w[0].tau) {
         return Err(Error::Input(format!(
             "{shown}: tau must increase down the file"
         )));

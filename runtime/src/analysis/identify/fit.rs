@@ -183,10 +183,13 @@ pub fn fit(ctx: &Ctx, d: &Data, comps: &[Comp]) -> Fit {
     }
 }
 
+/// A covariance matrix with its rows' labels: (index into the components, is it ln Tc).
+pub type Labelled = (Vec<(usize, bool)>, Vec<Vec<f64>>);
+
 /// Covariance of the free parameters of `f`: amplitudes of the components with θ > 0, then
 /// ln Tc of each such GM component. Returned as (index into comps, is_tc, covariance row…)
 /// via `(labels, cov)`; None when singular.
-pub fn covariance(ctx: &Ctx, d: &Data, f: &Fit) -> Option<(Vec<(usize, bool)>, Vec<Vec<f64>>)> {
+pub fn covariance(ctx: &Ctx, d: &Data, f: &Fit) -> Option<Labelled> {
     let model: Vec<f64> = d.tau.iter().map(|&t| f.model(ctx, t)).collect();
     let mut labels = Vec::new();
     let mut cols = Vec::new();
@@ -214,11 +217,7 @@ pub fn covariance(ctx: &Ctx, d: &Data, f: &Fit) -> Option<(Vec<(usize, bool)>, V
 
 /// Covariance of the amplitudes of `comps` at θ (also where some θ are 0: the unconstrained
 /// local curvature, used for upper bounds).
-pub fn amplitude_covariance(
-    ctx: &Ctx,
-    d: &Data,
-    f: &Fit,
-) -> Option<(Vec<(usize, bool)>, Vec<Vec<f64>>)> {
+pub fn amplitude_covariance(ctx: &Ctx, d: &Data, f: &Fit) -> Option<Labelled> {
     let model: Vec<f64> = d.tau.iter().map(|&t| f.model(ctx, t)).collect();
     let labels: Vec<(usize, bool)> = (0..f.comps.len()).map(|j| (j, false)).collect();
     let cols = f
@@ -233,11 +232,7 @@ pub fn amplitude_covariance(
     cov_of(d, &labels, cols)
 }
 
-fn cov_of(
-    d: &Data,
-    labels: &[(usize, bool)],
-    cols: Vec<Vec<f64>>,
-) -> Option<(Vec<(usize, bool)>, Vec<Vec<f64>>)> {
+fn cov_of(d: &Data, labels: &[(usize, bool)], cols: Vec<Vec<f64>>) -> Option<Labelled> {
     if cols.is_empty() || cols[0].len() < cols.len() {
         return None;
     }
