@@ -16,6 +16,7 @@ mod bands;
 mod columns;
 mod files;
 mod run;
+mod settings;
 mod stats;
 
 use rayon::prelude::*;
@@ -25,6 +26,7 @@ use serde::{Deserialize, Serialize};
 pub use columns::{Value, columns, row_values};
 pub use files::{CAMPAIGN_FILES, read_shard, shard_file_name, write_campaign, write_shard};
 pub use run::{Row, run_one};
+pub use settings::{Settings, files_hash, setup};
 pub use stats::{Metric, Summary, summary};
 
 /// Points of the θ(t) band grid (the SVG and the summary's bands).

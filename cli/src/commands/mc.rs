@@ -7,7 +7,7 @@ use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
 use crate::args::{parse_time, parse_times};
-use crate::campaign::{self, Identity, Setup, Shard};
+use crate::campaign::{self, Settings, Setup, Shard};
 use crate::error::{Error, Result};
 use crate::spec;
 
@@ -148,63 +148,34 @@ fn progress(n: u64) -> indicatif::ProgressBar {
     }
 }
 
-/// Hash of every file a checked spec read, in order.
-fn files_hash(files: &[PathBuf]) -> Result<String> {
-    let bytes: Vec<Vec<u8>> = files
-        .iter()
-        .map(|f| std::fs::read(f).map_err(|e| Error::Io(format!("reading {}: {e}", f.display()))))
-        .collect::<Result<_>>()?;
-    let parts: Vec<&[u8]> = bytes.iter().map(Vec::as_slice).collect();
-    Ok(campaign::fnv1a(&parts))
-}
-
 fn setup(args: &Args, spec_path: &Path) -> Result<Setup> {
-    let scene_name = args.scene.clone().unwrap_or_default();
     let (checked, _) = spec::load_spec(spec_path)?;
-    let ir = &checked.ir;
-    let scene = ir
-        .scene(&scene_name)
-        .ok_or_else(|| spec::no_scene(&scene_name, spec_path, ir))?;
-    let (compensator, compensator_hash) = match &args.compensate_with {
-        Some(cal) => {
-            let (c, _) = spec::load_spec(cal)?;
-            (c.ir.model(), Some(files_hash(&c.ir.files_read)?))
-        }
-        None => (ir.model(), None),
+    let compensator = match &args.compensate_with {
+        Some(cal) => Some(spec::load_spec(cal)?.0),
+        None => None,
     };
-    let duration_s = match &args.duration {
-        Some(d) => parse_time("--duration", d).map_err(Error::Input)?,
-        None => scene.duration_s,
+    let times = |flag: &str, v: &Option<String>| {
+        v.as_deref()
+            .map(|t| parse_times(flag, t))
+            .transpose()
+            .map_err(Error::Input)
     };
-    let dt = 1.0 / scene.sample_rate_hz;
-    let end = (duration_s / dt).round() * dt;
-    let at_s = match &args.at {
-        Some(a) => parse_times("--at", a).map_err(Error::Input)?,
-        None => vec![end],
-    };
-    let taus_s = match &args.tau {
-        Some(t) => parse_times("--tau", t).map_err(Error::Input)?,
-        // OADEV needs τ ≤ a third of the run.
-        None => [1.0, 100.0]
-            .into_iter()
-            .filter(|&t| t >= dt && 3.0 * t <= end)
-            .collect(),
-    };
-    let identity = Identity {
-        spec: spec::file_name(spec_path),
-        spec_hash: files_hash(&ir.files_read)?,
-        compensator_hash,
-        scene: scene_name,
-        seed: args.seed.unwrap_or(scene.seed),
+    let settings = Settings {
+        scene: args.scene.clone().unwrap_or_default(),
         units: args.units.unwrap_or(0),
         runs_per_unit: args.runs_per_unit,
-        duration_s,
-        at_s,
-        taus_s,
+        at_s: times("--at", &args.at)?,
+        taus_s: times("--tau", &args.tau)?,
+        duration_s: args
+            .duration
+            .as_deref()
+            .map(|d| parse_time("--duration", d))
+            .transpose()
+            .map_err(Error::Input)?,
+        seed: args.seed,
         tdot_window_s: args.tdot_window,
-        version: env!("CARGO_PKG_VERSION").into(),
     };
-    Setup::new(ir.model(), ir.spread(), compensator, scene, identity).map_err(Error::Input)
+    campaign::setup(spec_path, &checked, compensator.as_ref(), &settings)
 }
 
 /// The shard files named by `paths` (folders: their `shard-*.json`, sorted).
