@@ -84,9 +84,9 @@ pub fn taus_of(taus: &Bound<'_, PyAny>) -> PyResult<TauSet> {
             ))),
         };
     }
-    let v: Vec<f64> = taus
-        .extract()
-        .map_err(|_| value_error("taus: expected \"octave\", \"decade\", \"all\" or a sequence of τ in seconds"))?;
+    let v: Vec<f64> = taus.extract().map_err(|_| {
+        value_error("taus: expected \"octave\", \"decade\", \"all\" or a sequence of τ in seconds")
+    })?;
     Ok(TauSet::Seconds(v))
 }
 
@@ -101,7 +101,12 @@ pub fn theta_of(y: RateSlice<'_>, dt: f64) -> Result<Theta, analysis::AnalysisEr
 
 /// Raw estimates at `ms`, in slices of about [`SLICE_S`] with the GIL released, checking
 /// for Ctrl-C between slices. Each τ's sum does not depend on the slicing.
-fn raw_in_slices(py: Python<'_>, theta: &Theta, kind: Kind, ms: &[usize]) -> PyResult<Vec<RawPoint>> {
+fn raw_in_slices(
+    py: Python<'_>,
+    theta: &Theta,
+    kind: Kind,
+    ms: &[usize],
+) -> PyResult<Vec<RawPoint>> {
     let n = theta.len_rate();
     let mut out = Vec::with_capacity(ms.len());
     let mut start = 0;
@@ -130,9 +135,14 @@ pub fn points(
     ci: f64,
 ) -> PyResult<Vec<AllanPoint>> {
     if !(ci > 0.0 && ci < 1.0) {
-        return Err(value_error(format!("ci must lie strictly between 0 and 1, got {ci}")));
+        return Err(value_error(format!(
+            "ci must lie strictly between 0 and 1, got {ci}"
+        )));
     }
-    let (theta, e) = match py.detach(|| analysis::normalized(&theta)).map_err(value_error)? {
+    let (theta, e) = match py
+        .detach(|| analysis::normalized(&theta))
+        .map_err(value_error)?
+    {
         Some((t, e)) => (t, e),
         None => (theta, 0),
     };
@@ -150,7 +160,8 @@ pub fn points(
 }
 
 pub fn result(py: Python<'_>, kind: Kind, pts: &[AllanPoint], ci: f64, exact: bool) -> AllanResult {
-    let f = |g: fn(&AllanPoint) -> f64| PyArray1::from_vec(py, pts.iter().map(g).collect()).unbind();
+    let f =
+        |g: fn(&AllanPoint) -> f64| PyArray1::from_vec(py, pts.iter().map(g).collect()).unbind();
     let u = |g: fn(&AllanPoint) -> usize| {
         PyArray1::from_vec(py, pts.iter().map(|p| g(p) as u64).collect()).unbind()
     };
@@ -197,11 +208,15 @@ pub fn allan(
         None => TauSet::Octave,
     };
     if !(rate.is_finite() && rate > 0.0) {
-        return Err(value_error(format!("rate must be a positive sample rate in Hz, got {rate}")));
+        return Err(value_error(format!(
+            "rate must be a positive sample rate in Hz, got {rate}"
+        )));
     }
     let y = rate_input(y, "y")?;
     let samples = y.slice()?;
-    let theta = py.detach(|| theta_of(samples, 1.0 / rate)).map_err(value_error)?;
+    let theta = py
+        .detach(|| theta_of(samples, 1.0 / rate))
+        .map_err(value_error)?;
     let exact = theta.is_exact();
     let pts = points(py, theta, kind, &taus, ci)?;
     Ok(result(py, kind, &pts, ci, exact))

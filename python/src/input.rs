@@ -65,7 +65,10 @@ fn shape_text(shape: &[usize]) -> String {
         [a] => format!("({a},)"),
         s => format!(
             "({})",
-            s.iter().map(usize::to_string).collect::<Vec<_>>().join(", ")
+            s.iter()
+                .map(usize::to_string)
+                .collect::<Vec<_>>()
+                .join(", ")
         ),
     }
 }
@@ -83,7 +86,10 @@ fn typed<'py, T: numpy::Element>(
 fn kind(arr: &Bound<'_, PyAny>) -> PyResult<(char, usize)> {
     let dt = arr.getattr("dtype")?;
     let k: String = dt.getattr("kind")?.extract()?;
-    Ok((k.chars().next().unwrap_or('?'), dt.getattr("itemsize")?.extract()?))
+    Ok((
+        k.chars().next().unwrap_or('?'),
+        dt.getattr("itemsize")?.extract()?,
+    ))
 }
 
 fn not_real(name: &str, arr: &Bound<'_, PyAny>) -> PyErr {

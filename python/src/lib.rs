@@ -10,7 +10,9 @@
 mod allan;
 mod error;
 mod input;
+mod mc;
 mod spec;
+mod steps;
 
 use pyo3::prelude::*;
 
@@ -23,7 +25,17 @@ fn _sagnac(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<spec::Simulator>()?;
     m.add_class::<spec::Compensator>()?;
     m.add_class::<allan::AllanResult>()?;
+    m.add_class::<mc::Shard>()?;
+    m.add_class::<mc::Campaign>()?;
     m.add_function(wrap_pyfunction!(spec::check, m)?)?;
+    m.add_class::<steps::NoiseFit>()?;
+    m.add_class::<steps::Calibration>()?;
+    m.add_function(wrap_pyfunction!(steps::identify, m)?)?;
+    m.add_function(wrap_pyfunction!(steps::calibrate, m)?)?;
+    m.add_function(wrap_pyfunction!(steps::compensate, m)?)?;
+    m.add_function(wrap_pyfunction!(steps::plan, m)?)?;
+    m.add_function(wrap_pyfunction!(mc::mc, m)?)?;
+    m.add_function(wrap_pyfunction!(mc::merge, m)?)?;
     m.add_function(wrap_pyfunction!(allan::allan, m)?)?;
     m.add_function(wrap_pyfunction!(allan::_input_pointer, m)?)?;
     Ok(())

@@ -13,7 +13,7 @@ use sagnac_runtime::scene::{Sample, SceneSim};
 use sagnac_runtime::simulator::{Output, Simulator as RtSimulator};
 
 use crate::error::{diagnostics_list, spec_error, value_error};
-use crate::input::{f64s_or_scalar, F64s};
+use crate::input::{F64s, f64s_or_scalar};
 
 /// Samples simulated between two looks at Ctrl-C (and two GIL releases).
 const CHUNK: usize = 1 << 16;
@@ -78,7 +78,9 @@ pub fn seconds(what: &str, v: &Bound<'_, PyAny>) -> PyResult<f64> {
     }
     let t: f64 = v.extract()?;
     if !(t.is_finite() && t > 0.0) {
-        return Err(value_error(format!("{what} must be a positive time, got {t}")));
+        return Err(value_error(format!(
+            "{what} must be a positive time, got {t}"
+        )));
     }
     Ok(t)
 }
@@ -94,10 +96,15 @@ impl Spec {
     /// relative to (and only inside) `base_dir` (default: the current folder).
     #[staticmethod]
     #[pyo3(signature = (text, name = "<string>", base_dir = None))]
-    fn from_str(py: Python<'_>, text: String, name: &str, base_dir: Option<PathBuf>) -> PyResult<Spec> {
+    fn from_str(
+        py: Python<'_>,
+        text: String,
+        name: &str,
+        base_dir: Option<PathBuf>,
+    ) -> PyResult<Spec> {
         let base = base_dir.unwrap_or_else(|| PathBuf::from("."));
-        let checked = sagnac_compiler::compile_str(name, &text, &base)
-            .map_err(|d| spec_error(py, &d))?;
+        let checked =
+            sagnac_compiler::compile_str(name, &text, &base).map_err(|d| spec_error(py, &d))?;
         Ok(Spec {
             checked,
             path: None,
@@ -214,8 +221,9 @@ impl Spec {
     /// `fill(u, temp)`; Ṫ from a causal window of `tdot_window` 1 s blocks.
     #[pyo3(signature = (dt, tdot_window = 120))]
     fn compensator(&self, dt: f64, tdot_window: usize) -> PyResult<Compensator> {
-        let comp = sagnac_cli::steps::compensation::compensator(&self.checked.ir.model(), dt, tdot_window)
-            .map_err(value_error)?;
+        let comp =
+            sagnac_cli::steps::compensation::compensator(&self.checked.ir.model(), dt, tdot_window)
+                .map_err(value_error)?;
         Ok(Compensator { comp })
     }
 }
@@ -229,7 +237,12 @@ pub struct Simulator {
 fn outputs<'py>(py: Python<'py>, out: &[Output]) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     column(py, &d, "u_v", out.iter().map(|o| o.u_v).collect())?;
-    column(py, &d, "temp_gyro_k", out.iter().map(|o| o.temp_gyro_k).collect())?;
+    column(
+        py,
+        &d,
+        "temp_gyro_k",
+        out.iter().map(|o| o.temp_gyro_k).collect(),
+    )?;
     column(py, &d, "tdot_k_s", out.iter().map(|o| o.tdot_k_s).collect())?;
     d.set_item(
         "saturated",
@@ -262,7 +275,12 @@ fn pair<'py>(
 impl Simulator {
     /// One sample: true rate (rad/s) and ambient temperature (K) in; a dict with u_v,
     /// temp_gyro_k, tdot_k_s, saturated out.
-    fn step<'py>(&mut self, py: Python<'py>, rate_rad_s: f64, temp_ambient_k: f64) -> PyResult<Bound<'py, PyDict>> {
+    fn step<'py>(
+        &mut self,
+        py: Python<'py>,
+        rate_rad_s: f64,
+        temp_ambient_k: f64,
+    ) -> PyResult<Bound<'py, PyDict>> {
         let o = self.sim.step(rate_rad_s, temp_ambient_k);
         let d = PyDict::new(py);
         d.set_item("u_v", o.u_v)?;
@@ -287,8 +305,15 @@ impl Simulator {
         for start in (0..w.len()).step_by(CHUNK) {
             let end = (start + CHUNK).min(w.len());
             let sim = &mut self.sim;
-            py.detach(|| sim.fill_parallel(&w[start..end], &te[start..end], &mut out[start..end], threads))
-                .map_err(|e| value_error(e.to_string()))?;
+            py.detach(|| {
+                sim.fill_parallel(
+                    &w[start..end],
+                    &te[start..end],
+                    &mut out[start..end],
+                    threads,
+                )
+            })
+            .map_err(|e| value_error(e.to_string()))?;
             py.check_signals()?;
         }
         outputs(py, &out)
