@@ -34,6 +34,7 @@ fn _sagnac(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(steps::calibrate, m)?)?;
     m.add_function(wrap_pyfunction!(steps::compensate, m)?)?;
     m.add_function(wrap_pyfunction!(steps::plan, m)?)?;
+    m.add_function(wrap_pyfunction!(steps::compare, m)?)?;
     m.add_function(wrap_pyfunction!(mc::mc, m)?)?;
     m.add_function(wrap_pyfunction!(mc::merge, m)?)?;
     m.add_function(wrap_pyfunction!(allan::allan, m)?)?;

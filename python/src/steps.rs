@@ -322,3 +322,106 @@ pub fn plan(spec: &Spec, scene: &str) -> PyResult<String> {
         Some(Ok(plan)) => Ok(plan.to_string()),
     }
 }
+
+/// Compare a recording with the spec's simulation (`sagnac compare`, the paper's Fig. 3):
+/// the output `u_v` (V) at `rate` Hz against a simulation of `scene` (default: the first
+/// static one) of the same length with `seed` (default: the scene's + 1). Both as rate u/S0
+/// in deg/h: their OADEV at octave τ with `ci` intervals and a verdict per τ. Returns a dict:
+/// tau, dev_recorded, dev_simulated (arrays over the compared τ), inside (bool array),
+/// text (the CLI's table).
+#[pyfunction]
+#[pyo3(signature = (spec, u_v, rate, *, scene = None, seed = None, ci = 0.95))]
+pub fn compare<'py>(
+    py: Python<'py>,
+    spec: &Spec,
+    u_v: &Bound<'py, PyAny>,
+    rate: f64,
+    scene: Option<String>,
+    seed: Option<u64>,
+    ci: f64,
+) -> PyResult<Bound<'py, PyDict>> {
+    use sagnac_cli::steps::comparison::{WINDOWS, simulate_output, table};
+    if !(rate.is_finite() && rate > 0.0) {
+        return Err(value_error(format!(
+            "rate must be a positive sample rate in Hz, got {rate}"
+        )));
+    }
+    if !(ci > 0.0 && ci < 1.0) {
+        return Err(value_error(format!(
+            "ci must lie strictly between 0 and 1, got {ci}"
+        )));
+    }
+    let ir = &spec.checked.ir;
+    let name = match scene {
+        Some(s) => s,
+        None => ir
+            .scenes
+            .iter()
+            .find(|s| matches!(s.rate, sagnac_compiler::ir::RateProfile::Static))
+            .map(|s| s.name.clone())
+            .ok_or_else(|| {
+                value_error(format!(
+                    "{} has no static scene; choose one with scene=",
+                    spec.name
+                ))
+            })?,
+    };
+    let u = f64s(u_v, "u_v")?;
+    let u = u.as_slice()?;
+    let (n, dt) = (u.len(), 1.0 / rate);
+    let duration = n as f64 * dt;
+    let sc = match ir.scene_with_duration(&name, duration) {
+        None => {
+            return Err(spec
+                .scene(&name)
+                .err()
+                .unwrap_or_else(|| value_error("no scene")));
+        }
+        Some(s) => s.map_err(value_error)?,
+    };
+    if ((sc.sample_rate_hz - rate) / rate).abs() > 1e-6 {
+        return Err(value_error(format!(
+            "the recording is sampled at {rate} Hz, scene `{name}` at {} Hz; compare at the same rate",
+            sc.sample_rate_hz
+        )));
+    }
+    let model = ir.model();
+    let seed = seed.unwrap_or(sc.seed.wrapping_add(1));
+    let s0 = model.scale_factor_v_per_rad_s;
+    let deg_h = DEG * 3600.0;
+    let c = py
+        .detach(|| {
+            let mut sim = simulate_output(&model, &sc, seed, duration)?;
+            sim.truncate(n);
+            if sim.len() < n {
+                return Err("the simulation is shorter than the recording".to_string());
+            }
+            let rec: Vec<f64> = u.iter().map(|u| u / s0 * deg_h).collect();
+            let sim: Vec<f64> = sim.iter().map(|u| u / s0 * deg_h).collect();
+            let windows = WINDOWS.map(|(w, _)| w);
+            sagnac_runtime::analysis::compare::compare_rates(&rec, &sim, dt, ci, &windows)
+                .map_err(|e| e.to_string())
+        })
+        .map_err(value_error)?;
+    let d = PyDict::new(py);
+    let v = &c.verdicts;
+    d.set_item(
+        "tau",
+        PyArray1::from_vec(py, v.iter().map(|v| v.a.tau).collect()),
+    )?;
+    d.set_item(
+        "dev_recorded",
+        PyArray1::from_vec(py, v.iter().map(|v| v.a.dev).collect()),
+    )?;
+    d.set_item(
+        "dev_simulated",
+        PyArray1::from_vec(py, v.iter().map(|v| v.b.dev).collect()),
+    )?;
+    d.set_item(
+        "inside",
+        PyArray1::from_vec(py, v.iter().map(|v| v.inside).collect()),
+    )?;
+    d.set_item("seed", seed)?;
+    d.set_item("text", table(&c, ci, ("recorded", "simulated")))?;
+    Ok(d)
+}
