@@ -76,4 +76,6 @@ row() { # label variant reps
 python3 bench/assemble.py "$OUT" BENCHMARKS.md
 # Section 7 (the Monte-Carlo campaign) times the sagnac binary; it appends itself.
 bash bench/mc.sh >&2
+# Section 8 (sagnac.allan against allantools.oadev in one Python process) likewise.
+bash bench/python.sh >&2
 echo "bench: wrote BENCHMARKS.md (sections in $OUT)" >&2

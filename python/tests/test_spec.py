@@ -136,3 +136,40 @@ except KeyboardInterrupt:
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert "interrupted after" in r.stdout, r.stdout + r.stderr
     assert float(r.stdout.split()[-1]) < 10
+
+
+def test_long_calls_release_the_gil(vg910q, rng):
+    """Another Python thread keeps running while simulate and allan work. The measure: the
+    main thread's loop rate during the call against its rate alone (same machine load). With
+    the GIL held it could only run in the switch interval after the call returns (a GIL-holding
+    C call of ~0.5 s gives ≈ 2 % here); released, it runs most of the time."""
+    import threading
+    import time
+
+    def loop_rate(seconds=0.1):
+        n, end = 0, time.perf_counter() + seconds
+        while time.perf_counter() < end:
+            n += 1
+        return n / seconds
+
+    y = rng.normal(size=4_000_000)
+    for call in (lambda: vg910q.simulate("static_day", duration="4h"),
+                 lambda: sagnac.allan(y, 100.0)):
+        alone = loop_rate()
+        started, done = threading.Event(), threading.Event()
+
+        def work():
+            started.set()  # the call follows at once, still holding the GIL
+            call()
+            done.set()
+
+        t = threading.Thread(target=work)
+        t.start()
+        started.wait()
+        n, t0 = 0, time.perf_counter()
+        while not done.is_set():
+            n += 1
+            time.perf_counter()  # the same work per iteration as loop_rate
+        elapsed = time.perf_counter() - t0
+        t.join()
+        assert n / (alone * elapsed) > 0.2, (n, alone, elapsed)
