@@ -55,10 +55,10 @@ with open(out, "w") as f:
             f"numpy {np.__version__}) on the same in-memory float64 array (white noise + random walk + "
             f"offset 10, seed 1; sagnac reads it in place). Wall-clock medians of 5 runs after a warm-up, "
             "the two alternating; CPU = process CPU time (all threads).\n\n")
-    f.write("| N | τ compared | allantools wall s (CPU s) | sagnac.allan wall s (CPU s) | wall ratio (goal ≥ 20×) | max rel. difference |\n")
-    f.write("|---|---|---|---|---|---|\n")
+    f.write("| N | τ compared | allantools wall s (CPU s) | sagnac.allan wall s (CPU s) | wall ratio (goal ≥ 20×) | CPU ratio | max rel. difference |\n")
+    f.write("|---|---|---|---|---|---|---|\n")
     f.write(f"| {n:.0e} | {k} | {med['allantools'][0]:.3g} ({med['allantools'][1]:.3g}) | "
-            f"{med['sagnac'][0]:.3g} ({med['sagnac'][1]:.3g}) | {ratio:.1f}× | {rel:.2e} |\n\n")
+            f"{med['sagnac'][0]:.3g} ({med['sagnac'][1]:.3g}) | {ratio:.1f}× | {med['allantools'][1] / med['sagnac'][1]:.1f}× | {rel:.2e} |\n\n")
     if ratio < 20:
         f.write("Goal missed: allantools 2024.6's `oadev` is vectorised NumPy, one pass over memory per τ, "
                 "so the gain is bounded by what one cache-blocked pass over all τ (§5: the estimator "

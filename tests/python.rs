@@ -59,7 +59,10 @@ fn venv(python: &str, version: &str, target: &Path) -> PathBuf {
     let ready = dir.join(".sagnac-ready");
     if !ready.exists() {
         let _ = std::fs::remove_dir_all(&dir);
-        eprintln!("python: making {} (once per requirements file)", dir.display());
+        eprintln!(
+            "python: making {} (once per requirements file)",
+            dir.display()
+        );
         run(
             "python3 -m venv",
             Command::new(python).args(["-m", "venv"]).arg(&dir),
@@ -81,7 +84,14 @@ fn stage(target: &Path) -> PathBuf {
     run(
         "cargo build -p sagnac-python",
         Command::new(cargo)
-            .args(["build", "--quiet", "--profile", "test", "-p", "sagnac-python"])
+            .args([
+                "build",
+                "--quiet",
+                "--profile",
+                "test",
+                "-p",
+                "sagnac-python",
+            ])
             .current_dir(root()),
     );
     let lib = target.join("debug").join(format!(
@@ -161,7 +171,14 @@ fn the_python_package_passes_its_tests() {
     run(
         "pytest python/tests",
         Command::new(venv.join("bin/python"))
-            .args(["-m", "pytest", "-q", "-p", "no:cacheprovider", "python/tests"])
+            .args([
+                "-m",
+                "pytest",
+                "-q",
+                "-p",
+                "no:cacheprovider",
+                "python/tests",
+            ])
             .args(extra.split_whitespace())
             .env("SAGNAC_BIN", bin)
             .envs(pythonpath.map(|p| ("PYTHONPATH", p)))
