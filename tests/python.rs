@@ -10,8 +10,9 @@
 //! package's Python files and put on PYTHONPATH — a cold maturin build compiles the whole tree
 //! again in another profile, minutes the CI budget does not have. `SAGNAC_PYTHON_WHEEL=1`
 //! builds and installs the real wheel with maturin instead (profile `wheel-test`), which is what
-//! `pip install ./python` does. Without `python3` the test is skipped with a message — but it
-//! fails under `CI=true`, where a skipped suite would hide breakage. `SAGNAC_PYTHON` names
+//! `pip install ./python` does. Without `python3` (or when the venv cannot be made: pip needs
+//! PyPI the first time) the test is skipped with a message — but it fails under `CI=true`,
+//! where a skipped suite would hide breakage. `SAGNAC_PYTHON` names
 //! another interpreter; `SAGNAC_PYTEST_ARGS` adds pytest arguments (e.g. `-k allan`).
 
 use std::path::{Path, PathBuf};
@@ -51,31 +52,53 @@ fn python() -> Option<(String, String)> {
         .then(|| (exe, String::from_utf8_lossy(&out.stdout).trim().to_string()))
 }
 
-/// A venv with python/requirements-test.txt installed, made once per requirements file.
-fn venv(python: &str, version: &str, target: &Path) -> PathBuf {
+/// A venv with python/requirements-test.txt installed, made once per requirements file;
+/// `Err` when it cannot be made (no `venv` module, no network for pip).
+fn venv(python: &str, version: &str, target: &Path) -> Result<PathBuf, String> {
     let req = root().join("python/requirements-test.txt");
     let text = std::fs::read(&req).expect("python/requirements-test.txt");
     let dir = target.join(format!("python-venv-{version}-{:016x}", fnv(&text)));
     let ready = dir.join(".sagnac-ready");
-    if !ready.exists() {
-        let _ = std::fs::remove_dir_all(&dir);
-        eprintln!(
-            "python: making {} (once per requirements file)",
-            dir.display()
-        );
-        run(
-            "python3 -m venv",
-            Command::new(python).args(["-m", "venv"]).arg(&dir),
-        );
-        run(
+    if ready.exists() {
+        return Ok(dir);
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+    eprintln!(
+        "python: making {} (once per requirements file)",
+        dir.display()
+    );
+    let ok = |what: &str, c: &mut Command| match c.status() {
+        Ok(s) if s.success() => Ok(()),
+        Ok(s) => Err(format!("{what} failed ({s})")),
+        Err(e) => Err(format!("{what}: cannot start: {e}")),
+    };
+    let made = ok(
+        "python3 -m venv",
+        Command::new(python).args(["-m", "venv"]).arg(&dir),
+    )
+    .and_then(|()| {
+        ok(
             "pip install -r python/requirements-test.txt",
             Command::new(dir.join("bin/pip"))
                 .args(["install", "--quiet", "--disable-pip-version-check", "-r"])
                 .arg(&req),
-        );
-        std::fs::write(&ready, b"").expect("write the venv stamp");
+        )
+    });
+    if let Err(e) = made {
+        let _ = std::fs::remove_dir_all(&dir);
+        return Err(e);
     }
-    dir
+    std::fs::write(&ready, b"").expect("write the venv stamp");
+    Ok(dir)
+}
+
+/// Outside CI, a missing prerequisite skips the suite with a message; under `CI=true` it fails.
+fn skip_or_fail(why: &str) {
+    assert!(
+        std::env::var("CI").as_deref() != Ok("true"),
+        "{why}: CI must run the Python tests"
+    );
+    eprintln!("SKIPPED: {why}; the Python tests did not run");
 }
 
 /// The package with the test-profile extension module, in `target/python-stage/sagnac`.
@@ -151,15 +174,19 @@ fn install_wheel(venv: &Path, target: &Path) {
 #[test]
 fn the_python_package_passes_its_tests() {
     let Some((python, version)) = python() else {
-        assert!(
-            std::env::var("CI").as_deref() != Ok("true"),
-            "python3 is missing: CI must run the Python tests (install python3 ≥ 3.9 with venv)"
-        );
-        eprintln!("SKIPPED: no python3 on PATH (set SAGNAC_PYTHON); the Python tests did not run");
+        skip_or_fail("no python3 on PATH (install python3 ≥ 3.9 with venv, or set SAGNAC_PYTHON)");
         return;
     };
     let target = target_dir();
-    let venv = venv(&python, &version, &target);
+    let venv = match venv(&python, &version, &target) {
+        Ok(v) => v,
+        Err(e) => {
+            skip_or_fail(&format!(
+                "cannot make the test venv ({e}; pip needs PyPI once)"
+            ));
+            return;
+        }
+    };
     let pythonpath = if std::env::var_os("SAGNAC_PYTHON_WHEEL").is_some() {
         install_wheel(&venv, &target);
         None
