@@ -54,7 +54,10 @@ with open(out, "w") as f:
             f"(allantools {allantools.__version__ if hasattr(allantools, '__version__') else '2024.6'}, "
             f"numpy {np.__version__}) on the same in-memory float64 array (white noise + random walk + "
             f"offset 10, seed 1; sagnac reads it in place). Wall-clock medians of 5 runs after a warm-up, "
-            "the two alternating; CPU = process CPU time (all threads).\n\n")
+            "the two alternating; CPU = process CPU time (all threads). Extension module: "
+            f"`{os.path.relpath(sagnac._sagnac.__file__)}`"
+            + (" (SAGNAC_PYTHONPATH: the test-profile build, opt-level 3 as release).\n\n"
+               if os.environ.get("PYTHONPATH") else " (pip install ./python, release).\n\n"))
     f.write("| N | τ compared | allantools wall s (CPU s) | sagnac.allan wall s (CPU s) | wall ratio (goal ≥ 20×) | CPU ratio | max rel. difference |\n")
     f.write("|---|---|---|---|---|---|---|\n")
     f.write(f"| {n:.0e} | {k} | {med['allantools'][0]:.3g} ({med['allantools'][1]:.3g}) | "
