@@ -193,7 +193,10 @@ pub fn result(py: Python<'_>, kind: Kind, pts: &[AllanPoint], ci: f64, exact: bo
 /// >>> r = sagnac.allan(y, rate=100.0)
 /// >>> r.tau, r.dev, r.dev_lo, r.dev_hi
 #[pyfunction]
-#[pyo3(signature = (y, rate, kind = "oadev", taus = None, ci = ONE_SIGMA))]
+#[pyo3(
+    signature = (y, rate, kind = "oadev", taus = None, ci = ONE_SIGMA),
+    text_signature = "(y, rate, kind='oadev', taus='octave', ci=0.6826894921370859)"
+)]
 pub fn allan(
     py: Python<'_>,
     y: &Bound<'_, PyAny>,
