@@ -74,10 +74,20 @@ pub fn identify(
     Ok(NoiseFit { fit, header })
 }
 
+fn status(t: &sagnac_runtime::analysis::Term) -> &'static str {
+    match t.status {
+        sagnac_runtime::analysis::Status::Identified => "identified",
+        sagnac_runtime::analysis::Status::UpperBound => "upper bound",
+        sagnac_runtime::analysis::Status::NotIdentified => "not identified",
+    }
+}
+
 #[pymethods]
 impl NoiseFit {
     /// The terms in engineering units: {"Q": {"value", "std_err", "ci95", "unit",
-    /// "identified"}, "N": …} (Q arcsec, N deg/sqrt(h), B deg/h, K deg/h/sqrt(h), R deg/h^2).
+    /// "identified", "status"}, "N": …} (Q arcsec, N deg/sqrt(h), B deg/h, K deg/h/sqrt(h),
+    /// R deg/h^2); status is "identified", "upper bound" (ci95[1] is the bound) or
+    /// "not identified".
     #[getter]
     fn terms<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         use sagnac_cli::steps::noise::{UNITS_ASCII, rows};
@@ -88,10 +98,45 @@ impl NoiseFit {
             x.set_item("std_err", t.std_err.map(|v| v * k))?;
             x.set_item("ci95", (t.ci95.0 * k, t.ci95.1 * k))?;
             x.set_item("unit", unit)?;
-            x.set_item("identified", t.identified)?;
+            x.set_item("identified", t.identified())?;
+            x.set_item("status", status(&t))?;
             d.set_item(name, x)?;
         }
         Ok(d)
+    }
+
+    /// The Gauss–Markov terms: [{"sigma", "std_err", "ci95", "unit": "deg/h", "tc_s",
+    /// "tc_ci95_s", "status"}], by increasing correlation time.
+    #[getter]
+    fn gauss_markov<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
+        self.fit
+            .gm
+            .iter()
+            .map(|g| {
+                let x = PyDict::new(py);
+                let t = g.sigma;
+                x.set_item("sigma", t.value * 3600.0)?;
+                x.set_item("std_err", t.std_err.map(|v| v * 3600.0))?;
+                x.set_item("ci95", (t.ci95.0 * 3600.0, t.ci95.1 * 3600.0))?;
+                x.set_item("unit", "deg/h")?;
+                x.set_item("tc_s", g.tc)?;
+                x.set_item("tc_ci95_s", g.tc_ci95)?;
+                x.set_item("status", status(&t))?;
+                Ok(x)
+            })
+            .collect()
+    }
+
+    /// P(χ² ≥ observed) of the fit; below 0.01 the fit is poor.
+    #[getter]
+    fn p_value(&self) -> f64 {
+        self.fit.p_value
+    }
+
+    /// Is the fit poor (p < 0.01: standard errors inflated, `to_yaml` still allowed)?
+    #[getter]
+    fn poor_fit(&self) -> bool {
+        self.fit.poor_fit.is_some()
     }
 
     /// The smallest deviation of the fitted curve, deg/h, and its τ, s.
