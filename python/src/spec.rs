@@ -152,8 +152,9 @@ impl Spec {
         self.checked.ir.to_string()
     }
 
-    /// Simulate `scene` with the reference model: a dict of 1-D arrays, the columns of
-    /// `sagnac sim` (t_s, rate_true_dps, temp_ambient_c, temp_gyro_c, u_v, saturated).
+    /// Simulate `scene` with the spec's whole reference model (as `sagnac sim --full`; the
+    /// CLI's default runs the scene's plan): a dict of 1-D arrays, the columns of `sagnac sim`
+    /// (t_s, rate_true_dps, temp_ambient_c, temp_gyro_c, u_v, saturated).
     ///
     /// `seed` defaults to the scene's; `duration` (seconds, or a string such as "2h") to
     /// the scene's. The GIL is released while simulating; Ctrl-C stops it.

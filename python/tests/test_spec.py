@@ -63,7 +63,7 @@ def test_simulate_equals_sagnac_sim(vg910q, tmp_path, repo, sagnac_bin):
     out = tmp_path / "sim.npy"
     subprocess.run(
         [sagnac_bin, "sim", str(repo / "spec/vg910q.yaml"), "--scene", "static_day",
-         "--seed", "5", "--duration", "30s", "--out", str(out)],
+         "--seed", "5", "--duration", "30s", "--full", "--out", str(out)],
         check=True,
     )
     cli = np.load(out)
