@@ -5,6 +5,7 @@
 //! - [`kernel`] (`no_std`): polynomials, thermal lag, GM sections, Ṫ estimator, output chain,
 //!   compensator and the exact Allan variances of the generators. Every transcendental
 //!   function goes through `libm`, so results do not depend on the platform's math library.
+//! - `imu` (feature `std`): the gyro and accelerometer triads, their simulator and calibration.
 //! - [`model`] (feature `std`): the checked gyro model and scenes as plain data, profiles, and
 //!   the parameter validation the simulator and the compiler share.
 //! - `sim` (feature `sim`): random streams, noise generators, the simulator, the scene driver.
@@ -19,6 +20,8 @@
 extern crate std;
 
 pub mod kernel;
+#[cfg(feature = "std")]
+pub mod imu;
 #[cfg(feature = "std")]
 pub mod model;
 #[cfg(feature = "sim")]

@@ -8,6 +8,7 @@ pub mod compensator;
 pub mod digital;
 mod error;
 pub mod gm;
+pub mod imu;
 pub mod lag;
 pub mod noise_gains;
 pub mod output;
@@ -15,5 +16,6 @@ pub mod poly;
 pub mod tdot;
 pub mod theory;
 pub mod thermal;
+pub mod triad;
 
 pub use error::KernelError;
