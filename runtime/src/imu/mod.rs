@@ -7,8 +7,10 @@
 //! place of rad/s (VRW in m/s/√s where the gyro has ARW in rad/√s, and so on): the runtime
 //! is unit-agnostic, the compiler checks the dimensions.
 
+/// Calibration of the axis terms (feature `analysis`).
 #[cfg(feature = "analysis")]
 pub mod calibrate;
+/// The simulator (feature `sim`).
 #[cfg(feature = "sim")]
 pub mod sim;
 
@@ -86,4 +88,4 @@ fn ideal_accels(dt: f64) -> Result<[Compensator; 3], KernelError> {
 }
 
 #[cfg(all(test, feature = "sim"))]
-mod tests;
+pub(crate) mod tests;
