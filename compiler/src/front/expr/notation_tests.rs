@@ -83,7 +83,11 @@ fn datasheet_units() {
     // g = 9.80665 m/s² exactly; a g-sensitivity is rate per acceleration.
     same("1 g", "9.80665 m/s^2");
     same("1 deg/h/g", "1 deg/h/(9.80665 m/s^2)");
-    assert!(parse_value("1 mg").is_err(), "no prefix on g");
+    // Accelerometer datasheets' milli-g and micro-g are units of their own; `g` takes no prefix.
+    same("1 mg", "9.80665e-3 m/s^2");
+    same("25 µg/√Hz", "25e-6 g/sqrt(Hz)");
+    same("25 ug/rtHz", "25e-6 g/sqrt(Hz)");
+    assert!(parse_value("1 kg").is_err(), "no prefix on g");
 }
 
 #[test]

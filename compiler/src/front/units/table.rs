@@ -84,7 +84,7 @@ pub(super) const fn def(
 pub(super) const PI: f64 = std::f64::consts::PI;
 
 /// The unit table, in canonical print order.
-pub static UNITS: [UnitDef; 19] = [
+pub static UNITS: [UnitDef; 21] = [
     def("rad", 1.0, Dimension::ANGLE, true),
     // Prefixed on datasheets: `mdeg`, `µdeg`.
     def("deg", PI / 180.0, Dimension::ANGLE, true),
@@ -115,11 +115,21 @@ pub static UNITS: [UnitDef; 19] = [
     def("m", 1.0, Dimension::LENGTH, true),
     // Standard gravity (exact by definition, CGPM 1901); no prefixes: `mg` would read as milligram.
     def("g", 9.806_65, Dimension::ACCELERATION, false),
+    // The accelerometer datasheet's milli-g and micro-g (there is no mass here to confuse
+    // them with), as their own units so `g` itself stays unprefixed (`kg`, `Mg` are errors).
+    def("mg", 9.806_65e-3, Dimension::ACCELERATION, false),
+    def("µg", 9.806_65e-6, Dimension::ACCELERATION, false),
 ];
 
 /// Alternative spellings users write, mapped to the canonical symbol.
-pub(super) const ALIASES: [(&str, &str); 4] =
-    [("°", "deg"), ("°C", "degC"), ("sec", "s"), ("hr", "h")];
+pub(super) const ALIASES: [(&str, &str); 6] = [
+    ("°", "deg"),
+    ("°C", "degC"),
+    ("sec", "s"),
+    ("hr", "h"),
+    ("ug", "µg"),
+    ("μg", "µg"),
+];
 
 /// A unit atom: a table entry with an optional prefix, e.g. `mV`, `kHz`, `deg`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]

@@ -58,10 +58,14 @@ fn lookup_prefixes_and_aliases() {
     assert_eq!(f("°"), Ok(PI / 180.0));
     assert_eq!(Atom::lookup("°C").map(|a| a.is_affine()), Ok(true));
     assert_eq!(Atom::lookup("µV").map(|a| a.symbol()), Ok("µV".to_string()));
-    // Prefixes only on SI-style units, deg and dps (`mdeg`, `mdps`); not on g (milligram?).
+    // Prefixes only on SI-style units, deg and dps (`mdeg`, `mdps`); not on g, which has
+    // its datasheet's own `mg` and `µg` (= `ug`, Greek `μg`) instead.
     assert_eq!(f("mdeg"), Ok(1e-3 * PI / 180.0));
     assert_eq!(f("mdps"), Ok(1e-3 * PI / 180.0));
-    assert!(Atom::lookup("mg").is_err());
+    assert_eq!(f("mg"), Ok(9.806_65e-3));
+    assert_eq!(f("ug"), Ok(9.806_65e-6));
+    assert_eq!(f("μg"), Ok(9.806_65e-6));
+    assert!(Atom::lookup("kg").is_err());
     assert!(Atom::lookup("kh").is_err());
     assert!(Atom::lookup("mdegC").is_err());
 }
