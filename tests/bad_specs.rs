@@ -96,6 +96,10 @@ const CASES: &[Case] = &[
     err("missing_csv", &["12:19"]),
     // unit-to-unit spread: dimension, nominal term, sign, thermal section
     err("spread_problems", &["11:10", "12:10", "13:13", "14:11"]),
+    // IMU triads: axes, vector and matrix forms, dimensions, limits, per-axis overrides
+    err("imu_axes", &["6:9"]),
+    err("imu_problems", &["10:11", "11:34", "11:52", "12:44", "13:17", "15:7", "16:24",
+        "20:35", "22:27", "22:48"]),
     // several errors at once
     err("many_errors", &["7:14", "10:10", "11:5", "13:11", "16:18"]),
     // warnings only
@@ -255,6 +259,8 @@ corpus!(
     bad_csv,
     missing_csv,
     spread_problems,
+    imu_axes,
+    imu_problems,
     many_errors,
     warn_undersampled_filter,
     warn_datasheet_arw,

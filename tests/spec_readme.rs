@@ -126,6 +126,11 @@ scenes:
     sample_rate: 1 Hz
     duration: 1 h
     rate: {csv: {file: profiles/turntable.csv, unit: deg/s, zz_unknown: 1}}
+imu:
+  axes: [x, y, z]
+  zz_unknown: 1
+  gyro: {zz_unknown: 1}
+  accel: {range: 10 g, zz_unknown: 1, noise: {zz_unknown: 1}, turn_on: {zz_unknown: 1}}
 "#;
 
 #[test]

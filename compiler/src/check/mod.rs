@@ -8,6 +8,8 @@ mod csv;
 mod datasheet;
 #[cfg(test)]
 mod datasheet_tests;
+mod imu;
+mod imu_terms;
 mod output;
 mod reader;
 mod rules;
@@ -90,6 +92,7 @@ const TOP_KEYS: &[&str] = &[
     "datasheet",
     "model",
     "scenes",
+    "imu",
 ];
 
 fn check_root(ctx: &mut Ctx, root: &Node, base_dir: &Path) -> Option<Ir> {
@@ -138,8 +141,19 @@ fn check_root(ctx: &mut Ctx, root: &Node, base_dir: &Path) -> Option<Ir> {
         }
         (None, _) => Some((Vec::new(), Vec::new())),
     };
-    let (version, gyro, datasheet, model, (scenes, csvs)) =
-        (version?, gyro?, datasheet?, model?, scenes?);
+    let imu = match top.opt("imu") {
+        Some(n) => {
+            let shared = imu::Shared {
+                model_node: top.opt("model").map(|m| (m, top.key_span("model"))),
+                model: model.as_ref(),
+                datasheet: datasheet.as_ref(),
+            };
+            imu::check_imu(ctx, n, top.key_span("imu"), &shared).map(Some)
+        }
+        None => Some(None),
+    };
+    let (version, gyro, datasheet, model, (scenes, csvs), imu) =
+        (version?, gyro?, datasheet?, model?, scenes?, imu?);
     let mut files_read = vec![std::path::PathBuf::from(&ctx.file)];
     files_read.extend(csvs);
     let ir = Ir {
@@ -151,6 +165,7 @@ fn check_root(ctx: &mut Ctx, root: &Node, base_dir: &Path) -> Option<Ir> {
         datasheet,
         model,
         scenes,
+        imu,
     };
     rules::cross_check(ctx, &ir);
     if !ctx.diags.has_errors() {

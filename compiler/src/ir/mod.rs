@@ -5,6 +5,7 @@
 //! value with full (shortest round-trip) precision, then `# <source text>`.
 
 mod display;
+pub mod imu;
 pub(crate) mod lower;
 
 use std::ops::Range;
@@ -93,6 +94,8 @@ pub struct Ir {
     pub model: Model,
     /// The built-in scenes, in file order.
     pub scenes: Vec<Scene>,
+    /// The `imu:` section (three gyros, optionally three accelerometers); `None`: one gyro.
+    pub imu: Option<imu::Imu>,
 }
 
 /// The maker's figures. `range` and `scale_factor` are required (they set the output

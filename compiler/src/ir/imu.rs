@@ -1,0 +1,134 @@
+//! The checked `imu:` section (SI) and its lowering to the runtime's [`ImuModel`].
+//!
+//! Each axis has a whole single-axis [`Model`]: the gyros the spec's `model:` with the
+//! axis's `per_axis` overrides merged in, the accelerometers `imu.accel` likewise. The triad
+//! terms (fixed biases, scale factors, misalignment, cross-axis, g- and g²-sensitivity) couple
+//! the axes ([`sagnac_runtime::kernel::triad`]).
+
+use std::ops::Range;
+
+use sagnac_runtime::imu::{ImuModel, Triad};
+use sagnac_runtime::kernel::triad::TriadTerms;
+
+use crate::ir::{Ir, Model, Quantity};
+
+/// A 3×3 matrix of SI values, row i = axis i.
+pub type Mat3 = [[f64; 3]; 3];
+
+/// The `imu:` section.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Imu {
+    /// The body axes' names, in order (`[x, y, z]`).
+    pub axes: [String; 3],
+    /// The gyro triad.
+    pub gyro: GyroTriad,
+    /// The accelerometer triad, if the spec has one.
+    pub accel: Option<AccelTriad>,
+    /// The `imu` key.
+    pub span: Range<usize>,
+}
+
+/// The fixed terms that couple a triad's axes (SI; zero where the spec says nothing).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct AxisTerms {
+    /// Fixed bias per axis (rad/s or m/s²).
+    pub bias: [f64; 3],
+    /// Fixed scale-factor error per axis (ratio).
+    pub scale_factor: [f64; 3],
+    /// Misalignment, rad: `[i][j]` tilts axis i toward axis j; zero diagonal.
+    pub misalignment: Mat3,
+    /// Cross-axis sensitivity (ratio), zero diagonal.
+    pub cross_axis: Mat3,
+    /// g-sensitivity, rad/s per m/s² (gyros only).
+    pub g_sensitivity: Mat3,
+    /// g²-sensitivity, rad/s per (m/s²)² (gyros only).
+    pub g2_sensitivity: Mat3,
+}
+
+impl AxisTerms {
+    /// The runtime's form: K = I + diag(s) + M + C.
+    pub fn lower(&self) -> TriadTerms {
+        TriadTerms {
+            bias: self.bias,
+            sensitivity: TriadTerms::sensitivity_from(
+                self.scale_factor,
+                &self.misalignment,
+                &self.cross_axis,
+            ),
+            g: self.g_sensitivity,
+            g2: self.g2_sensitivity,
+        }
+    }
+}
+
+/// The gyro triad: each axis's model and the coupling terms.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GyroTriad {
+    /// Each axis's model (`model:` with the axis's overrides).
+    pub models: [Model; 3],
+    /// The coupling terms.
+    pub terms: AxisTerms,
+}
+
+/// The accelerometer triad.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AccelTriad {
+    /// ± measured specific force, m/s².
+    pub range: Quantity,
+    /// Nominal scale factor S0 (V or counts per m/s²); 1 when absent (output in m/s²).
+    pub scale_factor: Quantity,
+    /// Each axis's model: VRW in `noise.arw` (m/s/√s), bias instability in m/s², acceleration
+    /// random walk in `noise.rrw` (m/s²/√s), turn-on bias in m/s².
+    pub models: [Model; 3],
+    /// The coupling terms (no g-sensitivity).
+    pub terms: AxisTerms,
+}
+
+impl Ir {
+    /// The IMU in SI as the runtime's simulator and compensator take it; `None` for a
+    /// single-gyro spec.
+    pub fn imu_model(&self) -> Option<ImuModel> {
+        let imu = self.imu.as_ref()?;
+        let axis = |m: &Model, name: String, ds: Option<(&Quantity, &Quantity)>| {
+            let mut ir = Ir {
+                scenes: Vec::new(),
+                imu: None,
+                model: m.clone(),
+                gyro: name,
+                ..self.clone()
+            };
+            if let Some((range, sf)) = ds {
+                ir.datasheet.range = range.clone();
+                ir.datasheet.scale_factor = sf.clone();
+            }
+            ir.model()
+        };
+        let names = &imu.axes;
+        let gyro = Triad {
+            axes: [0, 1, 2].map(|i| {
+                axis(
+                    &imu.gyro.models[i],
+                    format!("{} gyro {}", self.gyro, names[i]),
+                    None,
+                )
+            }),
+            terms: imu.gyro.terms.lower(),
+        };
+        let accel = imu.accel.as_ref().map(|a| Triad {
+            axes: [0, 1, 2].map(|i| {
+                axis(
+                    &a.models[i],
+                    format!("{} accel {}", self.gyro, names[i]),
+                    Some((&a.range, &a.scale_factor)),
+                )
+            }),
+            terms: a.terms.lower(),
+        });
+        Some(ImuModel {
+            name: self.gyro.clone(),
+            axes: names.clone(),
+            gyro,
+            accel,
+        })
+    }
+}
