@@ -1,0 +1,253 @@
+//! spec/imu_triad.yaml end to end: the spec lowers to the terms it states, a simulated
+//! 12-position + rate-table run calibrates back to them, and six static attitudes show the
+//! stated g-sensitivity.
+
+use std::path::Path;
+
+use sagnac_runtime::imu::ImuModel;
+use sagnac_runtime::imu::calibrate::{self, Dwell, Options, TriadFit};
+use sagnac_runtime::imu::sim::ImuSimulator;
+use sagnac_runtime::kernel::triad::{TriadInverse, TriadTerms, Vec3};
+
+const G: f64 = 9.806_65;
+const DEG_H: f64 = std::f64::consts::PI / 180.0 / 3600.0;
+const DT: f64 = 0.01;
+/// Samples per dwell (100 s at 100 Hz).
+const DWELL: usize = 10_000;
+/// Blocks per dwell for the run's own standard error of a dwell mean.
+const BLOCKS: usize = 10;
+
+fn model() -> ImuModel {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../spec/imu_triad.yaml");
+    let checked =
+        sagnac_compiler::compile_file(&path).unwrap_or_else(|d| panic!("{}", d.render_plain()));
+    assert!(
+        checked.warnings.is_empty(),
+        "{}",
+        checked.warnings.render_plain()
+    );
+    checked.ir.imu_model().expect("an imu: section")
+}
+
+/// One dwell's mean indicated outputs (the single-axis compensators' outputs, axis terms
+/// left in) and the standard error of the gyro means from `BLOCKS` block means.
+struct Run {
+    dwells: Vec<Dwell>,
+    gyro_se: Vec<Vec3>,
+    turn_on: [(f64, f64); 6],
+}
+
+fn run(model: &ImuModel, seed: u64, inputs: &[(Vec3, Vec3)]) -> Run {
+    let mut sim = ImuSimulator::new(model, seed, DT).unwrap();
+    let mut ideal = model.clone();
+    ideal.gyro.terms = TriadTerms::IDEAL;
+    ideal.accel.as_mut().unwrap().terms = TriadTerms::IDEAL;
+    let mut comp = ideal.compensator(DT).unwrap();
+    let mut dwells = Vec::new();
+    let mut gyro_se = Vec::new();
+    for &(w, f) in inputs {
+        let mut blocks = vec![[0.0; 3]; BLOCKS];
+        let mut accel = [0.0; 3];
+        for k in 0..DWELL {
+            let o = sim.step(&w, &f, 298.15);
+            let a = o.accel.unwrap();
+            let e = comp.compensate(
+                &o.gyro.map(|x| x.u_v),
+                &o.gyro.map(|x| x.temp_gyro_k),
+                &a.map(|x| x.u_v),
+                &a.map(|x| x.temp_gyro_k),
+            );
+            for i in 0..3 {
+                blocks[k * BLOCKS / DWELL][i] += e.rate_rad_s[i] * BLOCKS as f64 / DWELL as f64;
+                accel[i] += e.specific_force_m_s2[i] / DWELL as f64;
+            }
+        }
+        let mean = [0, 1, 2].map(|i| blocks.iter().map(|b| b[i]).sum::<f64>() / BLOCKS as f64);
+        let se = [0, 1, 2].map(|i| {
+            let ss: f64 = blocks.iter().map(|b| (b[i] - mean[i]).powi(2)).sum();
+            (ss / (BLOCKS - 1) as f64 / BLOCKS as f64).sqrt()
+        });
+        dwells.push(Dwell {
+            rate_rad_s: w,
+            specific_force_m_s2: f,
+            gyro: mean,
+            accel,
+        });
+        gyro_se.push(se);
+    }
+    Run {
+        dwells,
+        gyro_se,
+        turn_on: sim.turn_on(),
+    }
+}
+
+/// The terms a one-run calibration sees: each axis's turn-on scale-factor draw multiplies
+/// its row, its turn-on bias adds to its bias (u/S0 = (1 + δS)·y + b_on + n).
+fn effective(t: &TriadTerms, turn_on: &[(f64, f64)]) -> TriadTerms {
+    let mut e = *t;
+    for (i, &(b_on, ds)) in turn_on.iter().enumerate() {
+        let s = 1.0 + ds;
+        e.bias[i] = s * t.bias[i] + b_on;
+        for j in 0..3 {
+            e.sensitivity[i][j] *= s;
+            e.g[i][j] *= s;
+            e.g2[i][j] *= s;
+        }
+    }
+    e
+}
+
+/// The largest |estimate − truth| / SE over the misalignment, scale-factor and g-sensitivity
+/// coefficients of a triad. Not the biases: one run's bias holds that run's bias-instability
+/// drift (a 0.05 mg flicker floor against a 2 µg white-noise SE for the accelerometers),
+/// common to every dwell, which the dwell scatter behind the SE cannot see.
+fn worst_z(fit: &TriadFit, truth: &TriadTerms, with_g: bool) -> (f64, String) {
+    let mut worst = (0.0, String::new());
+    let mut see = |name: String, est: f64, se: f64, t: f64| {
+        let z = (est - t).abs() / se;
+        if z > worst.0 {
+            worst = (z, name);
+        }
+    };
+    for i in 0..3 {
+        for j in 0..3 {
+            let (k, ks) = (fit.terms.sensitivity[i][j], fit.std_err.sensitivity[i][j]);
+            see(format!("K{i}{j}"), k, ks, truth.sensitivity[i][j]);
+            if with_g {
+                see(
+                    format!("G{i}{j}"),
+                    fit.terms.g[i][j],
+                    fit.std_err.g[i][j],
+                    truth.g[i][j],
+                );
+            }
+        }
+    }
+    worst
+}
+
+#[test]
+fn the_spec_lowers_to_the_terms_it_states() {
+    let m = model();
+    assert_eq!(m.axes, ["x", "y", "z"].map(String::from));
+    let g = &m.gyro.terms;
+    assert!((g.sensitivity[0][0] - (1.0 + 120e-6)).abs() < 1e-15);
+    assert!((g.sensitivity[0][1] - 0.3e-3).abs() < 1e-15);
+    assert!((g.g[0][0] - DEG_H / G).abs() < 1e-20);
+    assert!((g.bias[1] + 0.8 * DEG_H).abs() < 1e-18);
+    // per_axis: z has its own turn-on bias, x and y the shared one.
+    assert!((m.gyro.axes[2].turn_on.bias_rad_s - 0.8 * DEG_H).abs() < 1e-18);
+    assert!((m.gyro.axes[0].turn_on.bias_rad_s - 0.5 * DEG_H).abs() < 1e-18);
+    let a = &m.accel.as_ref().unwrap().terms;
+    // Accelerometer K: misalignment xy plus cross-axis yx, 1 g = 9.80665 m/s².
+    assert!((a.sensitivity[0][1] - 0.5e-3).abs() < 1e-15);
+    assert!((a.sensitivity[1][0] - 0.1e-2).abs() < 1e-15);
+    assert!((a.bias[0] - 2e-3 * G).abs() < 1e-15);
+    assert!(
+        (m.accel.as_ref().unwrap().axes[0].noise.arw_rad_per_sqrt_s - 0.12e-3 * G).abs() < 1e-15
+    );
+}
+
+#[test]
+fn a_12_position_and_rate_table_run_calibrates_back_to_the_spec() {
+    let m = model();
+    let inputs = calibrate::standard_dwells(G, 1.0);
+    let r = run(&m, 1, &inputs);
+    let cal = calibrate::calibrate(&r.dwells, Options::default()).unwrap();
+    // Each |error|/SE is about t(dof) distributed (dof = 24 − 7 for a gyro axis); 3 SE is the
+    // issue's bound (two-sided coverage 99.2 % per coefficient at 17 dof).
+    let gyro_truth = effective(&m.gyro.terms, &r.turn_on[..3]);
+    let (z, name) = worst_z(&cal.gyro, &gyro_truth, true);
+    eprintln!("gyro: worst {name} at {z:.2} SE");
+    assert!(z < 3.0, "gyro {name}: {z:.2} SE from the truth");
+    let accel_truth = effective(&m.accel.as_ref().unwrap().terms, &r.turn_on[3..]);
+    let (z, name) = worst_z(&cal.accel, &accel_truth, false);
+    eprintln!("accel: worst {name} at {z:.2} SE");
+    assert!(z < 3.0, "accel {name}: {z:.2} SE from the truth");
+
+    // Residual on an independent run, turn-on draws off (a one-run calibration cannot know
+    // the next run's): compensated dwell means against the true rate, versus the noise floor
+    // (the same run's dwell means against the true indicated values), both less their run
+    // mean — the slow part of the bias instability (the GM sections of 10³…10⁴ s) moves a
+    // run's bias by ~0.2 deg/h from run to run, which no calibration of another run can know.
+    // For white noise the ratio is √(1 + p/n) ≈ 1.14 (p = 7 terms, n = 24 dwells); 2 is the
+    // issue's bound.
+    let mut quiet = m.clone();
+    for a in quiet
+        .gyro
+        .axes
+        .iter_mut()
+        .chain(quiet.accel.as_mut().unwrap().axes.iter_mut())
+    {
+        a.turn_on = Default::default();
+    }
+    let fit = calibrate::calibrate(&run(&quiet, 2, &inputs).dwells, Options::default()).unwrap();
+    let check = run(&quiet, 3, &inputs);
+    let gyro = TriadInverse::new(fit.gyro.terms).unwrap();
+    let accel = TriadInverse::new(fit.accel.terms).unwrap();
+    let (mut resid, mut floor) = (Vec::new(), Vec::new());
+    for d in &check.dwells {
+        let f = accel.input(&d.accel, &[0.0; 3]);
+        let w = gyro.input(&d.gyro, &f);
+        let y = quiet
+            .gyro
+            .terms
+            .indicated(&d.rate_rad_s, &d.specific_force_m_s2);
+        resid.push([0, 1, 2].map(|i| w[i] - d.rate_rad_s[i]));
+        floor.push([0, 1, 2].map(|i| d.gyro[i] - y[i]));
+    }
+    for i in 0..3 {
+        let (r, f) = (spread(&resid, i), spread(&floor, i));
+        eprintln!("axis {i}: residual / floor = {:.3}", r / f);
+        assert!(
+            r < 2.0 * f,
+            "axis {i}: residual {:.4} deg/h, floor {:.4} deg/h",
+            r / DEG_H,
+            f / DEG_H
+        );
+    }
+}
+
+/// The RMS about their mean of component `i` of `v`.
+fn spread(v: &[Vec3], i: usize) -> f64 {
+    let n = v.len() as f64;
+    let mean = v.iter().map(|x| x[i]).sum::<f64>() / n;
+    (v.iter().map(|x| (x[i] - mean).powi(2)).sum::<f64>() / n).sqrt()
+}
+
+#[test]
+fn six_static_attitudes_show_the_stated_g_sensitivity() {
+    let m = model();
+    // ±x, ±y, ±z up: the first six positions of the standard test.
+    let inputs: Vec<_> = calibrate::standard_dwells(G, 0.0)
+        .into_iter()
+        .take(6)
+        .collect();
+    let r = run(&m, 4, &inputs);
+    let truth = effective(&m.gyro.terms, &r.turn_on[..3]);
+    for k in 0..3 {
+        let (up, down) = (2 * k, 2 * k + 1);
+        for i in 0..3 {
+            // (ȳ(+k) − ȳ(−k)) / 2g = (1 + δS)·G_ik; its SE from the run's own block means.
+            let est = (r.dwells[up].gyro[i] - r.dwells[down].gyro[i]) / (2.0 * G);
+            let se = (r.gyro_se[up][i].powi(2) + r.gyro_se[down][i].powi(2)).sqrt() / (2.0 * G);
+            // 3 SE: t(9 dof per block estimate) two-sided coverage ≈ 98.5 %.
+            let z = (est - truth.g[i][k]).abs() / se;
+            assert!(
+                z < 3.0,
+                "G[{i}][{k}]: {:.3} vs {:.3} deg/h/g, {z:.2} SE",
+                est * G / DEG_H,
+                truth.g[i][k] * G / DEG_H
+            );
+        }
+    }
+    // The largest stated term (1 deg/h/g on x) stands out of the noise.
+    let est = (r.dwells[0].gyro[0] - r.dwells[1].gyro[0]) / (2.0 * G);
+    let se = (r.gyro_se[0][0].powi(2) + r.gyro_se[1][0].powi(2)).sqrt() / (2.0 * G);
+    assert!(
+        est / se > 3.0,
+        "G_xx = {:.3} deg/h/g is not resolved",
+        est * G / DEG_H
+    );
+}
