@@ -19,9 +19,9 @@
 #[cfg(feature = "std")]
 extern crate std;
 
-pub mod kernel;
 #[cfg(feature = "std")]
 pub mod imu;
+pub mod kernel;
 #[cfg(feature = "std")]
 pub mod model;
 #[cfg(feature = "sim")]

@@ -26,7 +26,8 @@ pub(super) struct Term {
 /// One entry: dimension, sign, then |v| ≤ limit.
 fn entry(ctx: &mut Ctx, node: &Node, path: &str, t: &Term) -> Option<f64> {
     let q = quantity(ctx, node, path, &t.ex)?;
-    if !(q.si.abs() <= t.limit) {
+    // `quantity` has checked that the value is finite.
+    if q.si.abs() > t.limit {
         ctx.error(
             node.span.clone(),
             format!(

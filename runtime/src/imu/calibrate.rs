@@ -17,9 +17,9 @@
 //! the bias: a G2 fit is refused as inseparable unless the data include other |f| (a
 //! centrifuge). That refusal is the point of the condition check below.
 
+use std::format;
 use std::string::String;
 use std::vec::Vec;
-use std::format;
 
 use crate::calibrate::CalibError;
 use crate::kernel::triad::{Mat3, TriadTerms, Vec3};
@@ -134,7 +134,15 @@ fn empty_fit() -> TriadFit {
 }
 
 /// Row i of a fit from its coefficient vector `[K_i·, b_i, G_i·, G2_i·]` (`g_blocks` of G).
-fn set_row(fit: &mut TriadFit, i: usize, x: &[f64], se: &[f64], rms: f64, dof: usize, g_blocks: usize) {
+fn set_row(
+    fit: &mut TriadFit,
+    i: usize,
+    x: &[f64],
+    se: &[f64],
+    rms: f64,
+    dof: usize,
+    g_blocks: usize,
+) {
     let put = |t: &mut TriadTerms, v: &[f64]| {
         t.sensitivity[i].copy_from_slice(&v[0..3]);
         t.bias[i] = v[3];
@@ -163,7 +171,10 @@ fn fit(
             names[0]
         )));
     }
-    if y.iter().chain(cols.iter().flatten()).any(|v| !v.is_finite()) {
+    if y.iter()
+        .chain(cols.iter().flatten())
+        .any(|v| !v.is_finite())
+    {
         return Err(CalibError::Input("a dwell holds a non-finite value".into()));
     }
     let norms: Vec<f64> = cols.iter().map(|c| qr::norm2(c)).collect();
@@ -195,7 +206,9 @@ fn fit(
     let dof = n - p;
     let s2 = qr.rss / dof as f64;
     let x = (0..p).map(|j| xe[j] / norms[j]).collect();
-    let se = (0..p).map(|j| (s2 * gram[j][j]).sqrt() / norms[j]).collect();
+    let se = (0..p)
+        .map(|j| (s2 * gram[j][j]).sqrt() / norms[j])
+        .collect();
     Ok((x, se, (qr.rss / n as f64).sqrt(), dof))
 }
 

@@ -99,10 +99,7 @@ impl ImuSimulator {
     pub fn step(&mut self, omega: &Vec3, f: &Vec3, ambient_k: f64) -> ImuOutput {
         ImuOutput {
             gyro: self.gyro.step(omega, f, ambient_k),
-            accel: self
-                .accel
-                .as_mut()
-                .map(|a| a.step(f, &[0.0; 3], ambient_k)),
+            accel: self.accel.as_mut().map(|a| a.step(f, &[0.0; 3], ambient_k)),
         }
     }
 }

@@ -1,4 +1,6 @@
 //! The triad's round trips: compensate(simulate(ω, f)) = ω.
+// Rows and columns of 3-vectors and 3×3 matrices read clearer by index.
+#![allow(clippy::needless_range_loop)]
 
 use super::*;
 use crate::kernel::triad::{Mat3, Vec3};

@@ -172,6 +172,7 @@ impl ImuInverse {
 }
 
 #[cfg(test)]
+#[allow(clippy::needless_range_loop)] // 3×3 entries read clearer by index
 mod tests {
     use super::*;
 

@@ -1,5 +1,7 @@
 //! The calibration on simulated dwells of a hand-built IMU (the spec-level round trip is in
 //! tests/imu_triad.rs).
+// Rows and columns of 3-vectors and 3×3 matrices read clearer by index.
+#![allow(clippy::needless_range_loop)]
 
 use super::*;
 use crate::imu::sim::ImuSimulator;
