@@ -449,6 +449,22 @@ fn simulator_and_analysis_stay_apart() {
 }
 
 #[test]
+fn imu_simulator_and_imu_calibration_stay_apart() {
+    assert_none(
+        "imu::sim imports analysis",
+        edges_into(
+            "runtime",
+            "imu::sim",
+            &["analysis", "calibrate", "math", "imu::calibrate"],
+        ),
+    );
+    assert_none(
+        "imu::calibrate imports sim",
+        edges_into("runtime", "imu::calibrate", &["sim", "imu::sim"]),
+    );
+}
+
+#[test]
 fn cli_commands_never_import_each_other() {
     let g = graph(&root().join("cli/src"));
     let mut bad = Vec::new();

@@ -137,6 +137,10 @@ fn coverage_of_three_standard_errors_over_seeds() {
     }
     // Expected rate 0.8 % (t, 17 dof); binomial 99 % bound on 1800 trials: < 1.6 %.
     let rate = out as f64 / total as f64;
+    eprintln!(
+        "{out} of {total} sensitivity coefficients outside 3 SE ({:.2} %)",
+        100.0 * rate
+    );
     assert!(rate < 0.016, "{out} of {total} outside 3 SE");
 }
 
