@@ -251,3 +251,37 @@ fn six_static_attitudes_show_the_stated_g_sensitivity() {
         est * G / DEG_H
     );
 }
+
+#[test]
+fn the_matlab_export_is_pinned() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../spec/imu_triad.yaml");
+    let checked = sagnac_compiler::compile_file(&path).unwrap();
+    let script = sagnac_compiler::export::matlab(&checked.ir);
+    insta::assert_snapshot!("imu_triad_matlab", script);
+    // The CLI prints the same script, and writes it atomically with --out.
+    let out = sagnac_tests::sagnac()
+        .args(["export", "--matlab"])
+        .arg(&path)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    assert_eq!(String::from_utf8(out.stdout).unwrap(), script);
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("imu.m");
+    let st = sagnac_tests::sagnac()
+        .args(["export", "--matlab", "--out"])
+        .arg(&file)
+        .arg(&path)
+        .status()
+        .unwrap();
+    assert_eq!(st.code(), Some(0));
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), script);
+    // Never over an input.
+    let st = sagnac_tests::sagnac()
+        .args(["export", "--matlab", "--out"])
+        .arg(&path)
+        .arg(&path)
+        .status()
+        .unwrap();
+    assert_eq!(st.code(), Some(1));
+}

@@ -27,7 +27,7 @@ use clap::{Parser, Subcommand};
 pub use error::Error;
 
 use commands::{
-    allan, calibrate, check, compare, compensate, demo, gen_crate, identify, mc, plan, sim,
+    allan, calibrate, check, compare, compensate, demo, export, gen_crate, identify, mc, plan, sim,
 };
 
 /// Exit codes: 0 success (warnings may be printed), 1 the input is wrong (a spec error,
@@ -74,6 +74,8 @@ pub enum Command {
     Plan(plan::Args),
     /// A Monte-Carlo campaign over units and runs (all cores, shardable across machines).
     Mc(mc::Args),
+    /// Export the spec for another tool: `--matlab` writes an imuSensor script.
+    Export(export::Args),
 }
 
 /// Run one command.
@@ -90,6 +92,7 @@ pub fn run(command: Command) -> error::Result<()> {
         Command::Demo(a) => demo::run(a),
         Command::Plan(a) => plan::run(a),
         Command::Mc(a) => mc::run(a),
+        Command::Export(a) => export::run(a),
     }
 }
 

@@ -17,6 +17,7 @@ mod front;
 
 pub mod codegen;
 pub mod diag;
+pub mod export;
 pub mod ir;
 pub mod plan;
 #[cfg(feature = "format")]

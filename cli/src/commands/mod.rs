@@ -8,6 +8,7 @@ pub mod check;
 pub mod compare;
 pub mod compensate;
 pub mod demo;
+pub mod export;
 pub mod gen_crate;
 pub mod identify;
 pub mod mc;
