@@ -285,3 +285,50 @@ fn the_matlab_export_is_pinned() {
         .unwrap();
     assert_eq!(st.code(), Some(1));
 }
+
+#[test]
+fn a_calibration_is_written_back_with_standard_errors() {
+    use sagnac_compiler::writeback::{self, imu::triad_cal, imu::triad_edits};
+    let m = model();
+    let r = run(&m, 5, &calibrate::standard_dwells(G, 1.0));
+    let cal = calibrate::calibrate(&r.dwells, Options::default()).unwrap();
+    let (g, gs) = triad_cal(&cal.gyro, true);
+    let (a, as_) = triad_cal(&cal.accel, false);
+    let mut edits = triad_edits("gyro", &g, &gs, "calibrated");
+    edits.extend(triad_edits("accel", &a, &as_, "calibrated"));
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../spec");
+    let src = std::fs::read_to_string(dir.join("imu_triad.yaml")).unwrap();
+    let out = writeback::apply("imu_triad.yaml", &src, &dir, &edits).unwrap();
+    assert!(out.contains("std_err:"), "{out}");
+    // The written spec reads back to the fitted terms (shortest round-trip digits).
+    let back = sagnac_compiler::compile_str("imu_triad.yaml", &out, &dir)
+        .unwrap()
+        .ir
+        .imu_model()
+        .unwrap();
+    for i in 0..3 {
+        for j in 0..3 {
+            let (w, f) = (
+                back.gyro.terms.sensitivity[i][j],
+                cal.gyro.terms.sensitivity[i][j],
+            );
+            assert!((w - f).abs() < 1e-15, "K[{i}][{j}]: {w} vs {f}");
+            let (w, f) = (back.gyro.terms.g[i][j], cal.gyro.terms.g[i][j]);
+            assert!(
+                (w - f).abs() <= 1e-12 * f.abs().max(1e-12),
+                "G[{i}][{j}]: {w} vs {f}"
+            );
+            let (w, f) = (
+                back.accel.as_ref().unwrap().terms.sensitivity[i][j],
+                cal.accel.terms.sensitivity[i][j],
+            );
+            assert!((w - f).abs() < 1e-15, "accel K[{i}][{j}]: {w} vs {f}");
+        }
+        let (w, f) = (back.gyro.terms.bias[i], cal.gyro.terms.bias[i]);
+        assert!((w - f).abs() <= 1e-12 * f.abs(), "b[{i}]: {w} vs {f}");
+    }
+    // The comments and the rest of the file survive.
+    assert!(out.contains("# \"Input rate (max) ±490 °/sec\""));
+    // A replaced block value's key line no longer says ILLUSTRATIVE.
+    assert!(!out.contains("ILLUSTRATIVE, axis toward axis"), "{out}");
+}

@@ -25,6 +25,7 @@ const GYRO_KEYS: &[&str] = &[
     "g_sensitivity",
     "g2_sensitivity",
     "per_axis",
+    "std_err",
 ];
 const ACCEL_KEYS: &[&str] = &[
     "range",
@@ -36,6 +37,7 @@ const ACCEL_KEYS: &[&str] = &[
     "misalignment",
     "cross_axis",
     "per_axis",
+    "std_err",
 ];
 const ACCEL_MODEL_KEYS: &[&str] = &["noise", "turn_on"];
 
@@ -194,7 +196,38 @@ fn axis_terms(
             }
         }
     }
-    (ok && mat_ok).then_some(t)
+    // `std_err:` (written by a triad calibration): 1σ of the fitted terms, checked in the
+    // same forms and units; informational, the model does not use them.
+    let se_ok = match f.get("std_err") {
+        Some((k, n)) if n.kind != Kind::Null => {
+            let keys = [
+                "bias",
+                "scale_factor_error",
+                "misalignment",
+                "g_sensitivity",
+            ];
+            let path = f.child("std_err");
+            Fields::read(ctx, n, &path, k.span.clone(), &keys).is_some_and(|se| {
+                let mut ok = true;
+                for (key, term) in [("bias", bias), ("scale_factor_error", &SF_ERROR)] {
+                    if let Some(n) = se.opt(key) {
+                        ok &= vector(ctx, n, &se.child(key), axes, term).is_some();
+                    }
+                }
+                for (key, term, zero) in [
+                    ("misalignment", &MISALIGNMENT, true),
+                    ("g_sensitivity", &G_SENS, false),
+                ] {
+                    if let Some(n) = se.opt(key) {
+                        ok &= matrix(ctx, n, &se.child(key), axes, term, zero).is_some();
+                    }
+                }
+                ok
+            })
+        }
+        _ => true,
+    };
+    (ok && mat_ok && se_ok).then_some(t)
 }
 
 fn check_gyro(

@@ -19,6 +19,7 @@ use crate::front::syntax::{self, Kind, Node};
 
 #[cfg(feature = "analysis")]
 pub mod from_analysis;
+pub mod imu;
 
 /// A value to write: one line of spec text, or a mapping of them.
 #[derive(Debug, Clone, PartialEq)]
