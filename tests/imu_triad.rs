@@ -332,3 +332,15 @@ fn a_calibration_is_written_back_with_standard_errors() {
     // A replaced block value's key line no longer says ILLUSTRATIVE.
     assert!(!out.contains("ILLUSTRATIVE, axis toward axis"), "{out}");
 }
+
+#[test]
+fn check_summarises_the_triads() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let out = sagnac_tests::sagnac()
+        .current_dir(&root)
+        .args(["check", "spec/imu_triad.yaml"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    insta::assert_snapshot!("imu_triad_check", String::from_utf8(out.stdout).unwrap());
+}

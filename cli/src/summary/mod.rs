@@ -2,6 +2,7 @@
 //! crate): engineering units with the SI value beside each.
 
 mod format;
+mod imu;
 mod scene;
 
 use std::fmt::Write as _;
@@ -26,6 +27,9 @@ pub fn summary(ir: &Ir) -> String {
     }
     datasheet(&mut o, &ir.datasheet, ir.model.output.digital.as_ref());
     model(&mut o, ir);
+    if let Some(i) = &ir.imu {
+        imu::imu(&mut o, i, &ir.model);
+    }
     if ir.scenes.is_empty() {
         let _ = writeln!(o, "scenes                     — (none)");
     } else {
