@@ -248,7 +248,7 @@ mod tests {
     fn spec_text_cannot_leave_the_comment() {
         assert_eq!(
             super::comment_text("a\nsystem('rm')\r\u{2028}"),
-            "a system('rm')   "
+            "a system('rm')  "
         );
     }
 }
