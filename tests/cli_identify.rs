@@ -264,7 +264,7 @@ fn reference() -> Option<PathBuf> {
 /// engine reaches them today (docs/identification.md §6): a regression guard, below the
 /// issue-17 targets (ADIS ≥ 15 of 18; curves ≥ 90 % and ≤ 5 % rms), which the test prints.
 const REACHED: [(&str, [usize; 3]); 5] = [
-    ("adis16405", [14, 13, 13]),
+    ("adis16405", [14, 14, 13]),
     ("kvh1750", [15, 12, 11]),
     ("ln200", [13, 21, 21]),
     ("imar", [21, 21, 19]),

@@ -36,7 +36,12 @@ pub fn bias_instability_floor(b: f64) -> f64 {
 /// `A(m) = s²/m² [ m + 2φ(m(1−φ) − (1−φᵐ))/(1−φ)² − φ(1−φᵐ)²/(1−φ)² ]`,
 /// with `1−φ = −expm1(−x)` and `1−φᵐ = −expm1(−m x)`.
 pub fn gm_discrete(s: f64, x: f64, m: u64) -> f64 {
-    let mf = m as f64;
+    gm_discrete_at(s, x, m as f64)
+}
+
+/// [`gm_discrete`] at a real averaging factor m ≥ 1: the same closed form, smooth between the
+/// integers (a model curve drawn or fitted at any τ, not a staircase).
+pub fn gm_discrete_at(s: f64, x: f64, mf: f64) -> f64 {
     if x > crate::kernel::gm::PHI_CLAMP_X {
         // White: AVAR of m-averages of white noise.
         return s * s / mf;

@@ -73,10 +73,7 @@ pub fn supported(ctx: &Ctx, c: &Comp) -> bool {
 /// Unit-amplitude GM Allan variance at τ.
 fn gm_unit(ctx: &Ctx, tau: f64, tc: f64) -> f64 {
     match ctx.dt {
-        Some(dt) if tc < 100.0 * dt => {
-            let m = (tau / dt).round().max(1.0);
-            theory::gm_discrete(1.0, dt / tc, m as u64)
-        }
+        Some(dt) if tc < 100.0 * dt => theory::gm_discrete_at(1.0, dt / tc, (tau / dt).max(1.0)),
         _ => theory::gm_continuous(1.0, tau, tc),
     }
 }
