@@ -21,6 +21,7 @@ mod value;
 use std::path::Path;
 
 use crate::diag::Diagnostics;
+use crate::front::expr::Var::{DT, Tdot};
 use crate::front::syntax::{self, Kind, Node};
 use crate::ir::{
     BiasInstability, Datasheet, GaussMarkov, Interval, Ir, Model, Noise, Output, Poly, Quantity,
@@ -29,6 +30,7 @@ use crate::ir::{
 use datasheet::TEMPERATURE_RANGE;
 use datasheet::{ARW, check_datasheet};
 use reader::{Ctx, Fields};
+use value::Coef::{Bias, ScaleFactor};
 use value::{Expect, PolyExpect, Sign, interval, poly, quantity};
 
 pub use scenes::MAX_BREAKPOINTS;
@@ -523,30 +525,10 @@ const THERMAL_KEYS: &[&str] = &[
 const WARMUP: Expect = Expect::new("warm-up time constant", "s", "600 s", Sign::Pos);
 const REFERENCE: Expect = Expect::new("reference temperature", "K", "25 degC", Sign::Pos);
 
-const BIAS_T: PolyExpect = PolyExpect {
-    what: "bias-vs-temperature coefficient",
-    var: "dT",
-    coef_units: &["rad/s", "rad/s/K", "rad/s/K^2", "rad/s/K^3"],
-    example: "0.5 deg/h + 0.08 deg/h/K*dT",
-};
-const BIAS_TDOT: PolyExpect = PolyExpect {
-    what: "bias-vs-temperature-rate coefficient",
-    var: "Tdot",
-    coef_units: &["rad/s", "rad/s/(K/s)"],
-    example: "1.5 deg/h/(K/min)*Tdot",
-};
-const SF_T: PolyExpect = PolyExpect {
-    what: "scale-factor-vs-temperature coefficient",
-    var: "dT",
-    coef_units: &["1", "1/K", "1/K^2", "1/K^3"],
-    example: "50 ppm/K*dT + 0.2 ppm/K^2*dT^2",
-};
-const SF_TDOT: PolyExpect = PolyExpect {
-    what: "scale-factor-vs-temperature-rate coefficient",
-    var: "Tdot",
-    coef_units: &["1", "1/(K/s)"],
-    example: "20 ppm/(K/min)*Tdot",
-};
+const BIAS_T: PolyExpect = PolyExpect::thermal(Bias, DT, "0.5 deg/h + 0.08 deg/h/K*dT");
+const BIAS_TDOT: PolyExpect = PolyExpect::thermal(Bias, Tdot, "1.5 deg/h/(K/min)*Tdot");
+const SF_T: PolyExpect = PolyExpect::thermal(ScaleFactor, DT, "50 ppm/K*dT + 0.2 ppm/K^2*dT^2");
+const SF_TDOT: PolyExpect = PolyExpect::thermal(ScaleFactor, Tdot, "20 ppm/(K/min)*Tdot");
 
 fn check_thermal(ctx: &mut Ctx, node: &Node, owner: std::ops::Range<usize>) -> Option<Thermal> {
     let f = Fields::read(ctx, node, "model.thermal", owner, THERMAL_KEYS)?;

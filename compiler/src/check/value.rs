@@ -382,11 +382,42 @@ pub(crate) fn interval(ctx: &mut Ctx, node: &Node, path: &str, ex: &Expect) -> O
 /// What a polynomial key expects.
 pub(crate) struct PolyExpect {
     pub what: &'static str,
-    /// The variable it may use: `dT` or `Tdot`.
-    pub var: &'static str,
+    /// The variable it may use.
+    pub var: Var,
     /// SI unit of coefficient i (its length is the maximum degree + 1).
     pub coef_units: &'static [&'static str],
     pub example: &'static str,
+}
+
+/// What a thermal polynomial gives: the bias or the scale factor.
+#[derive(Clone, Copy)]
+pub(crate) enum Coef {
+    Bias,
+    ScaleFactor,
+}
+
+impl PolyExpect {
+    /// The thermal polynomial of `coef` in `var` (eq. 7-8: cubic in dT, linear in Tdot).
+    pub(crate) const fn thermal(coef: Coef, var: Var, example: &'static str) -> Self {
+        let what = match (coef, var) {
+            (Coef::Bias, Var::DT) => "bias-vs-temperature coefficient",
+            (Coef::Bias, Var::Tdot) => "bias-vs-temperature-rate coefficient",
+            (Coef::ScaleFactor, Var::DT) => "scale-factor-vs-temperature coefficient",
+            (Coef::ScaleFactor, Var::Tdot) => "scale-factor-vs-temperature-rate coefficient",
+        };
+        let coef_units: &[&str] = match (coef, var) {
+            (Coef::Bias, Var::DT) => &["rad/s", "rad/s/K", "rad/s/K^2", "rad/s/K^3"],
+            (Coef::Bias, Var::Tdot) => &["rad/s", "rad/s/(K/s)"],
+            (Coef::ScaleFactor, Var::DT) => &["1", "1/K", "1/K^2", "1/K^3"],
+            (Coef::ScaleFactor, Var::Tdot) => &["1", "1/(K/s)"],
+        };
+        PolyExpect {
+            what,
+            var,
+            coef_units,
+            example,
+        }
+    }
 }
 
 /// A polynomial in `pe.var`, either an expression string or a YAML list of coefficients.
@@ -414,7 +445,7 @@ fn poly_list(
                 "`{path}` has {} coefficients; the model allows degree {max_deg} ({} coefficients) in {}",
                 items.len(),
                 coeffs.len(),
-                pe.var
+                pe.var.name()
             ),
         );
         return None;
@@ -461,7 +492,7 @@ fn poly_expr(ctx: &mut Ctx, node: &Node, path: &str, pe: &PolyExpect) -> Option<
                 span,
                 format!(
                     "`{path}` expects a polynomial in {}, found {}",
-                    pe.var,
+                    pe.var.name(),
                     parsed.kind()
                 ),
             )
@@ -483,17 +514,14 @@ fn poly_expr(ctx: &mut Ctx, node: &Node, path: &str, pe: &PolyExpect) -> Option<
         d.add_help(format!("write e.g. `{}`", pe.example));
         return None;
     }
-    let (var, other) = if pe.var == "dT" {
-        (Var::DT, Var::Tdot)
-    } else {
-        (Var::Tdot, Var::DT)
-    };
+    let var = pe.var;
+    let other = if var == Var::DT { Var::Tdot } else { Var::DT };
     if p.degree_in(other) > 0 {
         ctx.error(
             span,
             format!(
                 "`{path}` is a polynomial in `{}`, but it uses `{}`",
-                pe.var,
+                pe.var.name(),
                 other.name()
             ),
         )
@@ -510,7 +538,7 @@ fn poly_expr(ctx: &mut Ctx, node: &Node, path: &str, pe: &PolyExpect) -> Option<
             span,
             format!(
                 "`{path}` has degree {deg} in {}; the model allows degree {max_deg} at most",
-                pe.var
+                pe.var.name()
             ),
         )
         .add_note("eq. 7-8: b_T and ΔS_T are cubic in dT, b_Ṫ and ΔS_Ṫ linear in Tdot");

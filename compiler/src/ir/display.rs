@@ -74,6 +74,13 @@ impl Out {
             &format!("{key} = [{}]{}", terms.join(", "), src_note(&p.text)),
         );
     }
+    /// A scene profile's name, then its named quantities one level deeper.
+    fn block(&mut self, name: &str, items: &[(&str, &Quantity, &str)]) {
+        self.line(1, name);
+        for (key, q, unit) in items {
+            self.q(2, key, q, unit);
+        }
+    }
     fn table(&mut self, indent: usize, t: &Table, unit: &str) {
         self.line(
             indent,
@@ -314,26 +321,25 @@ impl Out {
                 to,
                 start,
                 over,
-            } => {
-                o.line(1, "ambient ramp");
-                o.q(2, "from", from, "K");
-                o.q(2, "to", to, "K");
-                o.q(2, "start", start, "s");
-                o.q(2, "over", over, "s");
-            }
+            } => o.block(
+                "ambient ramp",
+                &[
+                    ("from", from, "K"),
+                    ("to", to, "K"),
+                    ("start", start, "s"),
+                    ("over", over, "s"),
+                ],
+            ),
             AmbientProfile::SoakCycle {
                 low,
                 high,
                 soak,
                 ramps,
             } => {
-                o.line(1, "ambient soak_cycle");
-                o.q(2, "low", low, "K");
-                o.q(2, "high", high, "K");
-                o.q(2, "soak", soak, "s");
-                for (i, r) in ramps.iter().enumerate() {
-                    o.q(2, &format!("ramps[{i}]"), r, "K/s");
-                }
+                let mut items = vec![("low", low, "K"), ("high", high, "K"), ("soak", soak, "s")];
+                let names: Vec<String> = (0..ramps.len()).map(|i| format!("ramps[{i}]")).collect();
+                items.extend(names.iter().zip(ramps).map(|(n, r)| (n.as_str(), r, "K/s")));
+                o.block("ambient soak_cycle", &items);
             }
             AmbientProfile::Table(t) => {
                 o.line(1, "ambient csv");

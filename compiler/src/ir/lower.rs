@@ -6,7 +6,7 @@
 
 use sagnac_runtime::model as rt;
 
-use crate::ir::{AmbientProfile, Ir, Poly, RateProfile, Scene};
+use crate::ir::{AmbientProfile, Ir, Poly, Quantity, RateProfile, Scene};
 
 fn q(x: &Option<crate::ir::Quantity>) -> f64 {
     x.as_ref().map_or(0.0, |q| q.si)
@@ -155,13 +155,7 @@ fn scene_for(s: &Scene, duration_s: f64) -> Result<rt::Scene, String> {
             high,
             soak,
             ramps,
-        } => {
-            let cycle: f64 = ramps
-                .iter()
-                .map(|r| soak.si + (high.si - low.si) / r.si.abs())
-                .sum();
-            (duration_s / cycle).ceil() * ramps.len() as f64 * 2.0
-        }
+        } => soak_pieces(high.si - low.si, soak.si, ramps, duration_s),
         _ => 0.0,
     };
     if pieces > max || cycles > max {
@@ -249,6 +243,13 @@ fn lower_ambient(a: &AmbientProfile, duration: f64) -> rt::AmbientProfile {
         AmbientProfile::Table(t) => (t.t_s.clone(), t.values.clone()),
     };
     rt::AmbientProfile { t_s, temp_k }
+}
+
+/// The breakpoints a soak cycle puts into `duration_s`: a soak and a ramp per entry of `ramps`
+/// per cycle.
+fn soak_pieces(span_k: f64, soak_s: f64, ramps: &[Quantity], duration_s: f64) -> f64 {
+    let cycle: f64 = ramps.iter().map(|r| soak_s + span_k / r.si.abs()).sum();
+    (duration_s / cycle).ceil() * ramps.len() as f64 * 2.0
 }
 
 /// Soak at the starting extreme, ramp at `ramps[i]` to the other, soak, ... until the curve
