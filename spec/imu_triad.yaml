@@ -65,8 +65,22 @@ imu:
     cross_axis: {yx: 0.1 %, zx: -0.05 %, zy: 0.08 %}      # ILLUSTRATIVE
 
 scenes:
-  rest:                            # one gyro at rest (the triad's scenes are not built yet)
+  rest:                            # level (+z up) on a bench at 45° N: the Earth rate, 1 g on z
     sample_rate: 1 kHz
     duration: 1 min
+    attitude: +z up
+    latitude: 45 deg
     ambient: 25 degC
     seed: 1
+  calibration:                     # the 12 static positions, then each axis up and down on a
+    sample_rate: 100 Hz            # rate table turning at +60 and -60 deg/s: 24 dwells of 100 s
+    profile: {twelve_position: {dwell: 100 s, table_rate: 60 deg/s}}
+    latitude: 45 deg
+    ambient: 25 degC
+    seed: 2
+  six_attitudes:                   # ±x, ±y, ±z up at rest: the g-sensitivity shows as ±G·g
+    sample_rate: 100 Hz
+    duration: 600 s
+    rate: {steps: {dwell: 100 s, rates: [{+x: 0 deg/s}, {-x: 0 deg/s}, {+y: 0 deg/s}, {-y: 0 deg/s}, {+z: 0 deg/s}, {-z: 0 deg/s}]}}
+    ambient: 25 degC
+    seed: 3

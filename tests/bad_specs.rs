@@ -100,6 +100,10 @@ const CASES: &[Case] = &[
     err("imu_axes", &["6:9"]),
     err("imu_problems", &["10:11", "11:34", "11:52", "12:44", "13:17", "15:7", "16:24",
         "20:35", "22:27", "22:48"]),
+    // IMU scenes: attitude forms and limits, latitude, table axes, built-in profiles
+    err("imu_scenes", &["10:58", "11:80", "12:58", "17:15", "21:58", "21:73", "22:41", "23:32",
+        "24:81"]),
+    err("attitude_single_gyro", &["11:5", "12:5"]),
     // several errors at once
     err("many_errors", &["7:14", "10:10", "11:5", "13:11", "16:18"]),
     // warnings only
@@ -261,6 +265,8 @@ corpus!(
     spread_problems,
     imu_axes,
     imu_problems,
+    imu_scenes,
+    attitude_single_gyro,
     many_errors,
     warn_undersampled_filter,
     warn_datasheet_arw,

@@ -6,18 +6,16 @@ use std::path::Path;
 
 use sagnac_runtime::imu::ImuModel;
 use sagnac_runtime::imu::calibrate::{self, Dwell, Options, TriadFit};
-use sagnac_runtime::imu::sim::ImuSimulator;
+use sagnac_runtime::imu::run::ImuSceneSim;
+use sagnac_runtime::imu::scene::ImuScene;
 use sagnac_runtime::kernel::triad::{TriadInverse, TriadTerms, Vec3};
 
 const G: f64 = 9.806_65;
 const DEG_H: f64 = std::f64::consts::PI / 180.0 / 3600.0;
-const DT: f64 = 0.01;
-/// Samples per dwell (100 s at 100 Hz).
-const DWELL: usize = 10_000;
 /// Blocks per dwell for the run's own standard error of a dwell mean.
 const BLOCKS: usize = 10;
 
-fn model() -> ImuModel {
+fn spec() -> sagnac_compiler::Ir {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../spec/imu_triad.yaml");
     let checked =
         sagnac_compiler::compile_file(&path).unwrap_or_else(|d| panic!("{}", d.render_plain()));
@@ -26,59 +24,83 @@ fn model() -> ImuModel {
         "{}",
         checked.warnings.render_plain()
     );
-    checked.ir.imu_model().expect("an imu: section")
+    checked.ir
 }
 
-/// One dwell's mean indicated outputs (the single-axis compensators' outputs, axis terms
-/// left in) and the standard error of the gyro means from `BLOCKS` block means.
+fn model() -> ImuModel {
+    spec().imu_model().expect("an imu: section")
+}
+
+fn scene(name: &str) -> ImuScene {
+    spec().imu_scene(name).expect("the scene")
+}
+
+/// Each dwell's (segment's) mean indicated outputs (the single-axis compensators' outputs,
+/// axis terms left in) and mean true inputs, and the standard error of the gyro means from
+/// `BLOCKS` block means.
 struct Run {
     dwells: Vec<Dwell>,
     gyro_se: Vec<Vec3>,
     turn_on: [(f64, f64); 6],
 }
 
-fn run(model: &ImuModel, seed: u64, inputs: &[(Vec3, Vec3)]) -> Run {
-    let mut sim = ImuSimulator::new(model, seed, DT).unwrap();
+fn run(model: &ImuModel, scene: &ImuScene, seed: u64) -> Run {
+    let sim = ImuSceneSim::new(model, scene, Some(seed)).unwrap();
+    let turn_on = sim.turn_on();
     let mut ideal = model.clone();
     ideal.gyro.terms = TriadTerms::IDEAL;
     ideal.accel.as_mut().unwrap().terms = TriadTerms::IDEAL;
-    let mut comp = ideal.compensator(DT).unwrap();
+    let mut comp = ideal.compensator(sim.dt()).unwrap();
+    // Per segment: compensated gyro samples, and sums of accel, true ω and true f.
+    let n = scene.segments.len();
+    let mut gyro: Vec<Vec<Vec3>> = vec![Vec::new(); n];
+    let mut sums = vec![[[0.0; 3]; 3]; n];
+    for s in sim {
+        let a = s.output.accel.unwrap();
+        let e = comp.compensate(
+            &s.output.gyro.map(|x| x.u_v),
+            &s.output.gyro.map(|x| x.temp_gyro_k),
+            &a.map(|x| x.u_v),
+            &a.map(|x| x.temp_gyro_k),
+        );
+        gyro[s.segment].push(e.rate_rad_s);
+        let sum = &mut sums[s.segment];
+        let add = [
+            e.specific_force_m_s2,
+            s.inputs.rate_rad_s,
+            s.inputs.specific_force_m_s2,
+        ];
+        for (acc, v) in sum.iter_mut().zip(add) {
+            acc.iter_mut().zip(v).for_each(|(a, x)| *a += x);
+        }
+    }
     let mut dwells = Vec::new();
     let mut gyro_se = Vec::new();
-    for &(w, f) in inputs {
-        let mut blocks = vec![[0.0; 3]; BLOCKS];
-        let mut accel = [0.0; 3];
-        for k in 0..DWELL {
-            let o = sim.step(&w, &f, 298.15);
-            let a = o.accel.unwrap();
-            let e = comp.compensate(
-                &o.gyro.map(|x| x.u_v),
-                &o.gyro.map(|x| x.temp_gyro_k),
-                &a.map(|x| x.u_v),
-                &a.map(|x| x.temp_gyro_k),
-            );
-            for i in 0..3 {
-                blocks[k * BLOCKS / DWELL][i] += e.rate_rad_s[i] * BLOCKS as f64 / DWELL as f64;
-                accel[i] += e.specific_force_m_s2[i] / DWELL as f64;
-            }
-        }
-        let mean = [0, 1, 2].map(|i| blocks.iter().map(|b| b[i]).sum::<f64>() / BLOCKS as f64);
+    for (g, sum) in gyro.iter().zip(&sums) {
+        let len = g.len() as f64;
+        let blocks: Vec<Vec3> = g
+            .chunks(g.len() / BLOCKS)
+            .take(BLOCKS)
+            .map(|c| [0, 1, 2].map(|i| c.iter().map(|x| x[i]).sum::<f64>() / c.len() as f64))
+            .collect();
+        let mean = [0, 1, 2].map(|i| g.iter().map(|x| x[i]).sum::<f64>() / len);
+        let bm = [0, 1, 2].map(|i| blocks.iter().map(|b| b[i]).sum::<f64>() / BLOCKS as f64);
         let se = [0, 1, 2].map(|i| {
-            let ss: f64 = blocks.iter().map(|b| (b[i] - mean[i]).powi(2)).sum();
+            let ss: f64 = blocks.iter().map(|b| (b[i] - bm[i]).powi(2)).sum();
             (ss / (BLOCKS - 1) as f64 / BLOCKS as f64).sqrt()
         });
         dwells.push(Dwell {
-            rate_rad_s: w,
-            specific_force_m_s2: f,
+            rate_rad_s: sum[1].map(|x| x / len),
+            specific_force_m_s2: sum[2].map(|x| x / len),
             gyro: mean,
-            accel,
+            accel: sum[0].map(|x| x / len),
         });
         gyro_se.push(se);
     }
     Run {
         dwells,
         gyro_se,
-        turn_on: sim.turn_on(),
+        turn_on,
     }
 }
 
@@ -128,6 +150,33 @@ fn worst_z(fit: &TriadFit, truth: &TriadTerms, with_g: bool) -> (f64, String) {
 }
 
 #[test]
+fn the_calibration_scene_is_the_standard_test() {
+    // The built-in twelve_position profile: the runtime's standard dwells, in order, at the
+    // scene's table rate, plus the Earth rate at its latitude.
+    let s = scene("calibration");
+    let want = calibrate::standard_dwells(G, 60f64.to_radians());
+    assert_eq!(s.segments.len(), want.len());
+    let lat = s.latitude_rad.unwrap();
+    let mut rate = sagnac_runtime::model::profile::Rate::new(&s.scene.rate);
+    for (k, (seg, (w, f))) in s.segments.iter().zip(&want).enumerate() {
+        let inputs = s.inputs(k, seg.start_s, rate.at(seg.start_s));
+        for i in 0..3 {
+            assert!(
+                (inputs.specific_force_m_s2[i] - f[i]).abs() < 1e-12,
+                "dwell {k}"
+            );
+            // At a dwell's start the Earth rate is Ω·(sin L·up + cos L·north).
+            let earth = sagnac_runtime::imu::scene::EARTH_RATE
+                * (lat.sin() * seg.up[i] + lat.cos() * seg.north[i]);
+            assert!(
+                (inputs.rate_rad_s[i] - w[i] - earth).abs() < 1e-15,
+                "dwell {k}"
+            );
+        }
+    }
+}
+
+#[test]
 fn the_spec_lowers_to_the_terms_it_states() {
     let m = model();
     assert_eq!(m.axes, ["x", "y", "z"].map(String::from));
@@ -152,8 +201,8 @@ fn the_spec_lowers_to_the_terms_it_states() {
 #[test]
 fn a_12_position_and_rate_table_run_calibrates_back_to_the_spec() {
     let m = model();
-    let inputs = calibrate::standard_dwells(G, 1.0);
-    let r = run(&m, 1, &inputs);
+    let cal_scene = scene("calibration");
+    let r = run(&m, &cal_scene, 1);
     let cal = calibrate::calibrate(&r.dwells, Options::default()).unwrap();
     // Each |error|/SE is about t(dof) distributed (dof = 24 − 7 for a gyro axis); 3 SE is the
     // issue's bound (two-sided coverage 99.2 % per coefficient at 17 dof).
@@ -182,8 +231,8 @@ fn a_12_position_and_rate_table_run_calibrates_back_to_the_spec() {
     {
         a.turn_on = Default::default();
     }
-    let fit = calibrate::calibrate(&run(&quiet, 2, &inputs).dwells, Options::default()).unwrap();
-    let check = run(&quiet, 3, &inputs);
+    let fit = calibrate::calibrate(&run(&quiet, &cal_scene, 2).dwells, Options::default()).unwrap();
+    let check = run(&quiet, &cal_scene, 3);
     let gyro = TriadInverse::new(fit.gyro.terms).unwrap();
     let accel = TriadInverse::new(fit.accel.terms).unwrap();
     let (mut resid, mut floor) = (Vec::new(), Vec::new());
@@ -219,12 +268,8 @@ fn spread(v: &[Vec3], i: usize) -> f64 {
 #[test]
 fn six_static_attitudes_show_the_stated_g_sensitivity() {
     let m = model();
-    // ±x, ±y, ±z up: the first six positions of the standard test.
-    let inputs: Vec<_> = calibrate::standard_dwells(G, 0.0)
-        .into_iter()
-        .take(6)
-        .collect();
-    let r = run(&m, 4, &inputs);
+    // The spec's own scene: ±x, ±y, ±z up, at rest.
+    let r = run(&m, &scene("six_attitudes"), 4);
     let truth = effective(&m.gyro.terms, &r.turn_on[..3]);
     for k in 0..3 {
         let (up, down) = (2 * k, 2 * k + 1);
@@ -290,7 +335,7 @@ fn the_matlab_export_is_pinned() {
 fn a_calibration_is_written_back_with_standard_errors() {
     use sagnac_compiler::writeback::{self, imu::triad_cal, imu::triad_edits};
     let m = model();
-    let r = run(&m, 5, &calibrate::standard_dwells(G, 1.0));
+    let r = run(&m, &scene("calibration"), 5);
     let cal = calibrate::calibrate(&r.dwells, Options::default()).unwrap();
     let (g, gs) = triad_cal(&cal.gyro, true);
     let (a, as_) = triad_cal(&cal.accel, false);

@@ -88,4 +88,36 @@ pub(super) fn scene(o: &mut String, s: &Scene) {
         AmbientProfile::Table(t) => format!("CSV {} ({} points)", t.file, t.t_s.len()),
     };
     row(o, 4, "ambient", &amb);
+    if let Some(m) = &s.motion {
+        motion(o, m);
+    }
+}
+
+/// An IMU scene's attitude, Earth rate and table axes.
+fn motion(o: &mut String, m: &sagnac_compiler::ir::imu::Motion) {
+    let earth = m
+        .latitude
+        .as_ref()
+        .map_or(String::from("no Earth rate"), |q| {
+            format!("Earth rate at latitude {}", q.text)
+        });
+    if let Some(p) = &m.profile {
+        let n = m.step_poses.len();
+        row(
+            o,
+            4,
+            "profile",
+            &format!("{p}: {n} dwells, each axis up and down; {earth}"),
+        );
+    } else if m.step_poses.is_empty() {
+        row(o, 4, "attitude", &format!("{}; {earth}", m.attitude.text));
+    } else {
+        let poses: Vec<&str> = m.step_poses.iter().map(|p| p.text.as_str()).collect();
+        row(
+            o,
+            4,
+            "table axis up",
+            &format!("per step [{}]; {earth}", poses.join(", ")),
+        );
+    }
 }

@@ -10,6 +10,7 @@ mod datasheet;
 mod datasheet_tests;
 mod imu;
 mod imu_terms;
+mod motion;
 mod output;
 mod reader;
 mod rules;
@@ -131,15 +132,6 @@ fn check_root(ctx: &mut Ctx, root: &Node, base_dir: &Path) -> Option<Ir> {
     ) {
         output::digital_scale_factor(ctx, ds, d);
     }
-    let scenes = match (top.opt("scenes"), &model) {
-        (Some(n), Some(m)) => scenes::check_scenes(ctx, n, top.key_span("scenes"), base_dir, m),
-        (Some(n), None) => {
-            // Still report scene problems even when the model is broken.
-            let dummy = dummy_model();
-            scenes::check_scenes(ctx, n, top.key_span("scenes"), base_dir, &dummy)
-        }
-        (None, _) => Some((Vec::new(), Vec::new())),
-    };
     let imu = match top.opt("imu") {
         Some(n) => {
             let shared = imu::Shared {
@@ -150,6 +142,20 @@ fn check_root(ctx: &mut Ctx, root: &Node, base_dir: &Path) -> Option<Ir> {
             imu::check_imu(ctx, n, top.key_span("imu"), &shared).map(Some)
         }
         None => Some(None),
+    };
+    // An IMU's scenes name its axes (x, y, z while a broken `imu:` has none).
+    let axes = top.opt("imu").map(|_| match &imu {
+        Some(Some(i)) => i.axes.clone(),
+        _ => ["x", "y", "z"].map(String::from),
+    });
+    let scenes = match top.opt("scenes") {
+        Some(n) => {
+            // Still report scene problems even when the model is broken.
+            let dummy = dummy_model();
+            let m = model.as_ref().unwrap_or(&dummy);
+            scenes::check_scenes(ctx, n, top.key_span("scenes"), base_dir, m, axes.as_ref())
+        }
+        None => Some((Vec::new(), Vec::new())),
     };
     let (version, gyro, datasheet, model, (scenes, csvs), imu) =
         (version?, gyro?, datasheet?, model?, scenes?, imu?);

@@ -4,6 +4,7 @@ use std::ops::Range;
 use std::path::{Path, PathBuf};
 
 use super::csv::read_table;
+use super::motion;
 use super::reader::{Ctx, Fields};
 use super::value::{Expect, Sign, quantity};
 use crate::front::syntax::{Kind, Node};
@@ -18,6 +19,9 @@ const SCENE_KEYS: &[&str] = &[
     "ambient",
     "seed",
     "budget",
+    "attitude",
+    "latitude",
+    "profile",
 ];
 const SAMPLE_RATE: Expect = Expect::new("sample rate", "Hz", "100 Hz", Sign::Pos);
 const DURATION: Expect = Expect::new("duration", "s", "24 h", Sign::Pos);
@@ -45,6 +49,7 @@ pub(crate) fn check_scenes(
     owner: Range<usize>,
     base_dir: &Path,
     model: &Model,
+    axes: Option<&[String; 3]>,
 ) -> Option<(Vec<Scene>, Vec<PathBuf>)> {
     let Kind::Map(entries) = &node.kind else {
         ctx.wrong_type(node, "scenes", "a mapping from scene names to scenes");
@@ -65,7 +70,12 @@ pub(crate) fn check_scenes(
             ok = false;
             continue;
         }
-        match check_scene(ctx, &name, k.span.clone(), v, base_dir, model, &mut read) {
+        let env = SceneEnv {
+            base_dir,
+            model,
+            axes,
+        };
+        match check_scene(ctx, &name, k.span.clone(), v, &env, &mut read) {
             Some(s) => out.push(s),
             None => ok = false,
         }
@@ -73,27 +83,73 @@ pub(crate) fn check_scenes(
     ok.then_some((out, read))
 }
 
+/// What every scene of a spec is checked against.
+struct SceneEnv<'a> {
+    base_dir: &'a Path,
+    model: &'a Model,
+    /// The IMU's axes; `None` for a single-gyro spec.
+    axes: Option<&'a [String; 3]>,
+}
+
 fn check_scene(
     ctx: &mut Ctx,
     name: &str,
     key_span: Range<usize>,
     node: &Node,
-    base_dir: &Path,
-    model: &Model,
+    env: &SceneEnv,
     read: &mut Vec<PathBuf>,
 ) -> Option<Scene> {
+    let (base_dir, model) = (env.base_dir, env.model);
     let path = format!("scenes.{name}");
     let f = Fields::read(ctx, node, &path, key_span.clone(), SCENE_KEYS)?;
     let fs = req_quantity(ctx, &f, "sample_rate", SAMPLE_RATE.example, &SAMPLE_RATE);
-    let duration = req_quantity(ctx, &f, "duration", DURATION.example, &DURATION);
+    let builtin = match (env.axes, f.get("profile")) {
+        (Some(axes), Some((k, n))) if n.kind != Kind::Null => {
+            let ok = motion::refuse_with_profile(ctx, &f, k.span.clone());
+            motion::builtin(ctx, n, &f.child("profile"), axes)
+                .filter(|_| ok)
+                .map(Some)
+        }
+        _ => Some(None),
+    };
+    let duration = match &builtin {
+        Some(Some(b)) => Some(b.duration.clone()),
+        Some(None) => req_quantity(ctx, &f, "duration", DURATION.example, &DURATION),
+        None => None,
+    };
     let samples_ok = match (&fs, &duration) {
         (Some(fs), Some(d)) => check_samples(ctx, fs, d, &path),
         _ => false,
     };
     let files = (base_dir, duration.as_ref());
-    let rate = profile(ctx, &f, "rate", files, read, rate_profile, || {
-        RateProfile::Static
-    });
+    let mut step_poses = Vec::new();
+    let rate = match (&builtin, env.axes, f.get("rate")) {
+        (Some(Some(b)), _, _) => {
+            step_poses = b.poses.clone();
+            Some(b.rate.clone())
+        }
+        (_, Some(axes), Some((_, n))) if motion::names_axes(n) => {
+            motion::axis_steps(ctx, n, &f.child("rate"), axes).and_then(|(r, p)| {
+                step_poses = p;
+                let RateProfile::Steps { dwell, .. } = &r else {
+                    return None;
+                };
+                steps_within_limit(ctx, dwell, duration.as_ref()).then_some(r)
+            })
+        }
+        _ => profile(ctx, &f, "rate", files, read, rate_profile, || {
+            RateProfile::Static
+        }),
+    };
+    let motion = match env.axes {
+        Some(axes) => {
+            let name = builtin
+                .as_ref()
+                .and_then(|b| b.as_ref().map(|b| b.name.clone()));
+            motion::motion(ctx, &f, axes, rate.as_ref(), step_poses, name).map(Some)
+        }
+        None => motion::refuse_imu_keys(ctx, &f).then_some(None),
+    };
     let ambient = profile(ctx, &f, "ambient", files, read, ambient_profile, || {
         default_ambient(model)
     });
@@ -132,6 +188,7 @@ fn check_scene(
         ambient: ambient?,
         seed: seed?,
         budget: budget?,
+        motion: motion?,
     })
 }
 
@@ -236,20 +293,7 @@ fn rate_profile(ctx: &mut Ctx, node: &Node, path: &str, sc: &mut Scope) -> Optio
                 .req(ctx, "rates", "[0 deg/s, 10 deg/s, -10 deg/s]")
                 .and_then(|n| quantity_list(ctx, n, &f.child("rates"), &RATE));
             let (dwell, rates) = (dwell?, rates?);
-            if let Some(d) = duration {
-                let n = (d.si / dwell.si).ceil();
-                if n > MAX_BREAKPOINTS {
-                    ctx.error(
-                        dwell.span.clone(),
-                        format!(
-                            "{n:e} steps of {} over {}: too many (at most {MAX_BREAKPOINTS:e})",
-                            dwell.text, d.text
-                        ),
-                    );
-                    return None;
-                }
-            }
-            Some(RateProfile::Steps { dwell, rates })
+            steps_within_limit(ctx, &dwell, duration).then_some(RateProfile::Steps { dwell, rates })
         }
         "sinusoid" => {
             let f = Fields::read(ctx, v, &sub, k.span.clone(), &["offset", "components"])?;
@@ -274,6 +318,25 @@ fn rate_profile(ctx: &mut Ctx, node: &Node, path: &str, sc: &mut Scope) -> Optio
             .map(RateProfile::Table),
         _ => None,
     }
+}
+
+/// Whether `dwell` steps over `duration` stay within [`MAX_BREAKPOINTS`] (reported if not).
+fn steps_within_limit(ctx: &mut Ctx, dwell: &Quantity, duration: Option<&Quantity>) -> bool {
+    let Some(d) = duration else {
+        return true;
+    };
+    let n = (d.si / dwell.si).ceil();
+    if n > MAX_BREAKPOINTS {
+        ctx.error(
+            dwell.span.clone(),
+            format!(
+                "{n:e} steps of {} over {}: too many (at most {MAX_BREAKPOINTS:e})",
+                dwell.text, d.text
+            ),
+        );
+        return false;
+    }
+    true
 }
 
 /// A CSV profile whose times all lie outside the scene `[0, duration]` is an error: the scene

@@ -151,3 +151,63 @@ impl Ir {
         })
     }
 }
+
+/// Where an IMU scene's table stands: body-frame unit vectors (see
+/// [`sagnac_runtime::imu::scene`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Pose {
+    /// Up, along the table axis.
+    pub up: [f64; 3],
+    /// North, ⟂ `up` (matters only with a latitude).
+    pub north: [f64; 3],
+    /// As written (`+z up`, `roll 10 deg, pitch 0 deg`), for summaries.
+    pub text: String,
+}
+
+/// What an IMU scene adds to a single-axis scene: the attitude, Earth rate and the table axis
+/// of each rate step. The scene's rate turns the table about `up`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Motion {
+    /// The scene's attitude (`+z up` unless `attitude:` says otherwise, `z` the last axis).
+    pub attitude: Pose,
+    /// Latitude, rad, for the Earth rate; `None`: no Earth rate.
+    pub latitude: Option<Quantity>,
+    /// One pose per entry of the scene's `rate: {steps}` list when its steps name their axes
+    /// (or the scene is a built-in profile); empty: every step at `attitude`.
+    pub step_poses: Vec<Pose>,
+    /// The built-in profile the scene expands (`twelve_position`), if any.
+    pub profile: Option<String>,
+}
+
+impl Ir {
+    /// The named scene as an IMU scene; `None` if there is no such scene or the spec has no
+    /// `imu:` section. Each rate step starts a segment of its own.
+    pub fn imu_scene(&self, name: &str) -> Option<sagnac_runtime::imu::scene::ImuScene> {
+        use sagnac_runtime::imu::scene::{ImuScene, STANDARD_GRAVITY, Segment};
+        let s = self.scenes.iter().find(|s| s.name == name)?;
+        let motion = s.motion.as_ref()?;
+        let scene = crate::ir::lower::lower_scene(s);
+        let seg = |start_s: f64, p: &Pose| Segment {
+            start_s,
+            up: p.up,
+            north: p.north,
+        };
+        let segments = match &scene.rate {
+            sagnac_runtime::model::RateProfile::Steps { start_s, .. } => start_s
+                .iter()
+                .enumerate()
+                .map(|(i, &t)| match motion.step_poses.len() {
+                    0 => seg(t, &motion.attitude),
+                    n => seg(t, &motion.step_poses[i % n]),
+                })
+                .collect(),
+            _ => vec![seg(0.0, &motion.attitude)],
+        };
+        Some(ImuScene {
+            scene,
+            segments,
+            gravity_m_s2: STANDARD_GRAVITY,
+            latitude_rad: motion.latitude.as_ref().map(|q| q.si),
+        })
+    }
+}

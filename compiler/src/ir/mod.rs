@@ -348,6 +348,8 @@ pub struct Scene {
     pub seed: u64,
     /// Accuracy budget for planning the scene (`sagnac plan`); `None`: the planner's defaults.
     pub budget: Option<Budget>,
+    /// An IMU spec's attitude, Earth rate and table axes; `None` for a single-gyro spec.
+    pub motion: Option<imu::Motion>,
 }
 
 /// An allowed error for a scene's plan; an absent value takes the planner's default

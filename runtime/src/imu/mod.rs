@@ -10,6 +10,11 @@
 /// Calibration of the axis terms (feature `analysis`).
 #[cfg(feature = "analysis")]
 pub mod calibrate;
+/// The scene driver (feature `sim`).
+#[cfg(feature = "sim")]
+pub mod run;
+/// Scenes: attitude, Earth rate and table rotations.
+pub mod scene;
 /// The simulator (feature `sim`).
 #[cfg(feature = "sim")]
 pub mod sim;
