@@ -389,3 +389,166 @@ fn check_summarises_the_triads() {
     assert_eq!(out.status.code(), Some(0));
     insta::assert_snapshot!("imu_triad_check", String::from_utf8(out.stdout).unwrap());
 }
+
+/// The `std_err:` blocks of a spec `sagnac calibrate` wrote, gyro then accelerometer, as
+/// triad terms in SI (sensitivity: the scale-factor SEs on the diagonal, the misalignment
+/// SEs off it).
+fn written_std_err(text: &str) -> Vec<TriadTerms> {
+    let numbers = |line: &str| -> Vec<f64> {
+        let value = line.split('#').next().unwrap().split_once(':').unwrap().1;
+        value
+            .split(['[', ']', ','])
+            .filter_map(|t| {
+                let mut w = t.split_whitespace();
+                let v: f64 = w.next()?.parse().ok()?;
+                let k = match w.next() {
+                    None => 1.0,
+                    Some("mrad") => 1e-3,
+                    Some("ppm") => 1e-6,
+                    Some("deg/h") => DEG_H,
+                    Some("mg") => 1e-3 * G,
+                    Some("deg/h/g") => DEG_H / G,
+                    Some(u) => panic!("unit {u} in {line}"),
+                };
+                Some(v * k)
+            })
+            .collect()
+    };
+    let mut out: Vec<TriadTerms> = Vec::new();
+    let mut inside = false;
+    for line in text.lines() {
+        let indent = line.len() - line.trim_start().len();
+        if line.trim() == "std_err:" {
+            out.push(TriadTerms::IDEAL);
+            out.last_mut().unwrap().sensitivity = [[0.0; 3]; 3];
+            inside = true;
+            continue;
+        }
+        if !inside || indent <= 4 {
+            inside = false;
+            continue;
+        }
+        let t = out.last_mut().unwrap();
+        let v = numbers(line);
+        match line.trim().split(':').next().unwrap() {
+            "bias" => t.bias.copy_from_slice(&v),
+            "scale_factor_error" => (0..3).for_each(|i| t.sensitivity[i][i] = v[i]),
+            "misalignment" => (0..9)
+                .filter(|k| k / 3 != k % 3)
+                .for_each(|k| t.sensitivity[k / 3][k % 3] = v[k]),
+            "g_sensitivity" => (0..9).for_each(|k| t.g[k / 3][k % 3] = v[k]),
+            other => panic!("std_err.{other}"),
+        }
+    }
+    out
+}
+
+#[test]
+fn sim_then_calibrate_through_the_cli_recovers_the_triads() {
+    // `sagnac sim` writes the spec's calibration scene, `sagnac calibrate` fits it and writes
+    // the spec back; every misalignment, scale-factor and g-sensitivity coefficient of the
+    // written spec lies within 3 of its written SEs of the truth that run saw (t(17 dof):
+    // two-sided coverage 99.2 % per coefficient).
+    let root = sagnac_tests::root();
+    let spec_path = root.join("spec/imu_triad.yaml");
+    let dir = tempfile::tempdir().unwrap();
+    let rec = dir.path().join("cal.csv");
+    let out = dir.path().join("calibrated.yaml");
+    let st = sagnac_tests::sagnac()
+        .args(["sim", "--scene", "calibration", "--out"])
+        .arg(&rec)
+        .arg(&spec_path)
+        .status()
+        .unwrap();
+    assert_eq!(st.code(), Some(0));
+    let header = std::fs::read_to_string(&rec).unwrap();
+    assert!(
+        header.starts_with("t_s,gyro_x,gyro_y,gyro_z,accel_x,accel_y,accel_z,temp_c\n"),
+        "{}",
+        &header[..80]
+    );
+    let run = sagnac_tests::sagnac()
+        .args(["calibrate", "--out"])
+        .arg(&out)
+        .arg(&spec_path)
+        .arg(&rec)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8(run.stdout).unwrap();
+    assert_eq!(
+        run.status.code(),
+        Some(0),
+        "{stdout}{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    assert!(stdout.contains("g-sensitivity"), "{stdout}");
+    let text = std::fs::read_to_string(&out).unwrap();
+    let written = sagnac_compiler::compile_file(&out)
+        .unwrap_or_else(|d| panic!("{}", d.render_plain()))
+        .ir
+        .imu_model()
+        .unwrap();
+    let se = written_std_err(&text);
+    assert_eq!(se.len(), 2, "{text}");
+    // The run's turn-on draws: the same model, scene and seed in process.
+    let m = model();
+    let s = scene("calibration");
+    let turn_on = ImuSceneSim::new(&m, &s, None).unwrap().turn_on();
+    let fit = |terms: TriadTerms, std_err: TriadTerms| TriadFit {
+        terms,
+        std_err,
+        residual_rms: [0.0; 3],
+        dof: 17,
+    };
+    let gyro = fit(written.gyro.terms, se[0]);
+    let (z, name) = worst_z(&gyro, &effective(&m.gyro.terms, &turn_on[..3]), true);
+    eprintln!("CLI gyro: worst {name} at {z:.2} SE");
+    assert!(z < 3.0, "gyro {name}: {z:.2} SE from the truth");
+    let accel = fit(written.accel.as_ref().unwrap().terms, se[1]);
+    let truth = effective(&m.accel.as_ref().unwrap().terms, &turn_on[3..]);
+    let (z, name) = worst_z(&accel, &truth, false);
+    eprintln!("CLI accel: worst {name} at {z:.2} SE");
+    assert!(z < 3.0, "accel {name}: {z:.2} SE from the truth");
+}
+
+#[test]
+fn the_cli_refuses_data_that_cannot_separate_the_terms() {
+    // Twelve static faces and no rotation: the gyros' scale factors and misalignments have
+    // no input at all, and calibrate says what to record instead of fitting.
+    let root = sagnac_tests::root();
+    let faces =
+        "{+x: 0 deg/s}, {-x: 0 deg/s}, {+y: 0 deg/s}, {-y: 0 deg/s}, {+z: 0 deg/s}, {-z: 0 deg/s}";
+    let spec = std::fs::read_to_string(root.join("spec/imu_triad.yaml")).unwrap()
+        + "  static_only:\n    sample_rate: 10 Hz\n    duration: 120 s\n"
+        + &format!("    rate: {{steps: {{dwell: 10 s, rates: [{faces}, {faces}]}}}}\n");
+    let dir = tempfile::tempdir().unwrap();
+    let spec_path = dir.path().join("imu.yaml");
+    std::fs::write(&spec_path, spec).unwrap();
+    let rec = dir.path().join("static.npy");
+    let st = sagnac_tests::sagnac()
+        .args(["sim", "--scene", "static_only", "--out"])
+        .arg(&rec)
+        .arg(&spec_path)
+        .status()
+        .unwrap();
+    assert_eq!(st.code(), Some(0));
+    let run = sagnac_tests::sagnac()
+        .args(["calibrate", "--scene", "static_only"])
+        .arg(&spec_path)
+        .arg(&rec)
+        .output()
+        .unwrap();
+    let err = String::from_utf8(run.stderr).unwrap();
+    assert_eq!(run.status.code(), Some(1), "{err}");
+    assert!(err.contains("calibration refused"), "{err}");
+    assert!(err.contains("rotate the table about each axis"), "{err}");
+    // Never over an input.
+    let run = sagnac_tests::sagnac()
+        .args(["calibrate", "--scene", "static_only", "--out"])
+        .arg(&rec)
+        .arg(&spec_path)
+        .arg(&rec)
+        .output()
+        .unwrap();
+    assert_eq!(run.status.code(), Some(1));
+}

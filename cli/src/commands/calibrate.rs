@@ -55,6 +55,9 @@ pub struct Args {
     /// Leave out samples within this many seconds of a table-rate change.
     #[arg(long, default_value_t = 0.0)]
     settle: f64,
+    /// An IMU spec: the recorded scene (default: its one scene with a built-in `profile:`).
+    #[arg(long)]
+    scene: Option<String>,
     /// Fit without the Ṫ terms (to see what they are worth; not for production).
     #[arg(long)]
     no_tdot: bool,
@@ -235,6 +238,17 @@ pub fn run(args: Args) -> Result<()> {
         not_an_input(out, &[&args.spec, &args.recording])?;
     }
     let (checked, src) = load_spec(&args.spec)?;
+    if checked.ir.imu.is_some() {
+        return crate::steps::imu::calibrate(crate::steps::imu::CalibrateIn {
+            spec: &args.spec,
+            src: &src,
+            ir: &checked.ir,
+            recording: &args.recording,
+            scene: args.scene.as_deref(),
+            out: args.out.as_deref(),
+            settle_s: args.settle,
+        });
+    }
     let model = checked.ir.model();
     let half_width = half_width(args.window)?;
     let (t_ref, tau_warmup, has_thermal) = match &model.thermal {

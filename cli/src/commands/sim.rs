@@ -209,9 +209,9 @@ fn out_format(out: &Path) -> Result<Format> {
     }
 }
 
-/// The model to simulate (the scene's plan unless `--full`) and the scene, with `--duration`.
-fn model_and_scene(args: &Args, duration: Option<f64>) -> Result<(GyroModel, Scene)> {
-    let checked = crate::spec::compile_file(&args.spec).map_err(|d| {
+/// The checked spec, its warnings printed.
+fn compiled(spec: &Path) -> Result<sagnac_compiler::Checked> {
+    let checked = crate::spec::compile_file(spec).map_err(|d| {
         eprint!("{}", d.render(std::io::stderr().is_terminal()));
         Error::Diagnosed { unreadable: false }
     })?;
@@ -221,7 +221,15 @@ fn model_and_scene(args: &Args, duration: Option<f64>) -> Result<(GyroModel, Sce
             checked.warnings.render(std::io::stderr().is_terminal())
         );
     }
-    let ir = &checked.ir;
+    Ok(checked)
+}
+
+/// The model to simulate (the scene's plan unless `--full`) and the scene, with `--duration`.
+fn model_and_scene(
+    args: &Args,
+    ir: &sagnac_compiler::Ir,
+    duration: Option<f64>,
+) -> Result<(GyroModel, Scene)> {
     let Some(mut scene) = ir.scene(&args.scene) else {
         return Err(crate::spec::no_scene(&args.scene, &args.spec, ir));
     };
@@ -319,7 +327,20 @@ pub fn run(args: Args) -> Result<()> {
         .map(parse_duration)
         .transpose()
         .map_err(Error::Input)?;
-    let (model, scene) = model_and_scene(&args, duration)?;
+    let checked = compiled(&args.spec)?;
+    if checked.ir.imu.is_some() {
+        if args.duration.is_some() || args.terms || args.full {
+            return Err(Error::Usage(
+                "--duration, --terms and --full are for a single-gyro spec; an IMU scene runs \
+                 whole with every term"
+                    .into(),
+            ));
+        }
+        let npy = matches!(format, Format::Npy);
+        let (ir, seed) = (&checked.ir, args.seed);
+        return crate::steps::imu::simulate(ir, &args.spec, &args.scene, seed, &args.out, npy);
+    }
+    let (model, scene) = model_and_scene(&args, &checked.ir, duration)?;
     let mut sim = SceneSim::new(&model, &scene, args.seed, duration)
         .map_err(|e| Error::Input(format!("cannot simulate: {e}")))?;
     atomic::write_with(&args.out, |f| stream(&args, &format, &mut sim, f))

@@ -4,5 +4,6 @@
 
 pub mod comparison;
 pub mod compensation;
+pub mod imu;
 pub mod noise;
 pub mod thermal;
