@@ -268,8 +268,10 @@ fn spread(v: &[Vec3], i: usize) -> f64 {
 #[test]
 fn six_static_attitudes_show_the_stated_g_sensitivity() {
     let m = model();
-    // The spec's own scene: ±x, ±y, ±z up, at rest.
-    let r = run(&m, &scene("six_attitudes"), 4);
+    // The spec's own scene and seed: ±x, ±y, ±z up, at rest — the samples `sagnac sim`
+    // writes for it (`the_cli_writes_the_six_attitude_samples`).
+    let s = scene("six_attitudes");
+    let r = run(&m, &s, s.scene.seed);
     let truth = effective(&m.gyro.terms, &r.turn_on[..3]);
     for k in 0..3 {
         let (up, down) = (2 * k, 2 * k + 1);
@@ -551,4 +553,79 @@ fn the_cli_refuses_data_that_cannot_separate_the_terms() {
         .output()
         .unwrap();
     assert_eq!(run.status.code(), Some(1));
+}
+
+#[test]
+fn the_cli_writes_the_six_attitude_samples() {
+    // `sagnac sim --scene six_attitudes` writes, bit for bit, the samples the six-attitude
+    // test analyses (same model, scene and seed).
+    let root = sagnac_tests::root();
+    let dir = tempfile::tempdir().unwrap();
+    let rec = dir.path().join("six.csv");
+    let st = sagnac_tests::sagnac()
+        .args(["sim", "--scene", "six_attitudes", "--out"])
+        .arg(&rec)
+        .arg(root.join("spec/imu_triad.yaml"))
+        .status()
+        .unwrap();
+    assert_eq!(st.code(), Some(0));
+    let text = std::fs::read_to_string(&rec).unwrap();
+    let (m, s) = (model(), scene("six_attitudes"));
+    let sim = ImuSceneSim::new(&m, &s, None).unwrap();
+    let mut lines = text.lines().skip(1);
+    let mut rows = 0;
+    for x in sim {
+        let a = x.output.accel.unwrap();
+        let want = [
+            x.t_s,
+            x.output.gyro[0].u_v,
+            x.output.gyro[1].u_v,
+            x.output.gyro[2].u_v,
+            a[0].u_v,
+            a[1].u_v,
+            a[2].u_v,
+            x.output.gyro[0].temp_gyro_k - 273.15,
+        ];
+        let line = lines.next().expect("as many rows as samples");
+        let got: Vec<f64> = line.split(',').map(|v| v.parse().unwrap()).collect();
+        assert_eq!(got, want, "row {rows}");
+        rows += 1;
+    }
+    assert!(lines.next().is_none());
+    assert_eq!(rows, 60_000);
+}
+
+#[test]
+fn attitudes_and_the_earth_rate_in_the_body_frame() {
+    let root = sagnac_tests::root().join("spec");
+    let src = std::fs::read_to_string(root.join("imu_triad.yaml")).unwrap()
+        + "  nose_up:\n    sample_rate: 100 Hz\n    duration: 10 s\n    \
+           attitude: {roll: 0 deg, pitch: 90 deg}\n  \
+           turning:\n    sample_rate: 100 Hz\n    duration: 10 s\n    attitude: -y up\n    \
+           latitude: 30 deg\n    rate: 36 deg/s\n";
+    let ir = sagnac_compiler::compile_str("imu.yaml", &src, &root)
+        .unwrap_or_else(|d| panic!("{}", d.render_plain()))
+        .ir;
+    // Pitched nose up 90°: the body's -x points up (f = g·(−sin θ, …)).
+    let s = ir.imu_scene("nose_up").unwrap();
+    let f = s.inputs(0, 0.0, 0.0).specific_force_m_s2;
+    assert!(
+        (f[0] + G).abs() < 1e-12 && f[1].abs() < 1e-12 && f[2].abs() < 1e-9,
+        "{f:?}"
+    );
+    // -y up, turning at 36 deg/s for one full turn at 30° N: the table rate along -y plus
+    // Ω·sin L up; the horizontal Earth rate turns with the table, its magnitude Ω·cos L.
+    let s = ir.imu_scene("turning").unwrap();
+    let omega = sagnac_runtime::imu::scene::EARTH_RATE;
+    let w = 36f64.to_radians();
+    for k in 0..1000 {
+        let t = k as f64 * 0.01;
+        let r = s.inputs(0, t, w).rate_rad_s;
+        assert!((r[1] + w + omega * 0.5).abs() < 1e-15, "t = {t}: {r:?}");
+        let horizontal = (r[0] * r[0] + r[2] * r[2]).sqrt();
+        assert!((horizontal - omega * 30f64.to_radians().cos()).abs() < 1e-18);
+    }
+    // North starts along the axis after y (z) and turns the other way in the body frame.
+    let r = s.inputs(0, 2.5, w).rate_rad_s; // a quarter turn
+    assert!(r[2].abs() < 1e-18, "{r:?}");
 }
