@@ -29,6 +29,12 @@ Standard errors come from the spec's noise model (bias instability and rate rand
 correlate the residual over hours; a white-noise formula would be far too optimistic). Run \
 `sagnac identify` on a static recording first if the spec's noise section is not measured.
 
+An IMU spec (one with `imu:`): the recording is what `sagnac sim` writes for the scene \
+given by --scene (default: the spec's one scene with a built-in `profile:`); each dwell's known \
+rate and specific force come from that scene. Fitted: both triads' scale factors, misalignment \
+and biases, and the gyros' g-sensitivity, with standard errors from the dwell scatter; --out \
+writes them with `std_err`.
+
 Exit codes: 0 ok, 1 bad input or the data cannot be calibrated (the message says what to \
 record), 2 usage, 3 I/O failure.")]
 pub struct Args {
@@ -239,6 +245,13 @@ pub fn run(args: Args) -> Result<()> {
     }
     let (checked, src) = load_spec(&args.spec)?;
     if checked.ir.imu.is_some() {
+        if args.window.is_some() || args.no_tdot || args.white_se {
+            return Err(Error::Usage(
+                "--window, --no-tdot and --white-se are for a single gyro's thermal fit; an \
+                 IMU's fit takes its standard errors from the dwell scatter"
+                    .into(),
+            ));
+        }
         return crate::steps::imu::calibrate(crate::steps::imu::CalibrateIn {
             spec: &args.spec,
             src: &src,

@@ -37,10 +37,14 @@ Examples:
   sagnac sim spec/vg910q.yaml --scene static_day --out sd.npy
   sagnac sim spec/vg910q.yaml --scene static_day --duration 1h --full --out sd_full.csv
   sagnac sim spec/vg910q.yaml --scene ins_flight --threads 1 --terms --out flight.csv
+  sagnac sim spec/imu_triad.yaml --scene calibration --out cal.npy
 
 By default the scene's plan runs: the model `sagnac plan` reports, within the scene's budget \
 (slow bias-instability sections updated every k samples, terms below the budget folded or \
 dropped). --full runs the spec's whole model. The samples are the same for any --threads.
+
+An IMU spec (one with `imu:`) writes t_s, gyro_x … accel_z (each channel's output) and temp_c; \
+its scenes run whole (no --duration, --terms or --full).
 
 Exit codes: 0 ok, 1 bad input, 2 usage, 3 I/O failure.")]
 pub struct Args {

@@ -146,6 +146,15 @@ fn dwells(
     let mut comp = bare
         .compensator(data.dt)
         .map_err(|e| Error::Input(format!("cannot compensate: {e}")))?;
+    let end = scene.scene.duration_s;
+    if let Some(&last) = data.t.last().filter(|&&t| t >= end) {
+        return Err(Error::Input(format!(
+            "{}: the recording runs to {last} s, past the end of scene `{}` ({end} s); is it \
+             a recording of another scene?",
+            recording.display(),
+            scene.scene.name
+        )));
+    }
     let segs = &scene.segments;
     let mut rate = Rate::new(&scene.scene.rate);
     // Per dwell: sample count, Σ gyro, Σ accel, Σ ω, Σ f.
