@@ -6,18 +6,16 @@ use std::path::Path;
 
 use sagnac_runtime::imu::ImuModel;
 use sagnac_runtime::imu::calibrate::{self, Dwell, Options, TriadFit};
-use sagnac_runtime::imu::sim::ImuSimulator;
+use sagnac_runtime::imu::run::ImuSceneSim;
+use sagnac_runtime::imu::scene::ImuScene;
 use sagnac_runtime::kernel::triad::{TriadInverse, TriadTerms, Vec3};
 
 const G: f64 = 9.806_65;
 const DEG_H: f64 = std::f64::consts::PI / 180.0 / 3600.0;
-const DT: f64 = 0.01;
-/// Samples per dwell (100 s at 100 Hz).
-const DWELL: usize = 10_000;
 /// Blocks per dwell for the run's own standard error of a dwell mean.
 const BLOCKS: usize = 10;
 
-fn model() -> ImuModel {
+fn spec() -> sagnac_compiler::Ir {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../spec/imu_triad.yaml");
     let checked =
         sagnac_compiler::compile_file(&path).unwrap_or_else(|d| panic!("{}", d.render_plain()));
@@ -26,59 +24,83 @@ fn model() -> ImuModel {
         "{}",
         checked.warnings.render_plain()
     );
-    checked.ir.imu_model().expect("an imu: section")
+    checked.ir
 }
 
-/// One dwell's mean indicated outputs (the single-axis compensators' outputs, axis terms
-/// left in) and the standard error of the gyro means from `BLOCKS` block means.
+fn model() -> ImuModel {
+    spec().imu_model().expect("an imu: section")
+}
+
+fn scene(name: &str) -> ImuScene {
+    spec().imu_scene(name).expect("the scene")
+}
+
+/// Each dwell's (segment's) mean indicated outputs (the single-axis compensators' outputs,
+/// axis terms left in) and mean true inputs, and the standard error of the gyro means from
+/// `BLOCKS` block means.
 struct Run {
     dwells: Vec<Dwell>,
     gyro_se: Vec<Vec3>,
     turn_on: [(f64, f64); 6],
 }
 
-fn run(model: &ImuModel, seed: u64, inputs: &[(Vec3, Vec3)]) -> Run {
-    let mut sim = ImuSimulator::new(model, seed, DT).unwrap();
+fn run(model: &ImuModel, scene: &ImuScene, seed: u64) -> Run {
+    let sim = ImuSceneSim::new(model, scene, Some(seed)).unwrap();
+    let turn_on = sim.turn_on();
     let mut ideal = model.clone();
     ideal.gyro.terms = TriadTerms::IDEAL;
     ideal.accel.as_mut().unwrap().terms = TriadTerms::IDEAL;
-    let mut comp = ideal.compensator(DT).unwrap();
+    let mut comp = ideal.compensator(sim.dt()).unwrap();
+    // Per segment: compensated gyro samples, and sums of accel, true ω and true f.
+    let n = scene.segments.len();
+    let mut gyro: Vec<Vec<Vec3>> = vec![Vec::new(); n];
+    let mut sums = vec![[[0.0; 3]; 3]; n];
+    for s in sim {
+        let a = s.output.accel.unwrap();
+        let e = comp.compensate(
+            &s.output.gyro.map(|x| x.u_v),
+            &s.output.gyro.map(|x| x.temp_gyro_k),
+            &a.map(|x| x.u_v),
+            &a.map(|x| x.temp_gyro_k),
+        );
+        gyro[s.segment].push(e.rate_rad_s);
+        let sum = &mut sums[s.segment];
+        let add = [
+            e.specific_force_m_s2,
+            s.inputs.rate_rad_s,
+            s.inputs.specific_force_m_s2,
+        ];
+        for (acc, v) in sum.iter_mut().zip(add) {
+            acc.iter_mut().zip(v).for_each(|(a, x)| *a += x);
+        }
+    }
     let mut dwells = Vec::new();
     let mut gyro_se = Vec::new();
-    for &(w, f) in inputs {
-        let mut blocks = vec![[0.0; 3]; BLOCKS];
-        let mut accel = [0.0; 3];
-        for k in 0..DWELL {
-            let o = sim.step(&w, &f, 298.15);
-            let a = o.accel.unwrap();
-            let e = comp.compensate(
-                &o.gyro.map(|x| x.u_v),
-                &o.gyro.map(|x| x.temp_gyro_k),
-                &a.map(|x| x.u_v),
-                &a.map(|x| x.temp_gyro_k),
-            );
-            for i in 0..3 {
-                blocks[k * BLOCKS / DWELL][i] += e.rate_rad_s[i] * BLOCKS as f64 / DWELL as f64;
-                accel[i] += e.specific_force_m_s2[i] / DWELL as f64;
-            }
-        }
-        let mean = [0, 1, 2].map(|i| blocks.iter().map(|b| b[i]).sum::<f64>() / BLOCKS as f64);
+    for (g, sum) in gyro.iter().zip(&sums) {
+        let len = g.len() as f64;
+        let blocks: Vec<Vec3> = g
+            .chunks(g.len() / BLOCKS)
+            .take(BLOCKS)
+            .map(|c| [0, 1, 2].map(|i| c.iter().map(|x| x[i]).sum::<f64>() / c.len() as f64))
+            .collect();
+        let mean = [0, 1, 2].map(|i| g.iter().map(|x| x[i]).sum::<f64>() / len);
+        let bm = [0, 1, 2].map(|i| blocks.iter().map(|b| b[i]).sum::<f64>() / BLOCKS as f64);
         let se = [0, 1, 2].map(|i| {
-            let ss: f64 = blocks.iter().map(|b| (b[i] - mean[i]).powi(2)).sum();
+            let ss: f64 = blocks.iter().map(|b| (b[i] - bm[i]).powi(2)).sum();
             (ss / (BLOCKS - 1) as f64 / BLOCKS as f64).sqrt()
         });
         dwells.push(Dwell {
-            rate_rad_s: w,
-            specific_force_m_s2: f,
+            rate_rad_s: sum[1].map(|x| x / len),
+            specific_force_m_s2: sum[2].map(|x| x / len),
             gyro: mean,
-            accel,
+            accel: sum[0].map(|x| x / len),
         });
         gyro_se.push(se);
     }
     Run {
         dwells,
         gyro_se,
-        turn_on: sim.turn_on(),
+        turn_on,
     }
 }
 
@@ -128,6 +150,33 @@ fn worst_z(fit: &TriadFit, truth: &TriadTerms, with_g: bool) -> (f64, String) {
 }
 
 #[test]
+fn the_calibration_scene_is_the_standard_test() {
+    // The built-in twelve_position profile: the runtime's standard dwells, in order, at the
+    // scene's table rate, plus the Earth rate at its latitude.
+    let s = scene("calibration");
+    let want = calibrate::standard_dwells(G, 60f64.to_radians());
+    assert_eq!(s.segments.len(), want.len());
+    let lat = s.latitude_rad.unwrap();
+    let mut rate = sagnac_runtime::model::profile::Rate::new(&s.scene.rate);
+    for (k, (seg, (w, f))) in s.segments.iter().zip(&want).enumerate() {
+        let inputs = s.inputs(k, seg.start_s, rate.at(seg.start_s));
+        for i in 0..3 {
+            assert!(
+                (inputs.specific_force_m_s2[i] - f[i]).abs() < 1e-12,
+                "dwell {k}"
+            );
+            // At a dwell's start the Earth rate is Ω·(sin L·up + cos L·north).
+            let earth = sagnac_runtime::imu::scene::EARTH_RATE
+                * (lat.sin() * seg.up[i] + lat.cos() * seg.north[i]);
+            assert!(
+                (inputs.rate_rad_s[i] - w[i] - earth).abs() < 1e-15,
+                "dwell {k}"
+            );
+        }
+    }
+}
+
+#[test]
 fn the_spec_lowers_to_the_terms_it_states() {
     let m = model();
     assert_eq!(m.axes, ["x", "y", "z"].map(String::from));
@@ -152,8 +201,8 @@ fn the_spec_lowers_to_the_terms_it_states() {
 #[test]
 fn a_12_position_and_rate_table_run_calibrates_back_to_the_spec() {
     let m = model();
-    let inputs = calibrate::standard_dwells(G, 1.0);
-    let r = run(&m, 1, &inputs);
+    let cal_scene = scene("calibration");
+    let r = run(&m, &cal_scene, 1);
     let cal = calibrate::calibrate(&r.dwells, Options::default()).unwrap();
     // Each |error|/SE is about t(dof) distributed (dof = 24 − 7 for a gyro axis); 3 SE is the
     // issue's bound (two-sided coverage 99.2 % per coefficient at 17 dof).
@@ -182,8 +231,8 @@ fn a_12_position_and_rate_table_run_calibrates_back_to_the_spec() {
     {
         a.turn_on = Default::default();
     }
-    let fit = calibrate::calibrate(&run(&quiet, 2, &inputs).dwells, Options::default()).unwrap();
-    let check = run(&quiet, 3, &inputs);
+    let fit = calibrate::calibrate(&run(&quiet, &cal_scene, 2).dwells, Options::default()).unwrap();
+    let check = run(&quiet, &cal_scene, 3);
     let gyro = TriadInverse::new(fit.gyro.terms).unwrap();
     let accel = TriadInverse::new(fit.accel.terms).unwrap();
     let (mut resid, mut floor) = (Vec::new(), Vec::new());
@@ -219,12 +268,10 @@ fn spread(v: &[Vec3], i: usize) -> f64 {
 #[test]
 fn six_static_attitudes_show_the_stated_g_sensitivity() {
     let m = model();
-    // ±x, ±y, ±z up: the first six positions of the standard test.
-    let inputs: Vec<_> = calibrate::standard_dwells(G, 0.0)
-        .into_iter()
-        .take(6)
-        .collect();
-    let r = run(&m, 4, &inputs);
+    // The spec's own scene and seed: ±x, ±y, ±z up, at rest — the samples `sagnac sim`
+    // writes for it (`the_cli_writes_the_six_attitude_samples`).
+    let s = scene("six_attitudes");
+    let r = run(&m, &s, s.scene.seed);
     let truth = effective(&m.gyro.terms, &r.turn_on[..3]);
     for k in 0..3 {
         let (up, down) = (2 * k, 2 * k + 1);
@@ -290,7 +337,7 @@ fn the_matlab_export_is_pinned() {
 fn a_calibration_is_written_back_with_standard_errors() {
     use sagnac_compiler::writeback::{self, imu::triad_cal, imu::triad_edits};
     let m = model();
-    let r = run(&m, 5, &calibrate::standard_dwells(G, 1.0));
+    let r = run(&m, &scene("calibration"), 5);
     let cal = calibrate::calibrate(&r.dwells, Options::default()).unwrap();
     let (g, gs) = triad_cal(&cal.gyro, true);
     let (a, as_) = triad_cal(&cal.accel, false);
@@ -343,4 +390,242 @@ fn check_summarises_the_triads() {
         .unwrap();
     assert_eq!(out.status.code(), Some(0));
     insta::assert_snapshot!("imu_triad_check", String::from_utf8(out.stdout).unwrap());
+}
+
+/// The `std_err:` blocks of a spec `sagnac calibrate` wrote, gyro then accelerometer, as
+/// triad terms in SI (sensitivity: the scale-factor SEs on the diagonal, the misalignment
+/// SEs off it).
+fn written_std_err(text: &str) -> Vec<TriadTerms> {
+    let numbers = |line: &str| -> Vec<f64> {
+        let value = line.split('#').next().unwrap().split_once(':').unwrap().1;
+        value
+            .split(['[', ']', ','])
+            .filter_map(|t| {
+                let mut w = t.split_whitespace();
+                let v: f64 = w.next()?.parse().ok()?;
+                let k = match w.next() {
+                    None => 1.0,
+                    Some("mrad") => 1e-3,
+                    Some("ppm") => 1e-6,
+                    Some("deg/h") => DEG_H,
+                    Some("mg") => 1e-3 * G,
+                    Some("deg/h/g") => DEG_H / G,
+                    Some(u) => panic!("unit {u} in {line}"),
+                };
+                Some(v * k)
+            })
+            .collect()
+    };
+    let mut out: Vec<TriadTerms> = Vec::new();
+    let mut inside = false;
+    for line in text.lines() {
+        let indent = line.len() - line.trim_start().len();
+        if line.trim() == "std_err:" {
+            out.push(TriadTerms::IDEAL);
+            out.last_mut().unwrap().sensitivity = [[0.0; 3]; 3];
+            inside = true;
+            continue;
+        }
+        if !inside || indent <= 4 {
+            inside = false;
+            continue;
+        }
+        let t = out.last_mut().unwrap();
+        let v = numbers(line);
+        match line.trim().split(':').next().unwrap() {
+            "bias" => t.bias.copy_from_slice(&v),
+            "scale_factor_error" => (0..3).for_each(|i| t.sensitivity[i][i] = v[i]),
+            "misalignment" => (0..9)
+                .filter(|k| k / 3 != k % 3)
+                .for_each(|k| t.sensitivity[k / 3][k % 3] = v[k]),
+            "g_sensitivity" => (0..9).for_each(|k| t.g[k / 3][k % 3] = v[k]),
+            other => panic!("std_err.{other}"),
+        }
+    }
+    out
+}
+
+#[test]
+fn sim_then_calibrate_through_the_cli_recovers_the_triads() {
+    // `sagnac sim` writes the spec's calibration scene, `sagnac calibrate` fits it and writes
+    // the spec back; every misalignment, scale-factor and g-sensitivity coefficient of the
+    // written spec lies within 3 of its written SEs of the truth that run saw (t(17 dof):
+    // two-sided coverage 99.2 % per coefficient).
+    let root = sagnac_tests::root();
+    let spec_path = root.join("spec/imu_triad.yaml");
+    let dir = tempfile::tempdir().unwrap();
+    let rec = dir.path().join("cal.csv");
+    let out = dir.path().join("calibrated.yaml");
+    let st = sagnac_tests::sagnac()
+        .args(["sim", "--scene", "calibration", "--out"])
+        .arg(&rec)
+        .arg(&spec_path)
+        .status()
+        .unwrap();
+    assert_eq!(st.code(), Some(0));
+    let header = std::fs::read_to_string(&rec).unwrap();
+    assert!(
+        header.starts_with("t_s,gyro_x,gyro_y,gyro_z,accel_x,accel_y,accel_z,temp_c\n"),
+        "{}",
+        &header[..80]
+    );
+    let run = sagnac_tests::sagnac()
+        .args(["calibrate", "--out"])
+        .arg(&out)
+        .arg(&spec_path)
+        .arg(&rec)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8(run.stdout).unwrap();
+    assert_eq!(
+        run.status.code(),
+        Some(0),
+        "{stdout}{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    assert!(stdout.contains("g-sensitivity"), "{stdout}");
+    let text = std::fs::read_to_string(&out).unwrap();
+    let written = sagnac_compiler::compile_file(&out)
+        .unwrap_or_else(|d| panic!("{}", d.render_plain()))
+        .ir
+        .imu_model()
+        .unwrap();
+    let se = written_std_err(&text);
+    assert_eq!(se.len(), 2, "{text}");
+    // The run's turn-on draws: the same model, scene and seed in process.
+    let m = model();
+    let s = scene("calibration");
+    let turn_on = ImuSceneSim::new(&m, &s, None).unwrap().turn_on();
+    let fit = |terms: TriadTerms, std_err: TriadTerms| TriadFit {
+        terms,
+        std_err,
+        residual_rms: [0.0; 3],
+        dof: 17,
+    };
+    let gyro = fit(written.gyro.terms, se[0]);
+    let (z, name) = worst_z(&gyro, &effective(&m.gyro.terms, &turn_on[..3]), true);
+    eprintln!("CLI gyro: worst {name} at {z:.2} SE");
+    assert!(z < 3.0, "gyro {name}: {z:.2} SE from the truth");
+    let accel = fit(written.accel.as_ref().unwrap().terms, se[1]);
+    let truth = effective(&m.accel.as_ref().unwrap().terms, &turn_on[3..]);
+    let (z, name) = worst_z(&accel, &truth, false);
+    eprintln!("CLI accel: worst {name} at {z:.2} SE");
+    assert!(z < 3.0, "accel {name}: {z:.2} SE from the truth");
+}
+
+#[test]
+fn the_cli_refuses_data_that_cannot_separate_the_terms() {
+    // Twelve static faces and no rotation: the gyros' scale factors and misalignments have
+    // no input at all, and calibrate says what to record instead of fitting.
+    let root = sagnac_tests::root();
+    let faces =
+        "{+x: 0 deg/s}, {-x: 0 deg/s}, {+y: 0 deg/s}, {-y: 0 deg/s}, {+z: 0 deg/s}, {-z: 0 deg/s}";
+    let spec = std::fs::read_to_string(root.join("spec/imu_triad.yaml")).unwrap()
+        + "  static_only:\n    sample_rate: 10 Hz\n    duration: 120 s\n"
+        + &format!("    rate: {{steps: {{dwell: 10 s, rates: [{faces}, {faces}]}}}}\n");
+    let dir = tempfile::tempdir().unwrap();
+    let spec_path = dir.path().join("imu.yaml");
+    std::fs::write(&spec_path, spec).unwrap();
+    let rec = dir.path().join("static.npy");
+    let st = sagnac_tests::sagnac()
+        .args(["sim", "--scene", "static_only", "--out"])
+        .arg(&rec)
+        .arg(&spec_path)
+        .status()
+        .unwrap();
+    assert_eq!(st.code(), Some(0));
+    let run = sagnac_tests::sagnac()
+        .args(["calibrate", "--scene", "static_only"])
+        .arg(&spec_path)
+        .arg(&rec)
+        .output()
+        .unwrap();
+    let err = String::from_utf8(run.stderr).unwrap();
+    assert_eq!(run.status.code(), Some(1), "{err}");
+    assert!(err.contains("calibration refused"), "{err}");
+    assert!(err.contains("rotate the table about each axis"), "{err}");
+    // Never over an input.
+    let run = sagnac_tests::sagnac()
+        .args(["calibrate", "--scene", "static_only", "--out"])
+        .arg(&rec)
+        .arg(&spec_path)
+        .arg(&rec)
+        .output()
+        .unwrap();
+    assert_eq!(run.status.code(), Some(1));
+}
+
+#[test]
+fn the_cli_writes_the_six_attitude_samples() {
+    // `sagnac sim --scene six_attitudes` writes, bit for bit, the samples the six-attitude
+    // test analyses (same model, scene and seed).
+    let root = sagnac_tests::root();
+    let dir = tempfile::tempdir().unwrap();
+    let rec = dir.path().join("six.csv");
+    let st = sagnac_tests::sagnac()
+        .args(["sim", "--scene", "six_attitudes", "--out"])
+        .arg(&rec)
+        .arg(root.join("spec/imu_triad.yaml"))
+        .status()
+        .unwrap();
+    assert_eq!(st.code(), Some(0));
+    let text = std::fs::read_to_string(&rec).unwrap();
+    let (m, s) = (model(), scene("six_attitudes"));
+    let sim = ImuSceneSim::new(&m, &s, None).unwrap();
+    let mut lines = text.lines().skip(1);
+    let mut rows = 0;
+    for x in sim {
+        let a = x.output.accel.unwrap();
+        let want = [
+            x.t_s,
+            x.output.gyro[0].u_v,
+            x.output.gyro[1].u_v,
+            x.output.gyro[2].u_v,
+            a[0].u_v,
+            a[1].u_v,
+            a[2].u_v,
+            x.output.gyro[0].temp_gyro_k - 273.15,
+        ];
+        let line = lines.next().expect("as many rows as samples");
+        let got: Vec<f64> = line.split(',').map(|v| v.parse().unwrap()).collect();
+        assert_eq!(got, want, "row {rows}");
+        rows += 1;
+    }
+    assert!(lines.next().is_none());
+    assert_eq!(rows, 60_000);
+}
+
+#[test]
+fn attitudes_and_the_earth_rate_in_the_body_frame() {
+    let root = sagnac_tests::root().join("spec");
+    let src = std::fs::read_to_string(root.join("imu_triad.yaml")).unwrap()
+        + "  nose_up:\n    sample_rate: 100 Hz\n    duration: 10 s\n    \
+           attitude: {roll: 0 deg, pitch: 90 deg}\n  \
+           turning:\n    sample_rate: 100 Hz\n    duration: 10 s\n    attitude: -y up\n    \
+           latitude: 30 deg\n    rate: 36 deg/s\n";
+    let ir = sagnac_compiler::compile_str("imu.yaml", &src, &root)
+        .unwrap_or_else(|d| panic!("{}", d.render_plain()))
+        .ir;
+    // Pitched nose up 90°: the body's -x points up (f = g·(−sin θ, …)).
+    let s = ir.imu_scene("nose_up").unwrap();
+    let f = s.inputs(0, 0.0, 0.0).specific_force_m_s2;
+    assert!(
+        (f[0] + G).abs() < 1e-12 && f[1].abs() < 1e-12 && f[2].abs() < 1e-9,
+        "{f:?}"
+    );
+    // -y up, turning at 36 deg/s for one full turn at 30° N: the table rate along -y plus
+    // Ω·sin L up; the horizontal Earth rate turns with the table, its magnitude Ω·cos L.
+    let s = ir.imu_scene("turning").unwrap();
+    let omega = sagnac_runtime::imu::scene::EARTH_RATE;
+    let w = 36f64.to_radians();
+    for k in 0..1000 {
+        let t = k as f64 * 0.01;
+        let r = s.inputs(0, t, w).rate_rad_s;
+        assert!((r[1] + w + omega * 0.5).abs() < 1e-15, "t = {t}: {r:?}");
+        let horizontal = (r[0] * r[0] + r[2] * r[2]).sqrt();
+        assert!((horizontal - omega * 30f64.to_radians().cos()).abs() < 1e-18);
+    }
+    // North starts along the axis after y (z) and turns the other way in the body frame.
+    let r = s.inputs(0, 2.5, w).rate_rad_s; // a quarter turn
+    assert!(r[2].abs() < 1e-18, "{r:?}");
 }

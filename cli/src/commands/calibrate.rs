@@ -29,6 +29,12 @@ Standard errors come from the spec's noise model (bias instability and rate rand
 correlate the residual over hours; a white-noise formula would be far too optimistic). Run \
 `sagnac identify` on a static recording first if the spec's noise section is not measured.
 
+An IMU spec (one with `imu:`): the recording is what `sagnac sim` writes for the scene \
+given by --scene (default: the spec's one scene with a built-in `profile:`); each dwell's known \
+rate and specific force come from that scene. Fitted: both triads' scale factors, misalignment \
+and biases, and the gyros' g-sensitivity, with standard errors from the dwell scatter; --out \
+writes them with `std_err`.
+
 Exit codes: 0 ok, 1 bad input or the data cannot be calibrated (the message says what to \
 record), 2 usage, 3 I/O failure.")]
 pub struct Args {
@@ -55,6 +61,9 @@ pub struct Args {
     /// Leave out samples within this many seconds of a table-rate change.
     #[arg(long, default_value_t = 0.0)]
     settle: f64,
+    /// An IMU spec: the recorded scene (default: its one scene with a built-in `profile:`).
+    #[arg(long)]
+    scene: Option<String>,
     /// Fit without the Ṫ terms (to see what they are worth; not for production).
     #[arg(long)]
     no_tdot: bool,
@@ -235,6 +244,24 @@ pub fn run(args: Args) -> Result<()> {
         not_an_input(out, &[&args.spec, &args.recording])?;
     }
     let (checked, src) = load_spec(&args.spec)?;
+    if checked.ir.imu.is_some() {
+        if args.window.is_some() || args.no_tdot || args.white_se {
+            return Err(Error::Usage(
+                "--window, --no-tdot and --white-se are for a single gyro's thermal fit; an \
+                 IMU's fit takes its standard errors from the dwell scatter"
+                    .into(),
+            ));
+        }
+        return crate::steps::imu::calibrate(crate::steps::imu::CalibrateIn {
+            spec: &args.spec,
+            src: &src,
+            ir: &checked.ir,
+            recording: &args.recording,
+            scene: args.scene.as_deref(),
+            out: args.out.as_deref(),
+            settle_s: args.settle,
+        });
+    }
     let model = checked.ir.model();
     let half_width = half_width(args.window)?;
     let (t_ref, tau_warmup, has_thermal) = match &model.thermal {

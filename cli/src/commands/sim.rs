@@ -37,10 +37,14 @@ Examples:
   sagnac sim spec/vg910q.yaml --scene static_day --out sd.npy
   sagnac sim spec/vg910q.yaml --scene static_day --duration 1h --full --out sd_full.csv
   sagnac sim spec/vg910q.yaml --scene ins_flight --threads 1 --terms --out flight.csv
+  sagnac sim spec/imu_triad.yaml --scene calibration --out cal.npy
 
 By default the scene's plan runs: the model `sagnac plan` reports, within the scene's budget \
 (slow bias-instability sections updated every k samples, terms below the budget folded or \
 dropped). --full runs the spec's whole model. The samples are the same for any --threads.
+
+An IMU spec (one with `imu:`) writes t_s, gyro_x … accel_z (each channel's output) and temp_c; \
+its scenes run whole (no --duration, --terms or --full).
 
 Exit codes: 0 ok, 1 bad input, 2 usage, 3 I/O failure.")]
 pub struct Args {
@@ -209,9 +213,9 @@ fn out_format(out: &Path) -> Result<Format> {
     }
 }
 
-/// The model to simulate (the scene's plan unless `--full`) and the scene, with `--duration`.
-fn model_and_scene(args: &Args, duration: Option<f64>) -> Result<(GyroModel, Scene)> {
-    let checked = crate::spec::compile_file(&args.spec).map_err(|d| {
+/// The checked spec, its warnings printed.
+fn compiled(spec: &Path) -> Result<sagnac_compiler::Checked> {
+    let checked = crate::spec::compile_file(spec).map_err(|d| {
         eprint!("{}", d.render(std::io::stderr().is_terminal()));
         Error::Diagnosed { unreadable: false }
     })?;
@@ -221,7 +225,15 @@ fn model_and_scene(args: &Args, duration: Option<f64>) -> Result<(GyroModel, Sce
             checked.warnings.render(std::io::stderr().is_terminal())
         );
     }
-    let ir = &checked.ir;
+    Ok(checked)
+}
+
+/// The model to simulate (the scene's plan unless `--full`) and the scene, with `--duration`.
+fn model_and_scene(
+    args: &Args,
+    ir: &sagnac_compiler::Ir,
+    duration: Option<f64>,
+) -> Result<(GyroModel, Scene)> {
     let Some(mut scene) = ir.scene(&args.scene) else {
         return Err(crate::spec::no_scene(&args.scene, &args.spec, ir));
     };
@@ -319,7 +331,20 @@ pub fn run(args: Args) -> Result<()> {
         .map(parse_duration)
         .transpose()
         .map_err(Error::Input)?;
-    let (model, scene) = model_and_scene(&args, duration)?;
+    let checked = compiled(&args.spec)?;
+    if checked.ir.imu.is_some() {
+        if args.duration.is_some() || args.terms || args.full {
+            return Err(Error::Usage(
+                "--duration, --terms and --full are for a single-gyro spec; an IMU scene runs \
+                 whole with every term"
+                    .into(),
+            ));
+        }
+        let npy = matches!(format, Format::Npy);
+        let (ir, seed) = (&checked.ir, args.seed);
+        return crate::steps::imu::simulate(ir, &args.spec, &args.scene, seed, &args.out, npy);
+    }
+    let (model, scene) = model_and_scene(&args, &checked.ir, duration)?;
     let mut sim = SceneSim::new(&model, &scene, args.seed, duration)
         .map_err(|e| Error::Input(format!("cannot simulate: {e}")))?;
     atomic::write_with(&args.out, |f| stream(&args, &format, &mut sim, f))
