@@ -6,7 +6,7 @@
 use std::hint::black_box;
 
 use sagnac_runtime::compensator::{Compensator, CompensatorParams};
-use sagnac_runtime::model::{GyroModel, Noise};
+use sagnac_runtime::model::{GyroModel, Noise, Scene};
 use sagnac_runtime::scene::SceneSim;
 use sagnac_runtime::stream::{Stream, TermId};
 use sagnac_runtime::tdot::TdotConfig;
@@ -62,10 +62,10 @@ fn residual(est: &[(f64, bool)], rate: &[f64]) -> (f64, f64, usize) {
     ((s2 / n.max(1) as f64).sqrt(), mx, n)
 }
 
-pub fn run() -> Result<(), String> {
-    let (model, scene) = load("spec/vg910q.yaml", "thermal_chamber")?;
-    let clean = noiseless(&model);
-    let sim = SceneSim::new(&clean, &scene, None, None).map_err(|e| e.to_string())?;
+/// The noiseless chamber run, its temperature read through a noisy sensor; and its period.
+fn recording(model: &GyroModel, scene: &Scene) -> Result<(Rec, f64), String> {
+    let clean = noiseless(model);
+    let sim = SceneSim::new(&clean, scene, None, None).map_err(|e| e.to_string())?;
     let dt = sim.dt();
     let mut noise = Stream::new(7, TermId::User(0));
     let mut rec = Rec {
@@ -78,36 +78,12 @@ pub fn run() -> Result<(), String> {
         rec.temp.push(s.temp_gyro_k + SENSOR_K * noise.normal());
         rec.rate.push(s.rate_true_rad_s);
     }
-    let n = rec.u.len();
-    println!("## 4. Compensator: f64 against f32, and the Ṫ estimator\n");
-    println!("Machine: {}.", machine_line());
-    println!(
-        "Command: `sagnac-bench comp` (bench/src/comp.rs). Input: spec/vg910q.yaml scene \
-         `thermal_chamber` ({n} samples at {} Hz, rate steps to ±150 deg/s, soaks and ramps of \
-         ±1 and ±2 K/min) simulated **without noise and turn-on draws**, gyro temperature \
-         read through a sensor with {SENSOR_K} K white noise; the compensator knows the true \
-         thermal polynomials. Residual = ω′ − ω over the samples it did not flag (saturated, \
-         Ṫ warm-up, out of range), so it is the compensator's own error. Time: all samples \
-         through `compensate`, median of 5 runs.\n",
-        1.0 / dt
-    );
-    println!(
-        "| compensator | Ṫ estimator | ns/sample | rms residual [deg/h] | max residual [deg/h] | samples used |"
-    );
-    println!("|---|---|---|---|---|---|");
-    let row = |name: &str, tdot: &str, t: f64, est: &[(f64, bool)]| {
-        let (rms, mx, used) = residual(est, &rec.rate);
-        println!(
-            "| {name} | {tdot} | {} | {} | {} | {used} |",
-            g3(t / (PASSES * n) as f64 * 1e9),
-            g3(rms),
-            g3(mx)
-        );
-    };
-    let mut est = vec![(0.0, false); n];
+    Ok((rec, dt))
+}
 
-    // Generic (runtime) f64 with several Ṫ windows, and without the Ṫ terms at all.
-    let base = CompensatorParams::from_model(&model, TdotConfig::default());
+/// The runtime compensator with several Ṫ windows, and without the Ṫ terms at all.
+fn runtime_variants(model: &GyroModel) -> Result<Vec<(String, String, CompensatorParams)>, String> {
+    let base = CompensatorParams::from_model(model, TdotConfig::default());
     let mut variants: Vec<(String, String, CompensatorParams)> = Vec::new();
     for (block, window) in [(1.0, 30), (1.0, 60), (1.0, 120), (1.0, 240), (2.0, 120)] {
         let mut p = base;
@@ -139,7 +115,41 @@ pub fn run() -> Result<(), String> {
         "none (Ṫ terms ignored)".into(),
         no_tdot,
     ));
-    for (name, tdot, p) in variants {
+    Ok(variants)
+}
+
+pub fn run() -> Result<(), String> {
+    let (model, scene) = load("spec/vg910q.yaml", "thermal_chamber")?;
+    let (rec, dt) = recording(&model, &scene)?;
+    let n = rec.u.len();
+    println!("## 4. Compensator: f64 against f32, and the Ṫ estimator\n");
+    println!("Machine: {}.", machine_line());
+    println!(
+        "Command: `sagnac-bench comp` (bench/src/comp.rs). Input: spec/vg910q.yaml scene \
+         `thermal_chamber` ({n} samples at {} Hz, rate steps to ±150 deg/s, soaks and ramps of \
+         ±1 and ±2 K/min) simulated **without noise and turn-on draws**, gyro temperature \
+         read through a sensor with {SENSOR_K} K white noise; the compensator knows the true \
+         thermal polynomials. Residual = ω′ − ω over the samples it did not flag (saturated, \
+         Ṫ warm-up, out of range), so it is the compensator's own error. Time: all samples \
+         through `compensate`, median of 5 runs.\n",
+        1.0 / dt
+    );
+    println!(
+        "| compensator | Ṫ estimator | ns/sample | rms residual [deg/h] | max residual [deg/h] | samples used |"
+    );
+    println!("|---|---|---|---|---|---|");
+    let row = |name: &str, tdot: &str, t: f64, est: &[(f64, bool)]| {
+        let (rms, mx, used) = residual(est, &rec.rate);
+        println!(
+            "| {name} | {tdot} | {} | {} | {} | {used} |",
+            g3(t / (PASSES * n) as f64 * 1e9),
+            g3(rms),
+            g3(mx)
+        );
+    };
+    let mut est = vec![(0.0, false); n];
+
+    for (name, tdot, p) in runtime_variants(&model)? {
         let mut run = || {
             for _ in 0..PASSES {
                 let mut c = Compensator::new(p, dt).expect("valid compensator");

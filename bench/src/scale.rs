@@ -7,8 +7,10 @@
 
 use std::time::Instant;
 
-use sagnac_compiler::plan::{BudgetSpec, plan};
-use sagnac_runtime::analysis::{AllanOptions, Kind, ThetaBuilder, allan, fit_points, identify};
+use sagnac_compiler::plan::{BudgetSpec, Plan, plan};
+use sagnac_runtime::analysis::{
+    AllanOptions, AllanPoint, Kind, NoiseFit, ThetaBuilder, allan, fit_points, identify,
+};
 use sagnac_runtime::model::{AmbientProfile, RateProfile, Scene};
 use sagnac_runtime::scene::{Sample, SceneSim};
 
@@ -87,6 +89,46 @@ pub fn run(args: &[String]) -> Result<(), String> {
     Ok(())
 }
 
+/// Q [arcsec], N [deg/√h], B [deg/h], K [deg/h/√h] of a fit in rad-based SI.
+fn identified(fit: &NoiseFit) -> String {
+    let c = [fit.q.value, fit.n.value, fit.b.value, fit.k.value];
+    let deg = 180.0 / std::f64::consts::PI;
+    format!(
+        "Q {} arcsec, N {} deg/√h, B {} deg/h, K {} deg/h/√h",
+        g3(c[0] * deg * 3600.0),
+        g3(c[1] * deg * 60.0),
+        g3(c[2] * deg * 3600.0),
+        g3(c[3] * deg * 3600.0 * 60.0)
+    )
+}
+
+/// The measured points against the full model's OADEV in theory: the largest |σ̂/σ_F − 1|
+/// among the points whose 1σ interval is within ±2 % (longer τ scatter more than the
+/// budget), the longest such τ, and how many of all points miss σ_F by more than their 1σ
+/// interval.
+fn against_theory(p: &Plan, pts: &[AllanPoint], dt: f64) -> (f64, f64, usize) {
+    let theory = |m: usize| -> f64 {
+        p.terms
+            .iter()
+            .filter_map(|t| t.stat)
+            .map(|s| s.avar(m as u64, dt))
+            .sum::<f64>()
+            .sqrt()
+    };
+    let (mut worst, mut tau_max, mut outside) = (0.0f64, 0.0f64, 0);
+    for q in pts {
+        let sf = theory(q.m);
+        if q.dev_hi < sf || q.dev_lo > sf {
+            outside += 1;
+        }
+        if (q.dev_hi - q.dev_lo) / (2.0 * q.dev) <= 0.02 {
+            worst = worst.max((q.dev / sf - 1.0).abs());
+            tau_max = tau_max.max(q.tau);
+        }
+    }
+    (worst, tau_max, outside)
+}
+
 /// One run: stage wall times (simulate+θ, OADEV with CIs, identify), samples, the row's middle.
 fn once(label: &str, variant: &str) -> Result<([f64; 3], u64, String), String> {
     let sb = SCALE
@@ -157,42 +199,12 @@ fn once(label: &str, variant: &str) -> Result<([f64; 3], u64, String), String> {
     let fit = identify(&fit_points(&pts, n as usize), Kind::Oadev).map_err(|e| e.to_string())?;
     let t_id = t2.elapsed().as_secs_f64();
 
-    let c = [fit.q.value, fit.n.value, fit.b.value, fit.k.value];
-    // Q [arcsec], N [deg/√h], B [deg/h], K [deg/h/√h] from rad-based SI.
-    let deg = 180.0 / std::f64::consts::PI;
-    let ident = format!(
-        "Q {} arcsec, N {} deg/√h, B {} deg/h, K {} deg/h/√h",
-        g3(c[0] * deg * 3600.0),
-        g3(c[1] * deg * 60.0),
-        g3(c[2] * deg * 3600.0),
-        g3(c[3] * deg * 3600.0 * 60.0)
-    );
+    let ident = identified(&fit);
     let draws = match variant {
         "gen" => sagnac_compiler::plan::draws(&model),
         _ => p.draws.1,
     };
-    // The full model's OADEV in theory at each octave τ; the measured change is the largest
-    // |σ̂/σ_F − 1| among the points whose 1σ interval is within ±2 % (longer τ scatter more
-    // than the budget), beside how many of all points miss σ_F by more than their 1σ interval.
-    let theory = |m: usize| -> f64 {
-        p.terms
-            .iter()
-            .filter_map(|t| t.stat)
-            .map(|s| s.avar(m as u64, dt))
-            .sum::<f64>()
-            .sqrt()
-    };
-    let (mut worst, mut tau_max, mut outside) = (0.0f64, 0.0f64, 0);
-    for q in &pts {
-        let sf = theory(q.m);
-        if q.dev_hi < sf || q.dev_lo > sf {
-            outside += 1;
-        }
-        if (q.dev_hi - q.dev_lo) / (2.0 * q.dev) <= 0.02 {
-            worst = worst.max((q.dev / sf - 1.0).abs());
-            tau_max = tau_max.max(q.tau);
-        }
-    }
+    let (worst, tau_max, outside) = against_theory(&p, &pts, dt);
     let change = match variant {
         "gen" => "—".to_string(),
         _ => format!("{} %", g3(100.0 * p.max_curve_err().0)),
