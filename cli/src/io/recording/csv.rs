@@ -8,7 +8,7 @@ use std::path::Path;
 
 use sagnac_runtime::analysis::{AnalysisError, BYTES_PER_SAMPLE, RateMean, ThetaBuilder};
 
-use super::csv_fast::{MAX_LINE_BYTES, number};
+use super::csv_fast::{MAX_LINE_BYTES, MIN_BYTES_PER_THREAD, number};
 use super::{
     Loaded, ReadOptions, StepCheck, Table, TimeSpan, analysis_err, open, push_checked, rate_dt,
 };
@@ -298,8 +298,13 @@ pub(super) fn load_csv(path: &Path, opts: &ReadOptions) -> Result<Loaded, Error>
             Some(line)
         })
     };
-    let (values, times) =
-        super::csv_fast::data_pass(path, start, line0, &want, threads, nonfinite)?;
+    let (values, times) = super::csv_fast::data_pass(
+        path,
+        (start, line0),
+        &want,
+        (threads, MIN_BYTES_PER_THREAD),
+        nonfinite,
+    )?;
     let count = values.len();
     if count < 2 {
         return Err(Error::Input(format!(

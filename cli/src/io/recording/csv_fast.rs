@@ -79,8 +79,8 @@ fn decimal_len(b: &[u8]) -> Option<usize> {
 /// Bytes each thread reads at a time: its buffer stays in the core's L2.
 const CHUNK_BYTES: usize = 1 << 20;
 
-/// Below this many data bytes the pass stays on one thread (a spawn costs more).
-const MIN_BYTES_PER_THREAD: u64 = 4 << 20;
+/// Below this many data bytes per thread the pass uses fewer threads (a spawn costs more).
+pub(super) const MIN_BYTES_PER_THREAD: u64 = 4 << 20;
 
 /// A failure inside a piece, located by the piece's own line count.
 enum Fail {
@@ -340,15 +340,15 @@ fn parse_range(
 }
 
 /// The analysed column (and the time column) of every data line after byte `start` (which
-/// is line `line0 + 1`): `(values, times)`. The bytes are split into one range per thread,
-/// each read and parsed by its own thread and joined in file order. `nonfinite(line, index,
-/// value)` is the error for a NaN or infinite analysed value.
+/// is line `line0 + 1`): `(values, times)`. The bytes are split into one range per thread
+/// (`threads`, each with at least `min_bytes` of the file), each read and parsed by its own
+/// thread and joined in file order. `nonfinite(line, index, value)` is the error for a NaN or
+/// infinite analysed value.
 pub(super) fn data_pass(
     path: &Path,
-    start: u64,
-    line0: usize,
+    (start, line0): (u64, usize),
     want: &Want,
-    threads: usize,
+    (threads, min_bytes): (usize, u64),
     nonfinite: impl Fn(usize, usize, f64) -> Error,
 ) -> Result<(Vec<f64>, Vec<f64>), Error> {
     let shown = path.display();
@@ -357,21 +357,8 @@ pub(super) fn data_pass(
         .map_err(|e| Error::Io(format!("{shown}: {e}")))?
         .len();
     let parts = (threads as u64)
-        .min(len.saturating_sub(start) / MIN_BYTES_PER_THREAD)
+        .min(len.saturating_sub(start) / min_bytes.max(1))
         .max(1);
-    split_pass(path, (start, len), line0, want, parts, nonfinite)
-}
-
-/// [`data_pass`] over `parts` ranges of the bytes `[start, len)`.
-fn split_pass(
-    path: &Path,
-    (start, len): (u64, u64),
-    line0: usize,
-    want: &Want,
-    parts: u64,
-    nonfinite: impl Fn(usize, usize, f64) -> Error,
-) -> Result<(Vec<f64>, Vec<f64>), Error> {
-    let shown = path.display();
     let bytes = len.saturating_sub(start);
     let bounds: Vec<u64> = (0..=parts)
         .map(|k| match k {
@@ -556,9 +543,8 @@ mod tests {
         std::fs::write(&bad, format!("{text}1,2\n3,x\n4,nan\n")).unwrap();
         let nf = dir.join("nonfinite.csv");
         std::fs::write(&nf, format!("{text}1,2\n4,nan\n")).unwrap();
-        let run = |path: &Path, parts: u64| {
-            let len = std::fs::metadata(path).unwrap().len();
-            split_pass(path, (4, len), 1, &want, parts, |l, i, v| {
+        let run = |path: &Path, parts: usize| {
+            data_pass(path, (4, 1), &want, (parts, 1), |l, i, v| {
                 Error::Input(format!("non-finite {v} at line {l}, index {i}"))
             })
             .map(|(v, t)| {
