@@ -101,6 +101,40 @@ fn chunk_size_does_not_change_samples() {
     assert_eq!(bits(&buf), bits(&whole));
 }
 
+/// One pipeline over the whole run (several chunks, the shares re-split between them from
+/// measured times) gives `fill`'s samples for any thread count; a sink's error stops it.
+#[test]
+fn one_pipeline_run_equals_fill_for_any_thread_count() {
+    let model = full_model();
+    let scene = chamber_scene();
+    let dt = SceneSim::new(&model, &scene, None, None).unwrap().dt();
+    let duration = Some(200_000.0 * dt);
+    let whole: Vec<Sample> = SceneSim::new(&model, &scene, None, duration)
+        .unwrap()
+        .collect();
+    assert_eq!(whole.len(), 200_000);
+    for threads in [1, 2, 3] {
+        let mut sim = SceneSim::new(&model, &scene, None, duration).unwrap();
+        let mut got = Vec::new();
+        let mut calls = 0;
+        sim.run_parallel(threads, |chunk| {
+            calls += 1;
+            got.extend_from_slice(chunk);
+            Ok::<(), ()>(())
+        })
+        .unwrap();
+        assert!(calls > 2, "{calls} chunks");
+        assert_eq!(bits(&got), bits(&whole), "{threads} threads");
+    }
+    let mut sim = SceneSim::new(&model, &scene, None, duration).unwrap();
+    let mut calls = 0;
+    let r = sim.run_parallel(2, |_| {
+        calls += 1;
+        if calls == 2 { Err("full") } else { Ok(()) }
+    });
+    assert_eq!((r, calls), (Err("full"), 2));
+}
+
 #[test]
 fn batch_equals_step() {
     let model = full_model();

@@ -24,9 +24,9 @@ use crate::error::{Error, Result};
 use crate::io::atomic;
 use crate::spec;
 
-/// Samples per fill call: each call restarts the parallel pipeline (threads, first chunk
-/// without overlap), so 2^19 (≈ 90 MB of buffers) rather than 2^16 lets a second thread pay.
-const CHUNK: usize = 1 << 19;
+/// Samples per fill call of `--terms` (one thread; the parallel run writes the pipeline's
+/// own chunks).
+const CHUNK: usize = 1 << 16;
 /// Runs shorter than this many samples finish too fast to need a progress bar.
 const PROGRESS_MIN_SAMPLES: u64 = 2_000_000;
 
@@ -276,7 +276,7 @@ fn stream(
     } else {
         indicatif::ProgressBar::hidden()
     };
-    let mut samples = vec![Sample::default(); CHUNK];
+    let mut samples = vec![Sample::default(); if args.terms { CHUNK } else { 0 }];
     let mut terms = vec![Terms::default(); if args.terms { CHUNK } else { 0 }];
     let mut values = Vec::with_capacity(columns.len());
     // Output is bit-identical for any thread count (one random stream per term).
@@ -284,21 +284,30 @@ fn stream(
         || std::thread::available_parallelism().map_or(1, |n| n.get()),
         |t| t as usize,
     );
-    loop {
-        let n = if args.terms {
-            sim.fill_terms(&mut samples, &mut terms)
-        } else {
-            sim.fill_parallel(&mut samples, threads)
-        };
-        if n == 0 {
-            break;
+    if !args.terms {
+        // One pipeline for the whole run: the rows of a chunk are written while the other
+        // threads generate the next.
+        sim.run_parallel(threads, |chunk| {
+            for sample in chunk {
+                row(sample, None, &mut values);
+                sink.write_row(&values)?;
+            }
+            bar.inc(chunk.len() as u64);
+            sink.flush_chunk()
+        })?;
+    } else {
+        loop {
+            let n = sim.fill_terms(&mut samples, &mut terms);
+            if n == 0 {
+                break;
+            }
+            for (i, sample) in samples[..n].iter().enumerate() {
+                row(sample, terms.get(i), &mut values);
+                sink.write_row(&values)?;
+            }
+            sink.flush_chunk()?;
+            bar.inc(n as u64);
         }
-        for (i, sample) in samples[..n].iter().enumerate() {
-            row(sample, terms.get(i), &mut values);
-            sink.write_row(&values)?;
-        }
-        sink.flush_chunk()?;
-        bar.inc(n as u64);
     }
     bar.finish_and_clear();
     sink.finish()

@@ -13,8 +13,11 @@
 //!
 //! Two threads and more: a pipeline of two chunk buffers. While the calling thread folds and
 //! consumes chunk c (the serial per-sample part of the model) and then generates its share of
-//! chunk c+1, the other threads generate the rest of chunk c+1; the shares are balanced with
-//! the serial part counted as [`SERIAL_COST`] draws per sample.
+//! chunk c+1, the other threads generate the rest of chunk c+1. The shares start balanced
+//! with the serial part counted as [`SERIAL_COST`] draws per sample and are re-split after
+//! every chunk from the measured times (the caller's part varies: the model alone, or the
+//! model and writing the samples), which cannot change a value: a unit's numbers depend on
+//! its stream only, not on the thread that draws them.
 
 use std::vec::Vec;
 
@@ -34,8 +37,8 @@ pub(crate) struct ChunkNoise {
     lanes: Vec<Vec<f64>>,
 }
 
-/// The serial part's cost (fold, then the caller's per-sample model), in normal draws per
-/// sample, for balancing the calling thread's share of the generation.
+/// The serial part's first estimated cost (fold, then the caller's per-sample model), in
+/// normal draws per sample, for balancing the calling thread's share of the generation.
 const SERIAL_COST: usize = 2;
 
 fn resize(slot: &mut Option<Vec<f64>>, present: bool, n: usize) {
@@ -142,13 +145,14 @@ fn run_share(gens: &mut [&mut Gen<'_>], slots: &mut [Option<&mut [f64]>]) {
 }
 
 /// Generate `len` samples of every unit chunk by chunk (`chunk` samples at most) and hand
-/// each chunk to `consume(noise, start, n)` in order, on the calling thread.
+/// each chunk to `consume(noise, start, n)` in order, on the calling thread; `consume`
+/// returning false ends the run (the units are then ahead of what was consumed).
 pub(crate) fn run(
     u: Units<'_>,
     len: usize,
     chunk: usize,
     threads: usize,
-    mut consume: impl FnMut(&ChunkNoise, usize, usize),
+    mut consume: impl FnMut(&ChunkNoise, usize, usize) -> bool,
 ) {
     let layout = Layout {
         q: u.q.is_some(),
@@ -187,31 +191,8 @@ pub(crate) fn run(
         }
     }
     let threads = threads.clamp(1, gens.len().max(1));
-    // Shares: heaviest first to the least loaded; share 0 (this thread) starts with the
-    // serial part when there is a pipeline.
-    let mut shares: Vec<(usize, Vec<&mut Gen>)> = (0..threads)
-        .map(|i| {
-            (
-                if i == 0 && threads > 1 {
-                    SERIAL_COST
-                } else {
-                    0
-                },
-                Vec::new(),
-            )
-        })
-        .collect();
-    let mut by_cost: Vec<&mut Gen> = gens.iter_mut().collect();
-    by_cost.sort_by_key(|g| std::cmp::Reverse(g.cost()));
-    for g in by_cost {
-        let s = shares
-            .iter_mut()
-            .min_by_key(|(load, _)| *load)
-            .expect("at least one share");
-        s.0 += g.cost();
-        s.1.push(g);
-    }
-    let mut shares: Vec<Vec<&mut Gen>> = shares.into_iter().map(|(_, g)| g).collect();
+    let mut serial = SERIAL_COST as f64;
+    let mut shares = split(gens.iter_mut().collect(), threads, serial);
 
     let mut bufs = [ChunkNoise::default(), ChunkNoise::default()];
     let size = |start: usize| chunk.min(len - start);
@@ -222,7 +203,8 @@ pub(crate) fn run(
     bufs[0].resize(&layout, size(0));
     pipeline(&mut shares, &mut bufs[0], size(0), || {});
     let mut cur = 0;
-    while start < len {
+    let mut go = true;
+    while go && start < len {
         let n = size(start);
         let next_start = start + n;
         let (a, b) = bufs.split_at_mut(1);
@@ -238,12 +220,15 @@ pub(crate) fn run(
             if let Some(sum) = now.gm.as_mut() {
                 fold(sum, &order[1], &now.lanes, &mut held[1]);
             }
-            consume(now, start, n);
+            go = consume(now, start, n);
         };
         if next_start < len {
             let m = size(next_start);
             next.resize(&layout, m);
-            pipeline(&mut shares, next, m, || fold_and_consume(now, &mut held));
+            let t = pipeline(&mut shares, next, m, || fold_and_consume(now, &mut held));
+            if threads > 1 {
+                serial = rebalance(&mut shares, serial, &t);
+            }
         } else {
             fold_and_consume(now, &mut held);
         }
@@ -275,6 +260,52 @@ fn split_slots<'b>(
         .collect()
 }
 
+/// The generators in `threads` shares: heaviest first to the least loaded, share 0 (the
+/// calling thread) starting with the serial part's `serial` cost units when there is a
+/// pipeline. Which thread runs a unit never changes its values, so any split gives the
+/// same bits.
+fn split<'g, 'u>(
+    mut gens: Vec<&'g mut Gen<'u>>,
+    threads: usize,
+    serial: f64,
+) -> Vec<Vec<&'g mut Gen<'u>>> {
+    let mut loads = vec![0.0; threads];
+    if threads > 1 {
+        loads[0] = serial;
+    }
+    let mut shares: Vec<Vec<&mut Gen>> = (0..threads).map(|_| Vec::new()).collect();
+    gens.sort_by_key(|g| std::cmp::Reverse(g.cost()));
+    for g in gens {
+        let i = (0..threads).fold(0, |m, i| if loads[i] < loads[m] { i } else { m });
+        loads[i] += g.cost() as f64;
+        shares[i].push(g);
+    }
+    shares
+}
+
+/// Seconds one pipeline step took: the calling thread's serial part, and each share.
+struct Timing {
+    first: f64,
+    shares: Vec<f64>,
+}
+
+/// The serial part's cost re-estimated from `t` (in the units' cost per second, smoothed
+/// over chunks) and the shares re-split with it, so the caller's work on a chunk (the
+/// model, writing the samples) and the other threads' generation of the next take the
+/// same time.
+fn rebalance(shares: &mut Vec<Vec<&mut Gen<'_>>>, serial: f64, t: &Timing) -> f64 {
+    let cost: usize = shares.iter().flatten().map(|g| g.cost()).sum();
+    let secs: f64 = t.shares.iter().sum();
+    if cost == 0 || secs <= 0.0 {
+        return serial;
+    }
+    let serial = 0.5 * serial + 0.5 * t.first * cost as f64 / secs;
+    let threads = shares.len();
+    let gens: Vec<&mut Gen> = shares.drain(..).flatten().collect();
+    *shares = split(gens, threads, serial);
+    serial
+}
+
 /// Shares 1.. generate into `buf` on their threads while this thread runs `first`, then
 /// share 0's part.
 fn pipeline(
@@ -282,25 +313,39 @@ fn pipeline(
     buf: &mut ChunkNoise,
     n: usize,
     first: impl FnOnce(),
-) {
+) -> Timing {
+    let timed = |f: &mut dyn FnMut()| {
+        let t0 = std::time::Instant::now();
+        f();
+        t0.elapsed().as_secs_f64()
+    };
     let mut slots = split_slots(shares, buf, n).into_iter();
     let mut shares = shares.iter_mut();
+    let mut first = Some(first);
+    let mut first = || first.take().map_or((), |f| f());
     let (Some(mine), Some(mut my_slots)) = (shares.next(), slots.next()) else {
         first();
-        return;
+        return Timing {
+            first: 0.0,
+            shares: Vec::new(),
+        };
     };
-    if shares.len() == 0 {
-        first();
-        run_share(mine, &mut my_slots);
-        return;
-    }
     std::thread::scope(|s| {
-        for (share, mut sl) in shares.zip(slots) {
-            s.spawn(move || run_share(share, &mut sl));
+        let hs: Vec<_> = shares
+            .zip(slots)
+            .map(|(share, mut sl)| s.spawn(move || timed(&mut || run_share(share, &mut sl))))
+            .collect();
+        let first = timed(&mut first);
+        let mut times = vec![timed(&mut || run_share(mine, &mut my_slots))];
+        times.extend(
+            hs.into_iter()
+                .map(|h| h.join().unwrap_or_else(|e| std::panic::resume_unwind(e))),
+        );
+        Timing {
+            first,
+            shares: times,
         }
-        first();
-        run_share(mine, &mut my_slots);
-    });
+    })
 }
 
 /// `sum[i] = ((x_0[i] + x_1[i]) + …)` over the sections in unit order: `order[j]` is the lane

@@ -8,7 +8,7 @@ use std::vec::Vec;
 
 use crate::model::profile::{Ambient, Rate};
 use crate::model::{GyroModel, Scene, SceneTiming, validate_scene};
-use crate::sim::simulator::{SimError, Simulator, Terms};
+use crate::sim::simulator::{Driver, Output, SimError, Simulator, Terms};
 
 /// One sample of a scene.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -89,7 +89,7 @@ impl<'a> SceneSim<'a> {
         (t, self.rate.at(t), self.ambient.at(t))
     }
 
-    fn sample(t: f64, w: f64, te: f64, o: crate::sim::simulator::Output) -> Sample {
+    fn sample(t: f64, w: f64, te: f64, o: Output) -> Sample {
         Sample {
             t_s: t,
             rate_true_rad_s: w,
@@ -123,7 +123,7 @@ impl<'a> SceneSim<'a> {
             w.push(b);
             te.push(c);
         }
-        let mut out = vec![crate::sim::simulator::Output::default(); n];
+        let mut out = vec![Output::default(); n];
         // Lengths are equal by construction, so this cannot fail.
         if self.sim.fill_parallel(&w, &te, &mut out, threads).is_err() {
             return 0;
@@ -132,6 +132,30 @@ impl<'a> SceneSim<'a> {
             *s = Self::sample(t[i], w[i], te[i], out[i]);
         }
         n
+    }
+
+    /// Every remaining sample with the random units generated on up to `threads` threads,
+    /// handed to `sink` a chunk at a time in order (bit-identical to `fill`). The whole run
+    /// is one pipeline: `sink`'s work on a chunk overlaps the other threads' generation of
+    /// the next. `sink`'s first error ends the run (the simulation is then spent).
+    pub fn run_parallel<E>(
+        &mut self,
+        threads: usize,
+        sink: impl FnMut(&[Sample]) -> Result<(), E>,
+    ) -> Result<(), E> {
+        let mut d = SceneDriver {
+            rate: &mut self.rate,
+            ambient: &mut self.ambient,
+            dt: self.dt,
+            k: &mut self.k,
+            last: (0.0, 0.0, 0.0),
+            buf: Vec::new(),
+            sink,
+            err: None,
+        };
+        let n = (self.len - *d.k) as usize;
+        self.sim.fill_driven(n, threads, &mut d);
+        d.err.map_or(Ok(()), Err)
     }
 
     /// Like [`SceneSim::fill`], with each term's contribution in `terms` (same length used:
@@ -145,6 +169,40 @@ impl<'a> SceneSim<'a> {
             *tm = x;
         }
         n
+    }
+}
+
+/// [`SceneSim::run_parallel`]'s driver: the scene's profiles in, [`Sample`]s out to the sink
+/// a chunk at a time.
+struct SceneDriver<'s, 'a, F, E> {
+    rate: &'s mut Rate<'a>,
+    ambient: &'s mut Ambient<'a>,
+    dt: f64,
+    k: &'s mut u64,
+    /// The inputs `(t, ω, T_e)` of the sample being simulated.
+    last: (f64, f64, f64),
+    buf: Vec<Sample>,
+    sink: F,
+    err: Option<E>,
+}
+
+impl<F: FnMut(&[Sample]) -> Result<(), E>, E> Driver for SceneDriver<'_, '_, F, E> {
+    #[inline]
+    fn inputs(&mut self) -> (f64, f64) {
+        let t = *self.k as f64 * self.dt;
+        *self.k += 1;
+        self.last = (t, self.rate.at(t), self.ambient.at(t));
+        (self.last.1, self.last.2)
+    }
+    #[inline]
+    fn output(&mut self, o: Output) {
+        let (t, w, te) = self.last;
+        self.buf.push(SceneSim::sample(t, w, te, o));
+    }
+    fn chunk_done(&mut self) -> bool {
+        let r = (self.sink)(&self.buf);
+        self.buf.clear();
+        r.map_err(|e| self.err = Some(e)).is_ok()
     }
 }
 

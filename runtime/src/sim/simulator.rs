@@ -401,6 +401,23 @@ impl Simulator {
         threads: usize,
     ) -> Result<(), SimError> {
         check_batch(rate, temp_ambient_k, out)?;
+        let mut d = SliceDriver {
+            rate,
+            temp_ambient_k,
+            out,
+            j: 0,
+        };
+        self.fill_driven(rate.len(), threads, &mut d);
+        Ok(())
+    }
+
+    /// `len` samples through the batch path as [`Simulator::fill_parallel`], the inputs
+    /// taken from and the outputs handed to `d` sample by sample, on the calling thread.
+    /// One pipeline runs the whole call (the threads' next chunk overlaps `d`'s work on
+    /// this one), so a long run in one call is what lets a second thread pay. Returns false
+    /// when [`Driver::chunk_done`] stopped it (the simulator is then spent: its random units
+    /// are ahead of the samples handed out).
+    pub fn fill_driven(&mut self, len: usize, threads: usize, d: &mut impl Driver) -> bool {
         let g = &mut self.gens;
         let units = Units {
             q: g.q.as_mut(),
@@ -417,22 +434,60 @@ impl Simulator {
         let per = if threads > 1 { PAR_CHUNK_MT } else { PAR_CHUNK };
         let chunk = (per / r).max(1) * r;
         let (digital, dt_out, k_out) = (&mut self.digital, self.dt_out, &mut self.k_out);
-        batch::run(units, out.len() * r, chunk, threads, |noise, start, n| {
+        let mut go = true;
+        batch::run(units, len * r, chunk, threads, |noise, start, n| {
             let mut src = BufSrc { b: noise, i: 0 };
-            for j in start / r..(start + n) / r {
+            for _ in start / r..(start + n) / r {
                 *k_out += 1;
-                out[j] = sample::<false, _>(
+                let (w, te) = d.inputs();
+                let o = sample::<false, _>(
                     core,
                     digital.as_mut(),
                     dt_out,
                     &mut src,
-                    rate[j],
-                    temp_ambient_k[j],
+                    w,
+                    te,
                     &mut scratch,
                 );
+                d.output(o);
             }
+            go = d.chunk_done();
+            go
         });
-        Ok(())
+        go
+    }
+}
+
+/// What [`Simulator::fill_driven`] runs against: the inputs of each sample, in order, and
+/// where its output goes.
+pub trait Driver {
+    /// The true rate (rad/s) and ambient temperature (K) of the next sample.
+    fn inputs(&mut self) -> (f64, f64);
+    /// The output of the sample whose inputs came last.
+    fn output(&mut self, o: Output);
+    /// The end of a chunk of samples; false stops the run.
+    fn chunk_done(&mut self) -> bool {
+        true
+    }
+}
+
+/// [`Simulator::fill_parallel`]'s driver: inputs from slices, outputs into one.
+struct SliceDriver<'a> {
+    rate: &'a [f64],
+    temp_ambient_k: &'a [f64],
+    out: &'a mut [Output],
+    j: usize,
+}
+
+impl Driver for SliceDriver<'_> {
+    #[inline]
+    fn inputs(&mut self) -> (f64, f64) {
+        (self.rate[self.j], self.temp_ambient_k[self.j])
+    }
+    #[inline]
+    fn output(&mut self, o: Output) {
+        self.out[self.j] = o;
+        self.j += 1;
     }
 }
 
