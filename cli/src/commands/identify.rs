@@ -43,14 +43,16 @@ adev (or avar), optional dev_lo/dev_hi (or lci/uci) read as the source's ~95 % i
 without an interval give --samples or --duration for EDF weights, or the uncertainties are \
 relative only.
 
-Method: terms Q, N, B (flat floor over a fitted window), K, R and first-order Gauss-Markov \
-terms enter by BIC on the log-domain chi2; a term is identified only when its 95 % interval \
+Method: terms Q, N, B (flat floor over a fitted window), K, R, first-order Gauss-Markov \
+terms and one narrow-band rate component (NB: a damped-cosine autocovariance, f0 and Tc \
+fitted, for a resonance or aliased vibration line at the first octaves) enter by BIC on the log-domain chi2; a term is identified only when its 95 % interval \
 excludes 0, otherwise an upper bound is given. A fit with p < 0.01 is reported as poor, its \
 standard errors are inflated by sqrt(chi2_red), and --out refuses to write it without --force \
 (the exit code stays 0).
 
 With --spec and --out the fitted terms replace the spec's noise section, gauss_markov list \
-included; comments and everything else are kept.
+included; comments and everything else are kept. NB has no spec term and is not written \
+(a note says so).
 
 Exit codes: 0 ok, 1 bad input, 2 usage, 3 I/O failure.")]
 pub struct Args {
@@ -83,7 +85,7 @@ pub struct Args {
     #[arg(long, value_name = "S")]
     tau_max: Option<f64>,
     /// Fit exactly these terms instead of selecting them: q,n,b,k,r,gm (repeatable),
-    /// qf (Q low-passed).
+    /// qf (Q low-passed), nb (narrow band).
     #[arg(long, value_delimiter = ',', value_parser = parse_term)]
     terms: Vec<Component>,
     /// --from-allan: τ column name.
@@ -137,7 +139,8 @@ fn parse_term(s: &str) -> std::result::Result<Component, String> {
         "k" => Component::K,
         "r" => Component::R,
         "gm" => Component::Gm(1.0),
-        o => return Err(format!("unknown term `{o}` (q, qf, n, b, bflat, k, r, gm)")),
+        "nb" => Component::Nb(1.0, 1.0),
+        o => return Err(format!("unknown term `{o}` (q, qf, n, b, bflat, k, r, gm, nb)")),
     })
 }
 
@@ -454,6 +457,13 @@ pub fn run(args: Args) -> Result<()> {
         }
         write_spec(spec_path, src, chosen, out, &file_name(&input_path))?;
         stdout::print(&format!("wrote {}\n", out.display()))?;
+        if let Some(b) = &chosen.nb {
+            eprintln!(
+                "note: the narrow-band component (f0 {:.4} Hz) is not in {}: the spec language has no narrow-band noise term",
+                b.f0,
+                out.display()
+            );
+        }
     }
     Ok(())
 }

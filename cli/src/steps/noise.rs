@@ -199,6 +199,25 @@ fn gof_lines(s: &mut String, f: &NoiseFit) {
     }
 }
 
+/// One row of a rate-σ term with shape parameters (GM, NB), in deg/h.
+fn rate_line(s: &mut String, f: &NoiseFit, label: &str, t: &Term, tail: &str) {
+    let sh = share(f, label).map_or_else(
+        || "-".to_string(),
+        |(p, tau)| format!("{:.0} % at {} s", 100.0 * p, fmt4(tau)),
+    );
+    let _ = writeln!(
+        s,
+        "{label:<4} {:>11} {:>11} {:>11} {:>11}  {:<14} {:<15} {sh}; {tail}",
+        fmt4(t.value * 3600.0),
+        t.std_err
+            .map_or_else(|| "-".to_string(), |v| fmt4(v * 3600.0)),
+        fmt4(t.ci95.0 * 3600.0),
+        fmt4(t.ci95.1 * 3600.0),
+        "deg/h",
+        status_text(t),
+    );
+}
+
 /// `sagnac identify`'s fixed-precision table (stable for snapshots).
 pub fn report(header: &str, f: &NoiseFit) -> String {
     let mut s = format!(
@@ -231,25 +250,29 @@ pub fn report(header: &str, f: &NoiseFit) -> String {
         );
     }
     for (i, g) in f.gm.iter().enumerate() {
-        let label = format!("GM{}", i + 1);
-        let t = g.sigma;
-        let sh = share(f, &label).map_or_else(
-            || "-".to_string(),
-            |(p, tau)| format!("{:.0} % at {} s", 100.0 * p, fmt4(tau)),
-        );
-        let _ = writeln!(
-            s,
-            "{label:<4} {:>11} {:>11} {:>11} {:>11}  {:<14} {:<15} {sh}; Tc {} s [{}, {}]",
-            fmt4(t.value * 3600.0),
-            t.std_err
-                .map_or_else(|| "-".to_string(), |v| fmt4(v * 3600.0)),
-            fmt4(t.ci95.0 * 3600.0),
-            fmt4(t.ci95.1 * 3600.0),
-            "deg/h",
-            status_text(&t),
+        let tail = format!(
+            "Tc {} s [{}, {}]",
             fmt4(g.tc),
             fmt4(g.tc_ci95.0),
-            fmt4(g.tc_ci95.1),
+            fmt4(g.tc_ci95.1)
+        );
+        rate_line(&mut s, f, &format!("GM{}", i + 1), &g.sigma, &tail);
+    }
+    if let Some(b) = &f.nb {
+        let tail = format!(
+            "f0 {} Hz [{}, {}], Tc {} s [{}, {}]",
+            fmt4(b.f0),
+            fmt4(b.f0_ci95.0),
+            fmt4(b.f0_ci95.1),
+            fmt4(b.tc),
+            fmt4(b.tc_ci95.0),
+            fmt4(b.tc_ci95.1)
+        );
+        rate_line(&mut s, f, "NB", &b.sigma, &tail);
+        let _ = writeln!(
+            s,
+            "NB is a narrow-band rate component: autocovariance sigma^2 exp(-|h|/Tc) cos(2 pi f0 h), a line {} Hz wide (as sampled; the spec language has no such term)",
+            fmt4(1.0 / (std::f64::consts::PI * b.tc))
         );
     }
     for (i, g) in f.gm.iter().enumerate() {
@@ -325,6 +348,10 @@ pub fn fit_table(f: &NoiseFit) -> String {
             &g.sigma,
             format!(" (Tc {} s)", fmt4(g.tc)),
         );
+    }
+    if let Some(b) = &f.nb {
+        let extra = format!(" (narrow band f0 {} Hz, Tc {} s)", fmt4(b.f0), fmt4(b.tc));
+        line("NB", 3600.0, "deg/h", &b.sigma, extra);
     }
     let _ = writeln!(
         s,

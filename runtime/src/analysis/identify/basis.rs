@@ -34,13 +34,16 @@ pub enum Comp {
     /// (quantization) for τ ≫ Tc. With a rate GM of the same order it models a sensor's
     /// output filter at the first octaves (ADEV below the τ^-1/2 line, then a bump).
     Qf(f64),
+    /// Narrow-band rate (f0 Hz, Tc s): autocovariance s²e^(−|h|/Tc)cos(2πf0h), amplitude s²
+    /// ([`super::narrow`]); a resonance or vibration line near the first octaves.
+    Nb(f64, f64),
 }
 
 impl Comp {
     /// Nonlinear parameters this component adds to the count (BIC, degrees of freedom).
     pub fn shape_params(&self) -> usize {
         match self {
-            Comp::B(Some(_)) => 2,
+            Comp::B(Some(_)) | Comp::Nb(..) => 2,
             Comp::Gm(_) | Comp::Qf(_) => 1,
             _ => 0,
         }
@@ -97,6 +100,10 @@ pub fn unit_var(ctx: &Ctx, c: &Comp, tau: f64) -> f64 {
         Comp::K => theory::rrw(1.0, tau),
         Comp::R => theory::ramp(1.0, tau),
         Comp::Gm(tc) => gm_unit(ctx, tau, tc),
+        Comp::Nb(f0, tc) => match ctx.dt {
+            Some(dt) => super::narrow::avar_discrete(f0, tc, dt, (tau / dt).max(1.0)),
+            None => super::narrow::avar_continuous(f0, tc, tau),
+        },
         Comp::Qf(tc) => {
             // Second difference of a stationary AR(1) angle: exact at every integer m too.
             let x = tau / tc;
@@ -105,21 +112,25 @@ pub fn unit_var(ctx: &Ctx, c: &Comp, tau: f64) -> f64 {
     }
 }
 
-/// d unit_var / d ln Tc of a GM or Qf component (central difference, for the covariance).
-pub fn dlog_tc(ctx: &Ctx, c: &Comp, tau: f64) -> f64 {
+/// Continuous shape parameters of a component that the covariance carries (ln Tc, then
+/// ln f0); the bias-instability window is searched, not differentiated.
+pub fn smooth_shapes(c: &Comp) -> usize {
+    match c {
+        Comp::Gm(_) | Comp::Qf(_) => 1,
+        Comp::Nb(..) => 2,
+        _ => 0,
+    }
+}
+
+/// d unit_var / d ln(shape k) (k = 0: Tc, k = 1: f0) by a central difference.
+pub fn dlog_shape(ctx: &Ctx, c: &Comp, k: usize, tau: f64) -> f64 {
     let h = 1e-4f64;
-    let at = |f: f64| match *c {
-        Comp::Gm(tc) => unit_var(ctx, &Comp::Gm(tc * f), tau),
-        Comp::Qf(tc) => unit_var(ctx, &Comp::Qf(tc * f), tau),
+    let at = |f: f64| match (*c, k) {
+        (Comp::Gm(tc), 0) => unit_var(ctx, &Comp::Gm(tc * f), tau),
+        (Comp::Qf(tc), 0) => unit_var(ctx, &Comp::Qf(tc * f), tau),
+        (Comp::Nb(f0, tc), 0) => unit_var(ctx, &Comp::Nb(f0, tc * f), tau),
+        (Comp::Nb(f0, tc), 1) => unit_var(ctx, &Comp::Nb(f0 * f, tc), tau),
         _ => 0.0,
     };
     (at(h.exp()) - at((-h).exp())) / (2.0 * h)
-}
-
-/// The correlation time of a GM or Qf component.
-pub fn tc_of(c: &Comp) -> Option<f64> {
-    match *c {
-        Comp::Gm(tc) | Comp::Qf(tc) => Some(tc),
-        _ => None,
-    }
 }

@@ -107,8 +107,10 @@ fn kernels(comps: &[(Comp, f64)], dt: f64, span: (f64, f64)) -> Vec<Kern> {
             Comp::B(Some((lo, hi))) => gm_sections(a, lo, hi, &mut out),
             // The flat floor as the generator's sections over the data's τ span.
             Comp::B(None) => gm_sections(a, span.0 / 4.0, span.1 * 4.0, &mut out),
-            // A deterministic ramp adds no randomness.
-            Comp::R => {}
+            // A deterministic ramp adds no randomness. The narrow-band term is left out of the
+            // correlation: its oscillating tails have no real-exponential closed form here, and
+            // only the weights between the few first octaves it dominates change.
+            Comp::R | Comp::Nb(..) => {}
         }
     }
     out

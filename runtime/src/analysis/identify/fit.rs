@@ -8,7 +8,7 @@
 use std::vec;
 use std::vec::Vec;
 
-use super::basis::{Comp, Ctx, dlog_tc, tc_of, unit_var};
+use super::basis::{Comp, Ctx, dlog_shape, smooth_shapes, unit_var};
 use crate::math::nnls::nnls;
 use crate::math::qr;
 use crate::math::special::{digamma, trigamma};
@@ -183,13 +183,13 @@ pub fn fit(ctx: &Ctx, d: &Data, comps: &[Comp]) -> Fit {
     }
 }
 
-/// A covariance matrix with its rows' labels: (index into the components, is it ln Tc).
-pub type Labelled = (Vec<(usize, bool)>, Vec<Vec<f64>>);
+/// A covariance matrix with its rows' labels: (index into the components, 0 for the
+/// amplitude or 1 + k for ln of smooth shape k: Tc, then f0).
+pub type Labelled = (Vec<(usize, u8)>, Vec<Vec<f64>>);
 
-/// Covariance of the free parameters of `f`: amplitudes of the components with θ > 0, then
-/// ln Tc of each such GM component. Returned as (index into comps, is_tc, covariance row…)
-/// via `(labels, cov)`; None when singular.
-pub fn covariance(ctx: &Ctx, d: &Data, f: &Fit) -> Option<Labelled> {
+/// The design columns of `f`'s free parameters at its θ (rows divided by model·s): the
+/// amplitude of each component with θ > 0, then ln of its smooth shapes.
+fn labelled_columns(ctx: &Ctx, d: &Data, f: &Fit) -> (Vec<(usize, u8)>, Vec<Vec<f64>>) {
     let model: Vec<f64> = d.tau.iter().map(|&t| f.model(ctx, t)).collect();
     let mut labels = Vec::new();
     let mut cols = Vec::new();
@@ -197,21 +197,27 @@ pub fn covariance(ctx: &Ctx, d: &Data, f: &Fit) -> Option<Labelled> {
         if !(f.theta[j] > 0.0) {
             continue;
         }
-        labels.push((j, false));
+        labels.push((j, 0));
         cols.push(
             (0..d.len())
                 .map(|i| unit_var(ctx, c, d.tau[i]) / (model[i] * d.s[i]))
                 .collect::<Vec<f64>>(),
         );
-        if tc_of(c).is_some() {
-            labels.push((j, true));
+        for k in 0..smooth_shapes(c) {
+            labels.push((j, 1 + k as u8));
             cols.push(
                 (0..d.len())
-                    .map(|i| f.theta[j] * dlog_tc(ctx, c, d.tau[i]) / (model[i] * d.s[i]))
+                    .map(|i| f.theta[j] * dlog_shape(ctx, c, k, d.tau[i]) / (model[i] * d.s[i]))
                     .collect(),
             );
         }
     }
+    (labels, cols)
+}
+
+/// Covariance of the free parameters of `f` (see [`labelled_columns`]); None when singular.
+pub fn covariance(ctx: &Ctx, d: &Data, f: &Fit) -> Option<Labelled> {
+    let (labels, cols) = labelled_columns(ctx, d, f);
     cov_of(d, &labels, cols)
 }
 
@@ -219,7 +225,7 @@ pub fn covariance(ctx: &Ctx, d: &Data, f: &Fit) -> Option<Labelled> {
 /// local curvature, used for upper bounds).
 pub fn amplitude_covariance(ctx: &Ctx, d: &Data, f: &Fit) -> Option<Labelled> {
     let model: Vec<f64> = d.tau.iter().map(|&t| f.model(ctx, t)).collect();
-    let labels: Vec<(usize, bool)> = (0..f.comps.len()).map(|j| (j, false)).collect();
+    let labels: Vec<(usize, u8)> = (0..f.comps.len()).map(|j| (j, 0)).collect();
     let cols = f
         .comps
         .iter()
@@ -232,7 +238,7 @@ pub fn amplitude_covariance(ctx: &Ctx, d: &Data, f: &Fit) -> Option<Labelled> {
     cov_of(d, &labels, cols)
 }
 
-fn cov_of(d: &Data, labels: &[(usize, bool)], cols: Vec<Vec<f64>>) -> Option<Labelled> {
+fn cov_of(d: &Data, labels: &[(usize, u8)], cols: Vec<Vec<f64>>) -> Option<Labelled> {
     if cols.is_empty() || cols[0].len() < cols.len() {
         return None;
     }
@@ -339,26 +345,7 @@ pub fn satterthwaite(d: &Data, cols: &[Vec<f64>]) -> (f64, f64) {
     (tr2 / tr, tr * tr / tr2)
 }
 
-/// The design columns of `f`'s free parameters at its θ (rows divided by model·s).
+/// The design columns of `f`'s free parameters at its θ.
 pub fn free_columns(ctx: &Ctx, d: &Data, f: &Fit) -> Vec<Vec<f64>> {
-    let model: Vec<f64> = d.tau.iter().map(|&t| f.model(ctx, t)).collect();
-    let mut cols = Vec::new();
-    for (j, c) in f.comps.iter().enumerate() {
-        if !(f.theta[j] > 0.0) {
-            continue;
-        }
-        cols.push(
-            (0..d.len())
-                .map(|i| unit_var(ctx, c, d.tau[i]) / (model[i] * d.s[i]))
-                .collect(),
-        );
-        if tc_of(c).is_some() {
-            cols.push(
-                (0..d.len())
-                    .map(|i| f.theta[j] * dlog_tc(ctx, c, d.tau[i]) / (model[i] * d.s[i]))
-                    .collect(),
-            );
-        }
-    }
-    cols
+    labelled_columns(ctx, d, f).1
 }

@@ -6,7 +6,7 @@ use std::vec::Vec;
 
 use super::basis::{Comp, Ctx};
 use super::fit::{Data, Fit, amplitude_covariance, covariance, fit, free_columns, satterthwaite};
-use super::{GmTerm, NoiseFit, POOR_FIT_P, Status, Term};
+use super::{GmTerm, NarrowBand, NoiseFit, POOR_FIT_P, Status, Term};
 use crate::math::chi2::chi2_cdf;
 
 /// z of a two-sided 95 % normal interval.
@@ -84,6 +84,11 @@ fn worst_span(tau: &[f64], z: &[f64]) -> (f64, f64) {
     (tau[lo], tau[hi])
 }
 
+/// 95 % interval of a positive shape parameter from the SE of its logarithm.
+fn log_ci(x: f64, se_ln: Option<f64>) -> (f64, f64) {
+    se_ln.map_or((x, x), |s| ((-Z95 * s).exp() * x, (Z95 * s).exp() * x))
+}
+
 /// The full result from the selected fit.
 pub fn assemble(ctx: &Ctx, d: &Data, best: Fit, s: Summary) -> NoiseFit {
     let n = d.len();
@@ -104,9 +109,9 @@ pub fn assemble(ctx: &Ctx, d: &Data, best: Fit, s: Summary) -> NoiseFit {
     let poor = p_value < POOR_FIT_P;
     let inflate = if poor { chi2_red.sqrt() } else { 1.0 };
     let cov = covariance(ctx, d, &best);
-    let se_of = |j: usize, tc: bool| -> Option<f64> {
+    let se_of = |j: usize, shape: u8| -> Option<f64> {
         let (labels, c) = cov.as_ref()?;
-        let k = labels.iter().position(|&l| l == (j, tc))?;
+        let k = labels.iter().position(|&l| l == (j, shape))?;
         (c[k][k] > 0.0).then(|| c[k][k].sqrt() * inflate)
     };
     let mut out = NoiseFit {
@@ -119,6 +124,7 @@ pub fn assemble(ctx: &Ctx, d: &Data, best: Fit, s: Summary) -> NoiseFit {
         k: Term::absent(),
         r: Term::absent(),
         gm: Vec::new(),
+        nb: None,
         min_dev: s.min_dev,
         min_tau: s.min_tau,
         b_from_min: s.min_dev / super::FLOOR_FACTOR,
@@ -136,7 +142,7 @@ pub fn assemble(ctx: &Ctx, d: &Data, best: Fit, s: Summary) -> NoiseFit {
     };
     let mut have = [false; 5];
     for (j, c) in best.comps.iter().enumerate() {
-        let t = term(best.theta[j], se_of(j, false));
+        let t = term(best.theta[j], se_of(j, 0));
         match *c {
             Comp::Q => (out.q, have[0]) = (t, true),
             Comp::Qf(tc) => {
@@ -150,10 +156,19 @@ pub fn assemble(ctx: &Ctx, d: &Data, best: Fit, s: Summary) -> NoiseFit {
             }
             Comp::K => (out.k, have[3]) = (t, true),
             Comp::R => (out.r, have[4]) = (t, true),
+            Comp::Nb(f0, tc) if best.theta[j] > 0.0 => {
+                out.nb = Some(NarrowBand {
+                    sigma: t,
+                    f0,
+                    f0_ci95: log_ci(f0, se_of(j, 2)),
+                    tc,
+                    tc_ci95: log_ci(tc, se_of(j, 1)),
+                });
+            }
+            Comp::Nb(..) => {}
             Comp::Gm(tc) => {
                 if best.theta[j] > 0.0 {
-                    let tc_ci95 = se_of(j, true)
-                        .map_or((tc, tc), |s| ((-Z95 * s).exp() * tc, (Z95 * s).exp() * tc));
+                    let tc_ci95 = log_ci(tc, se_of(j, 1));
                     out.gm.push(GmTerm {
                         sigma: t,
                         tc,

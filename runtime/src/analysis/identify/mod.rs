@@ -11,6 +11,7 @@ mod basis;
 mod corr;
 mod fit;
 mod gof;
+mod narrow;
 mod select;
 
 use std::string::String;
@@ -94,6 +95,22 @@ pub struct GmTerm {
     pub tc_ci95: (f64, f64),
 }
 
+/// A fitted narrow-band rate component ([`Component::Nb`]): autocovariance
+/// σ²e^(−|h|/Tc)cos(2πf0h). The spec language has no such noise term.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NarrowBand {
+    /// Stationary σ (rate units).
+    pub sigma: Term,
+    /// Centre frequency, Hz (as sampled: a line above Nyquist shows at its alias).
+    pub f0: f64,
+    /// 95 % interval of f0 (from SE of ln f0), Hz.
+    pub f0_ci95: (f64, f64),
+    /// Correlation time of the envelope, s (bandwidth 1/(π Tc) Hz).
+    pub tc: f64,
+    /// 95 % interval of Tc, s.
+    pub tc_ci95: (f64, f64),
+}
+
 /// Result of [`identify`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct NoiseFit {
@@ -116,6 +133,8 @@ pub struct NoiseFit {
     pub r: Term,
     /// First-order Gauss–Markov terms, by increasing Tc.
     pub gm: Vec<GmTerm>,
+    /// A narrow-band component, when the data showed one.
+    pub nb: Option<NarrowBand>,
     /// Smallest deviation over the fitted points.
     pub min_dev: f64,
     /// τ of the smallest deviation, s.
@@ -363,6 +382,9 @@ impl NoiseFit {
         for g in &self.gm {
             v.push((Comp::Gm(g.tc), g.sigma.a));
         }
+        if let Some(b) = &self.nb {
+            v.push((Comp::Nb(b.f0, b.tc), b.sigma.a));
+        }
         v
     }
 
@@ -391,6 +413,7 @@ impl NoiseFit {
                     Comp::B(_) => "B".into(),
                     Comp::K => "K".into(),
                     Comp::R => "R".into(),
+                    Comp::Nb(..) => "NB".into(),
                     Comp::Gm(_) => {
                         gm += 1;
                         std::format!("GM{gm}")

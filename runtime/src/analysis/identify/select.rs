@@ -19,6 +19,9 @@ const PER_OCTAVE: f64 = 1.0;
 /// Octaves between the bias-instability window ends tried (quarter-octave refinement follows).
 const WINDOW_STEP: usize = 2;
 
+/// Least quality f0·Tc of a narrow-band component.
+const MIN_Q: f64 = 1.0;
+
 /// The τ range a grid spans.
 #[derive(Debug, Clone, Copy)]
 pub struct Span {
@@ -44,6 +47,24 @@ fn tc_grid(ctx: &Ctx, span: Span) -> Vec<f64> {
     log_grid(lo, span.hi * 4.0)
 }
 
+/// Narrow-band shapes worth trying (f0, Tc): f0 by octaves down from Nyquist (or from
+/// 1/(2τ_lo) without a sample interval) while its AVAR bump (τ ≈ 0.37/f0) stays within the
+/// first five octaves; quality f0·Tc from 1 to 64. Below f0·Tc = 1 the line is wider than
+/// its centre frequency, a low-pass shape the Gauss–Markov terms already cover: allowing it
+/// lets the term stand in for N on white noise.
+fn nb_grid(ctx: &Ctx, span: Span) -> Vec<(f64, f64)> {
+    let top = ctx.dt.map_or(0.5 / span.lo, |dt| 0.5 / dt);
+    let mut out = Vec::new();
+    let mut f0 = top;
+    while f0 >= 1.0 / (32.0 * span.lo) {
+        for q in [MIN_Q, 4.0, 16.0, 64.0] {
+            out.push((f0, q / f0));
+        }
+        f0 /= 2.0;
+    }
+    out
+}
+
 /// Bias-instability windows worth trying: lo < hi, both on the τ grid, at least an octave wide.
 fn window_grid(span: Span) -> Vec<(f64, f64)> {
     // Coarse ends: the refinement moves them by quarter octaves.
@@ -65,6 +86,10 @@ fn best_with(ctx: &Ctx, d: &Data, span: Span, comps: &[Comp], proto: Comp) -> Op
     let shapes: Vec<Comp> = match proto {
         Comp::Gm(_) => tc_grid(ctx, span).into_iter().map(Comp::Gm).collect(),
         Comp::Qf(_) => tc_grid(ctx, span).into_iter().map(Comp::Qf).collect(),
+        Comp::Nb(..) => nb_grid(ctx, span)
+            .into_iter()
+            .map(|(f0, tc)| Comp::Nb(f0, tc))
+            .collect(),
         Comp::B(Some(_)) => window_grid(span)
             .into_iter()
             .map(|w| Comp::B(Some(w)))
@@ -88,8 +113,19 @@ pub fn refine(ctx: &Ctx, d: &Data, f: Fit) -> Fit {
     for _ in 0..2 {
         for j in 0..best.comps.len() {
             match best.comps[j] {
-                Comp::Gm(tc) => best = golden_tc(ctx, d, best, j, tc, Comp::Gm),
-                Comp::Qf(tc) => best = golden_tc(ctx, d, best, j, tc, Comp::Qf),
+                Comp::Gm(tc) => best = golden(ctx, d, best, j, tc, STEP, &Comp::Gm),
+                Comp::Qf(tc) => best = golden(ctx, d, best, j, tc, STEP, &Comp::Qf),
+                Comp::Nb(f0, tc) => {
+                    let nb_tc = move |t: f64| Comp::Nb(f0, t.max(MIN_Q / f0));
+                    best = golden(ctx, d, best, j, tc, 2.0 * STEP, &nb_tc);
+                    let Comp::Nb(_, tc) = best.comps[j] else {
+                        continue;
+                    };
+                    // Above Nyquist a line shows at its alias: the search stays below.
+                    let top = ctx.dt.map_or(f64::INFINITY, |dt| 0.5 / dt);
+                    let nb_f0 = move |f: f64| Comp::Nb(f.min(top).max(MIN_Q / tc), tc);
+                    best = golden(ctx, d, best, j, f0, core::f64::consts::LN_2, &nb_f0);
+                }
                 Comp::B(Some(w)) => best = step_window(ctx, d, best, j, w),
                 _ => {}
             }
@@ -104,11 +140,22 @@ fn with(ctx: &Ctx, d: &Data, f: &Fit, j: usize, c: Comp) -> Fit {
     fit(ctx, d, &comps)
 }
 
-/// Golden-section search of ln Tc within ± one grid step (the grid already bracketed it).
-fn golden_tc(ctx: &Ctx, d: &Data, f: Fit, j: usize, tc: f64, make: fn(f64) -> Comp) -> Fit {
+/// One step of the correlation-time grid, in ln Tc.
+const STEP: f64 = core::f64::consts::LN_2 / PER_OCTAVE;
+
+/// Golden-section search of the logarithm of one shape parameter of component `j` within
+/// ± `h` of `x0` (the grid already bracketed it).
+fn golden(
+    ctx: &Ctx,
+    d: &Data,
+    f: Fit,
+    j: usize,
+    x0: f64,
+    h: f64,
+    make: &dyn Fn(f64) -> Comp,
+) -> Fit {
     let r = 0.618_033_988_749_895;
-    let h = core::f64::consts::LN_2 / PER_OCTAVE;
-    let (mut a, mut b) = (tc.ln() - h, tc.ln() + h);
+    let (mut a, mut b) = (x0.ln() - h, x0.ln() + h);
     let eval = |x: f64| with(ctx, d, &f, j, make(x.exp()));
     let mut x1 = b - r * (b - a);
     let mut x2 = a + r * (b - a);
@@ -187,6 +234,7 @@ fn select_beam(ctx: &Ctx, d: &Data, span: Span, width: usize) -> Fit {
         Comp::R,
         Comp::Gm(1.0),
         Comp::Qf(1.0),
+        Comp::Nb(1.0, 1.0),
     ];
     let empty = Fit {
         comps: Vec::new(),
@@ -284,6 +332,7 @@ fn same_structure(a: &Fit, b: &Fit) -> bool {
                 Comp::R => 4,
                 Comp::Gm(_) => 5,
                 Comp::Qf(_) => 6,
+                Comp::Nb(..) => 7,
             })
             .collect();
         k.sort_unstable();
