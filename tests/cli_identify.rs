@@ -261,12 +261,13 @@ fn reference() -> Option<PathBuf> {
 }
 
 /// Octaves (τ points) where the model lies inside the source's interval, per axis, as this
-/// engine reaches them today (docs/identification.md §6): a regression guard, below the
-/// issue-17 targets (ADIS ≥ 15 of 18; curves ≥ 90 % and ≤ 5 % rms), which the test prints.
+/// engine reaches them today (docs/identification.md §6): a regression guard. ADIS meets the
+/// issue-17 target (≥ 15 of 18, asserted on its own too); of the curves (≥ 90 % and ≤ 5 % rms)
+/// KVH1750 Y is 15/18 and most miss the rms figure, which the test prints.
 const REACHED: [(&str, [usize; 3]); 5] = [
-    ("adis16405", [14, 14, 13]),
-    ("kvh1750", [15, 12, 11]),
-    ("ln200", [13, 21, 21]),
+    ("adis16405", [18, 18, 17]),
+    ("kvh1750", [18, 15, 18]),
+    ("ln200", [22, 21, 21]),
     ("imar", [21, 21, 19]),
     ("navchip", [19, 20, 19]),
 ];
@@ -311,7 +312,7 @@ fn adis16405_model_inside_the_recordings_interval() {
             rows.len()
         );
         assert!(
-            rows.len() == 18 && k >= reached("adis16405", a),
+            rows.len() == 18 && k >= 15 && k >= reached("adis16405", a),
             "{axis}: {k}/{}\n{out}",
             rows.len()
         );

@@ -138,6 +138,28 @@ fn noisy_curve_within_confidence_interval() {
     );
 }
 
+/// Identify a simulated rate record as the CLI does: a first fit, then the intervals
+/// recomputed with the noise types of that model, and the fit again.
+fn two_rounds(y: &[f64], dt: f64) -> sagnac_runtime::analysis::NoiseFit {
+    let len = y.len();
+    let theta = Theta::from_rate(y, dt).unwrap();
+    let opts = IdentifyOptions {
+        kind: Kind::Oadev,
+        dt: Some(dt),
+        forced: None,
+        samples: Some(len),
+        prior: None,
+    };
+    let pts = allan(&theta, &AllanOptions::default()).unwrap();
+    let fit = identify_with(&fit_points(&pts, len), &opts).unwrap();
+    let model = AllanOptions {
+        noise: NoiseSpec::Model(Box::new(fit)),
+        ..Default::default()
+    };
+    let pts = allan(&theta, &model).unwrap();
+    identify_with(&fit_points(&pts, len), &opts).unwrap()
+}
+
 #[test]
 fn simulated_white_plus_random_walk() {
     // ARW N + exact interval-averaged RRW K + quantization Q (math-reference §1.1 recipes),
@@ -161,33 +183,7 @@ fn simulated_white_plus_random_walk() {
             v
         })
         .collect();
-    let theta = Theta::from_rate(&y, dt).unwrap();
-    let pts = allan(&theta, &AllanOptions::default()).unwrap();
-    let opts = IdentifyOptions {
-        kind: Kind::Oadev,
-        dt: Some(dt),
-        forced: None,
-        samples: Some(len),
-        prior: None,
-    };
-    let fit = identify_with(&fit_points(&pts, len), &opts).unwrap();
-    // Recompute the intervals with noise types from the model, as the CLI does.
-    let opts = AllanOptions {
-        noise: NoiseSpec::Model(Box::new(fit.clone())),
-        ..Default::default()
-    };
-    let pts = allan(&theta, &opts).unwrap();
-    let fit = identify_with(
-        &fit_points(&pts, len),
-        &IdentifyOptions {
-            kind: Kind::Oadev,
-            dt: Some(dt),
-            forced: None,
-            samples: Some(len),
-            prior: None,
-        },
-    )
-    .unwrap();
+    let fit = two_rounds(&y, dt);
     for (t, want, name) in [(fit.q, q, "Q"), (fit.n, n, "N"), (fit.k, k, "K")] {
         assert!(t.identified(), "{name} not identified");
         assert!(
@@ -287,4 +283,39 @@ fn correlation_between_octaves_matches_simulation() {
             );
         }
     }
+}
+
+#[test]
+fn a_narrow_band_line_is_found_beside_white_noise() {
+    // White rate noise N plus a narrow-band rate at 25 Hz (Re of a complex AR(1) with pole
+    // e^(−dt/Tc + i2πf0dt): autocovariance σ²e^(−|h|/Tc)cos(2πf0h)), 100 Hz, 2^20 samples
+    // (the ADIS16405 z-axis signature: flat ADEV at 0.01–0.02 s, then a fall steeper than
+    // τ^-1/2). NB must enter, with f0 inside its 95 % interval, and N stay identified.
+    let (n, sigma, f0, tc, dt): (f64, f64, f64, f64, f64) = (0.05, 0.3, 25.0, 0.5, 0.01);
+    let len = 1usize << 20;
+    let mut rng = Rng(11);
+    let (rho, w) = ((-dt / tc).exp(), 2.0 * std::f64::consts::PI * f0 * dt);
+    let (zr, zi, g) = (rho * w.cos(), rho * w.sin(), (1.0 - rho * rho).sqrt());
+    let (mut a, mut b) = (rng.normal(), rng.normal());
+    let y: Vec<f64> = (0..len)
+        .map(|_| {
+            let (e1, e2) = (rng.normal(), rng.normal());
+            (a, b) = (zr * a - zi * b + g * e1, zi * a + zr * b + g * e2);
+            n / dt.sqrt() * rng.normal() + sigma * a
+        })
+        .collect();
+    let fit = two_rounds(&y, dt);
+    let nb = fit.nb.expect("no narrow-band term");
+    assert!(
+        nb.f0_ci95.0 <= f0 && f0 <= nb.f0_ci95.1,
+        "f0 {} CI {:?}",
+        nb.f0,
+        nb.f0_ci95
+    );
+    assert!(
+        fit.n.identified() && fit.n.ci95.0 <= n && n <= fit.n.ci95.1,
+        "N {:?}",
+        fit.n
+    );
+    assert!(fit.poor_fit.is_none(), "chi2_red {}", fit.chi2_red);
 }

@@ -140,7 +140,11 @@ fn parse_term(s: &str) -> std::result::Result<Component, String> {
         "r" => Component::R,
         "gm" => Component::Gm(1.0),
         "nb" => Component::Nb(1.0, 1.0),
-        o => return Err(format!("unknown term `{o}` (q, qf, n, b, bflat, k, r, gm, nb)")),
+        o => {
+            return Err(format!(
+                "unknown term `{o}` (q, qf, n, b, bflat, k, r, gm, nb)"
+            ));
+        }
     })
 }
 

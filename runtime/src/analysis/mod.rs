@@ -32,8 +32,8 @@ pub use edf::{EdfSpan, edf, edf_greenhall, edf_simple, edf_strided, edf_table5_o
 pub use error::AnalysisError;
 pub use estimators::{Kind, RawPoint, deviations, deviations_strided, max_m};
 pub use identify::{
-    Component, FLOOR_FACTOR, FitPoint, GmTerm, IdentifyOptions, NoiseFit, POOR_FIT_P, Status, Term,
-    fit_points, identify, identify_with, variance_correlation,
+    Component, FLOOR_FACTOR, FitPoint, GmTerm, IdentifyOptions, NarrowBand, NoiseFit, POOR_FIT_P,
+    Status, Term, fit_points, identify, identify_with, variance_correlation,
 };
 pub use noise_id::lag1_alpha;
 pub use point::{AllanPoint, Alpha};

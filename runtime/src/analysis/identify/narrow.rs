@@ -105,10 +105,22 @@ mod tests {
 
     #[test]
     fn closed_form_matches_the_lag_by_lag_sum() {
-        for (f0, tc) in [(25.0, 0.5), (25.0, 0.02), (3.0, 2.0), (41.0, 0.1), (0.2, 30.0)] {
+        for (f0, tc) in [
+            (25.0, 0.5),
+            (25.0, 0.02),
+            (3.0, 2.0),
+            (41.0, 0.1),
+            (0.2, 30.0),
+        ] {
             for m in [1usize, 2, 3, 4, 7, 16, 100, 1000] {
-                let (c, l) = (avar_discrete(f0, tc, 0.01, m as f64), lag_sum(f0, tc, 0.01, m));
-                assert!((c - l).abs() <= 1e-9 * l.abs().max(1e-6), "{f0} {tc} m {m}: {c} vs {l}");
+                let (c, l) = (
+                    avar_discrete(f0, tc, 0.01, m as f64),
+                    lag_sum(f0, tc, 0.01, m),
+                );
+                assert!(
+                    (c - l).abs() <= 1e-9 * l.abs().max(1e-6),
+                    "{f0} {tc} m {m}: {c} vs {l}"
+                );
             }
         }
     }

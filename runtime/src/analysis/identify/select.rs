@@ -20,7 +20,7 @@ const PER_OCTAVE: f64 = 1.0;
 const WINDOW_STEP: usize = 2;
 
 /// Least quality f0·Tc of a narrow-band component.
-const MIN_Q: f64 = 1.0;
+const MIN_Q: f64 = 4.0;
 
 /// The τ range a grid spans.
 #[derive(Debug, Clone, Copy)]
@@ -57,7 +57,7 @@ fn nb_grid(ctx: &Ctx, span: Span) -> Vec<(f64, f64)> {
     let mut out = Vec::new();
     let mut f0 = top;
     while f0 >= 1.0 / (32.0 * span.lo) {
-        for q in [MIN_Q, 4.0, 16.0, 64.0] {
+        for q in [MIN_Q, 16.0, 64.0, 256.0] {
             out.push((f0, q / f0));
         }
         f0 /= 2.0;
@@ -116,7 +116,9 @@ pub fn refine(ctx: &Ctx, d: &Data, f: Fit) -> Fit {
                 Comp::Gm(tc) => best = golden(ctx, d, best, j, tc, STEP, &Comp::Gm),
                 Comp::Qf(tc) => best = golden(ctx, d, best, j, tc, STEP, &Comp::Qf),
                 Comp::Nb(f0, tc) => {
-                    let nb_tc = move |t: f64| Comp::Nb(f0, t.max(MIN_Q / f0));
+                    // Beyond a few record lengths a line is as narrow as the data resolve.
+                    let longest = 4.0 * d.tau.iter().copied().fold(0.0, f64::max);
+                    let nb_tc = move |t: f64| Comp::Nb(f0, t.min(longest).max(MIN_Q / f0));
                     best = golden(ctx, d, best, j, tc, 2.0 * STEP, &nb_tc);
                     let Comp::Nb(_, tc) = best.comps[j] else {
                         continue;
@@ -214,18 +216,25 @@ fn step_window(ctx: &Ctx, d: &Data, f: Fit, j: usize, w: (f64, f64)) -> Fit {
     best
 }
 
-/// Stepwise BIC selection from the empty model: the greedy path and a beam search, the
-/// lower BIC of the two (the beam's few survivors can crowd out the greedy path's branch).
+/// Stepwise BIC selection from the empty model: the greedy path and a beam search, each with
+/// and without the narrow-band candidate, the lowest BIC of the four (the beam's few
+/// survivors can crowd out the greedy path's branch, and narrow-band structures can crowd
+/// out the beam: without that path a curve the NB term does not help could end worse).
 pub fn select(ctx: &Ctx, d: &Data, span: Span) -> Fit {
     let n = d.len();
-    let a = select_beam(ctx, d, span, 1);
-    let b = select_beam(ctx, d, span, BEAM);
-    if b.bic(n) < a.bic(n) { b } else { a }
+    let mut best = select_beam(ctx, d, span, 1, false);
+    for (width, narrow) in [(BEAM, false), (1, true), (BEAM, true)] {
+        let f = select_beam(ctx, d, span, width, narrow);
+        if f.bic(n) < best.bic(n) {
+            best = f;
+        }
+    }
+    best
 }
 
-fn select_beam(ctx: &Ctx, d: &Data, span: Span, width: usize) -> Fit {
+fn select_beam(ctx: &Ctx, d: &Data, span: Span, width: usize, narrow: bool) -> Fit {
     let n = d.len();
-    let protos = [
+    let all = [
         Comp::Q,
         Comp::N,
         Comp::B(None),
@@ -236,6 +245,11 @@ fn select_beam(ctx: &Ctx, d: &Data, span: Span, width: usize) -> Fit {
         Comp::Qf(1.0),
         Comp::Nb(1.0, 1.0),
     ];
+    let protos = if narrow {
+        &all[..]
+    } else {
+        &all[..all.len() - 1]
+    };
     let empty = Fit {
         comps: Vec::new(),
         theta: Vec::new(),
@@ -250,7 +264,7 @@ fn select_beam(ctx: &Ctx, d: &Data, span: Span, width: usize) -> Fit {
     loop {
         let mut next: Vec<Fit> = Vec::new();
         for base in &beam {
-            for p in protos {
+            for &p in protos {
                 let count = base.comps.iter().filter(|c| c.same_kind(&p)).count();
                 let limit = if matches!(p, Comp::Gm(_)) { MAX_GM } else { 1 };
                 // Low-passed angle noise replaces Q, it does not add to it.
