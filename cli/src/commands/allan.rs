@@ -381,6 +381,17 @@ struct JsonFit<'a> {
     p_value: f64,
     poor_fit: bool,
     gauss_markov: Vec<JsonGm>,
+    /// The narrow-band rate component, when one entered (no spec term holds it).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    narrow_band: Option<JsonNb>,
+}
+
+#[derive(Serialize)]
+struct JsonNb {
+    sigma_deg_h: f64,
+    f0_hz: f64,
+    tc_s: f64,
+    identified: bool,
 }
 
 #[derive(Serialize)]
@@ -426,6 +437,12 @@ fn json_fit(f: &NoiseFit) -> JsonFit<'static> {
                 identified: g.sigma.identified(),
             })
             .collect(),
+        narrow_band: f.nb.as_ref().map(|b| JsonNb {
+            sigma_deg_h: b.sigma.value * 3600.0,
+            f0_hz: b.f0,
+            tc_s: b.tc,
+            identified: b.sigma.identified(),
+        }),
     }
 }
 
