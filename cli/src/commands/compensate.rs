@@ -1,7 +1,8 @@
 //! `sagnac compensate SPEC RECORDING --out RATE`: the compensated rate
 //! `ω′ = (u − S0·b′(T,Ṫ)) / S′(T,Ṫ)` (paper eq. 3 with eq. 7–8) of every sample, with the
 //! compensator's per-sample flags, by the runtime's compensator (the same arithmetic the
-//! generated `no_std` compensator runs, with its causal Ṫ estimator).
+//! generated `no_std` compensator runs, with its causal Ṫ estimator); for an IMU spec, ω′ and
+//! f′ per axis ([`crate::steps::imu::compensate`]).
 
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -27,6 +28,15 @@ not trusted), 4 scale-factor guard (S'/S0 outside 1 ± 5 %), 8 Ṫ estimator sti
 
 With --rate-column (the table rate, deg/s) the summary also compares the uncompensated u/S0 and \
 the compensated rate with the truth.
+
+An IMU spec (one with `imu:`): the recording is what `sagnac sim` writes (t_s, gyro_x … accel_z, \
+temp_c; by name in a CSV, by position in a .npy; every channel is compensated at temp_c). Each \
+channel is compensated by its own thermal terms, then the triads' misalignment and scale \
+factors are inverted and the gyros' g-sensitivity removed with the compensated specific force. \
+Output: `t_s,rate_x_dps,rate_y_dps,rate_z_dps,f_x_m_s2,f_y_m_s2,f_z_m_s2,flags` (ω′ in deg/s, \
+f′ in m/s², by axis); `flags` holds each channel's four bits above at bit 4c for channel c = \
+gyro x, y, z, accel x, y, z (e.g. 2 << 12: accel x saturated). --output, --temperature, \
+--temp-unit, --rate-column and --tdot-window are for a single gyro.
 
 Exit codes: 0 ok, 1 bad input, 2 usage, 3 I/O failure.")]
 pub struct Args {
@@ -79,6 +89,17 @@ pub fn run(args: Args) -> Result<()> {
     not_an_input(&args.out, &[&args.spec, &args.recording])?;
     let npy = is_npy(&args.out)?;
     let (checked, _) = load_spec(&args.spec)?;
+    if checked.ir.imu.is_some() {
+        if args.rate_column.is_some() {
+            return Err(Error::Usage(
+                "--rate-column is for a single gyro; an IMU recording is read by the column \
+                 names `sagnac sim` writes"
+                    .into(),
+            ));
+        }
+        let (ir, rec) = (&checked.ir, &args.recording);
+        return crate::steps::imu::compensate(ir, &args.spec, rec, &args.out, npy);
+    }
     let model = checked.ir.model();
     // Without a thermal model the temperature is not used, so it is not read (any column
     // name is accepted and none is needed).

@@ -1,6 +1,7 @@
-//! An IMU spec's `sim` and `calibrate`: the scene's six channels to a file, and the triads'
-//! fit from such a recording against the same scene (the known rate and specific force of
-//! each dwell come from the scene, not from the file).
+//! An IMU spec's `sim`, `calibrate` and `compensate`: the scene's six channels to a file, the
+//! triads' fit from such a recording against the same scene (the known rate and specific
+//! force of each dwell come from the scene, not from the file), and the compensated ω′ and f′
+//! of every sample of such a recording.
 //!
 //! A recording holds `t_s`, the six channel outputs named by axis (`gyro_x` … `accel_z`, in
 //! the units of each channel's output chain) and `temp_c`, the IMU's one temperature sensor
@@ -14,18 +15,21 @@ use sagnac_compiler::Ir;
 use sagnac_compiler::emit;
 use sagnac_compiler::writeback::imu::{triad_cal, triad_edits};
 use sagnac_runtime::calibrate::CalibError;
+use sagnac_runtime::compensator::Flags;
 use sagnac_runtime::imu::calibrate::{self, Dwell, ImuCalibration, Options, TriadFit};
 use sagnac_runtime::imu::run::{ImuSample, ImuSceneSim};
 use sagnac_runtime::imu::scene::ImuScene;
 use sagnac_runtime::imu::{ImuModel, Triad};
+use sagnac_runtime::kernel::imu::{ImuCompensator, ImuEstimate};
 use sagnac_runtime::kernel::triad::{TriadTerms, Vec3};
 use sagnac_runtime::model::profile::Rate;
 
-use crate::args::{C0, DEG_H};
+use crate::args::{C0, DEG, DEG_H};
 use crate::error::{Error, Result, writing};
-use crate::io::columns::load_columns;
+use crate::io::columns::{Columns, load_columns};
 use crate::io::recording::ColumnSel;
 use crate::io::{atomic, stdout};
+use crate::number::fmt4;
 use crate::spec::file_name;
 
 const G: f64 = sagnac_runtime::imu::scene::STANDARD_GRAVITY;
@@ -40,16 +44,22 @@ pub fn columns(axes: &[String; 3]) -> Vec<String> {
     c
 }
 
-fn model_and_scene(ir: &Ir, scene: &str, spec: &Path) -> Result<(ImuModel, ImuScene)> {
+fn imu_model(ir: &Ir, spec: &Path) -> Result<ImuModel> {
     let model = ir
         .imu_model()
         .ok_or_else(|| Error::Input(format!("{}: not an IMU spec", spec.display())))?;
     if model.accel.is_none() {
         return Err(Error::Input(format!(
-            "{}: the IMU has no accelerometers; `sim` and `calibrate` need both triads",
+            "{}: the IMU has no accelerometers; `sim`, `calibrate` and `compensate` need both \
+             triads",
             spec.display()
         )));
     }
+    Ok(model)
+}
+
+fn model_and_scene(ir: &Ir, scene: &str, spec: &Path) -> Result<(ImuModel, ImuScene)> {
+    let model = imu_model(ir, spec)?;
     let scene = ir
         .imu_scene(scene)
         .ok_or_else(|| crate::spec::no_scene(scene, spec, ir))?;
@@ -71,6 +81,38 @@ fn row(s: &ImuSample) -> [f64; 8] {
     ]
 }
 
+/// Write `rows` under `names` into `out` (.npy when `npy`, else CSV), atomically.
+fn write_table<const N: usize>(
+    out: &Path,
+    names: &[String],
+    npy: bool,
+    len: u64,
+    rows: impl Iterator<Item = [f64; N]>,
+) -> Result<()> {
+    atomic::write_with(out, |f| {
+        let mut w = BufWriter::new(f);
+        if npy {
+            use npyz::WriterBuilder;
+            let mut n = npyz::WriteOptions::new()
+                .default_dtype()
+                .shape(&[len, N as u64])
+                .writer(&mut w)
+                .begin_nd()?;
+            for r in rows {
+                r.iter().try_for_each(|v| n.push(v))?;
+            }
+            n.finish()?;
+        } else {
+            writeln!(w, "{}", names.join(","))?;
+            for r in rows {
+                writeln!(w, "{}", r.map(|v| v.to_string()).join(","))?;
+            }
+        }
+        w.flush()
+    })
+    .map_err(|e| writing(out, e))
+}
+
 /// Simulate `scene` of an IMU spec into `out` (.npy when `npy`, else CSV), atomically.
 pub fn simulate(
     ir: &Ir,
@@ -84,41 +126,13 @@ pub fn simulate(
     let sim = ImuSceneSim::new(&model, &scene, seed)
         .map_err(|e| Error::Input(format!("cannot simulate: {e}")))?;
     let names = columns(&model.axes);
-    let rows = sim.len();
-    atomic::write_with(out, |f| {
-        let mut w = BufWriter::new(f);
-        if npy {
-            use npyz::WriterBuilder;
-            let mut n = npyz::WriteOptions::new()
-                .default_dtype()
-                .shape(&[rows, names.len() as u64])
-                .writer(&mut w)
-                .begin_nd()?;
-            for s in sim {
-                row(&s).iter().try_for_each(|v| n.push(v))?;
-            }
-            n.finish()?;
-        } else {
-            writeln!(w, "{}", names.join(","))?;
-            for s in sim {
-                let r = row(&s).map(|v| v.to_string());
-                writeln!(w, "{}", r.join(","))?;
-            }
-        }
-        w.flush()
-    })
-    .map_err(|e| writing(out, e))
+    let len = sim.len();
+    write_table(out, &names, npy, len, sim.map(|s| row(&s)))
 }
 
-/// Each dwell of `scene` from the recording: mean indicated outputs (single-axis
-/// compensation only, the axis terms left in) and mean true inputs, samples within `settle_s`
-/// of a dwell's start left out.
-fn dwells(
-    model: &ImuModel,
-    scene: &ImuScene,
-    recording: &Path,
-    settle_s: f64,
-) -> Result<Vec<Dwell>> {
+/// The recording's time and six channels and temperature (`cols[0..6]`, `cols[6]` in °C),
+/// by name from a CSV, by position from a .npy.
+fn load_recording(model: &ImuModel, recording: &Path) -> Result<Columns> {
     let names = columns(&model.axes);
     // A .npy has no names: its columns are in the order `sim` writes them.
     let npy = crate::io::recording::is_npy(recording);
@@ -133,7 +147,82 @@ fn dwells(
         .map(String::as_str)
         .zip(&sel[1..])
         .collect();
-    let data = load_columns(recording, &sel[0], &wanted)?;
+    load_columns(recording, &sel[0], &wanted)
+}
+
+/// Sample `k` through the compensator: the recording's one temperature for every channel.
+fn compensate_row(comp: &mut ImuCompensator, data: &Columns, k: usize) -> ImuEstimate {
+    let c = |i: usize| data.cols[i][k];
+    let temp = [c(6) + C0; 3];
+    comp.compensate(&[c(0), c(1), c(2)], &temp, &[c(3), c(4), c(5)], &temp)
+}
+
+/// The compensated recording's column names: time, ω′ per axis (deg/s), f′ per axis (m/s²),
+/// the flags.
+pub fn compensated_columns(axes: &[String; 3]) -> Vec<String> {
+    let mut c = vec![String::from("t_s")];
+    c.extend(axes.iter().map(|a| format!("rate_{a}_dps")));
+    c.extend(axes.iter().map(|a| format!("f_{a}_m_s2")));
+    c.push("flags".into());
+    c
+}
+
+/// The six channels' flags in one number: channel c's four bits at bit 4c.
+fn packed(flags: &[Flags; 6]) -> u32 {
+    (flags.iter().enumerate()).fold(0, |p, (c, f)| p | u32::from(f.0) << (4 * c))
+}
+
+/// Compensate an IMU recording (what `sim` writes) into `out` (.npy when `npy`, else CSV),
+/// atomically, by the runtime's IMU compensator; print how many samples each channel flagged.
+pub fn compensate(ir: &Ir, spec: &Path, recording: &Path, out: &Path, npy: bool) -> Result<()> {
+    let model = imu_model(ir, spec)?;
+    let data = load_recording(&model, recording)?;
+    let mut comp = model
+        .compensator(data.dt)
+        .map_err(|e| Error::Input(format!("cannot build the compensator: {e}")))?;
+    let mut flagged = [0usize; 6];
+    let rows = (0..data.t.len()).map(|k| {
+        let e = compensate_row(&mut comp, &data, k);
+        for (n, f) in flagged.iter_mut().zip(&e.flags) {
+            *n += usize::from(!f.is_empty());
+        }
+        let (w, f) = (e.rate_rad_s, e.specific_force_m_s2);
+        let p = f64::from(packed(&e.flags));
+        [
+            data.t[k],
+            w[0] * DEG,
+            w[1] * DEG,
+            w[2] * DEG,
+            f[0],
+            f[1],
+            f[2],
+            p,
+        ]
+    });
+    let names = compensated_columns(&model.axes);
+    write_table(out, &names, npy, data.t.len() as u64, rows)?;
+    let mut s = format!(
+        "# compensated {} IMU samples at {} Hz; samples flagged per channel:",
+        data.t.len(),
+        fmt4(1.0 / data.dt)
+    );
+    for (name, n) in columns(&model.axes)[1..7].iter().zip(flagged) {
+        let _ = write!(s, " {name} {n}");
+    }
+    let _ = writeln!(s, "\nwrote {}", out.display());
+    stdout::print(&s)
+}
+
+/// Each dwell of `scene` from the recording: mean indicated outputs (single-axis
+/// compensation only, the axis terms left in) and mean true inputs, samples within `settle_s`
+/// of a dwell's start left out.
+fn dwells(
+    model: &ImuModel,
+    scene: &ImuScene,
+    recording: &Path,
+    settle_s: f64,
+) -> Result<Vec<Dwell>> {
+    let data = load_recording(model, recording)?;
     let ideal = |t: &Triad| Triad {
         terms: TriadTerms::IDEAL,
         ..t.clone()
@@ -164,9 +253,7 @@ fn dwells(
         while seg + 1 < segs.len() && segs[seg + 1].start_s <= t {
             seg += 1;
         }
-        let c = |i: usize| data.cols[i][k];
-        let temp = [c(6) + C0; 3];
-        let e = comp.compensate(&[c(0), c(1), c(2)], &temp, &[c(3), c(4), c(5)], &temp);
+        let e = compensate_row(&mut comp, &data, k);
         if t < segs[seg].start_s + settle_s {
             continue;
         }
