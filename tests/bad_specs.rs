@@ -104,6 +104,8 @@ const CASES: &[Case] = &[
     err("imu_scenes", &["10:58", "11:80", "12:58", "17:15", "21:58", "21:73", "22:41", "23:32",
         "24:81"]),
     err("attitude_single_gyro", &["11:5", "12:5"]),
+    // IMU flights: a specific force's dimension, axes, sinusoid and limit; not with a profile
+    err("imu_force", &["10:84", "11:47", "12:86", "13:84", "14:84", "15:112", "16:53"]),
     // several errors at once
     err("many_errors", &["7:14", "10:10", "11:5", "13:11", "16:18"]),
     // warnings only
@@ -266,6 +268,7 @@ corpus!(
     imu_axes,
     imu_problems,
     imu_scenes,
+    imu_force,
     attitude_single_gyro,
     many_errors,
     warn_undersampled_filter,

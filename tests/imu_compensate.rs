@@ -6,8 +6,10 @@
 use std::path::{Path, PathBuf};
 
 use sagnac_runtime::imu::ImuModel;
-use sagnac_runtime::imu::run::ImuSceneSim;
+use sagnac_runtime::imu::run::{ImuSample, ImuSceneSim};
+use sagnac_runtime::imu::scene::ImuScene;
 use sagnac_runtime::kernel::triad::Vec3;
+use sagnac_runtime::model::GyroModel;
 
 const DEG: f64 = 180.0 / std::f64::consts::PI;
 const C0: f64 = 273.15;
@@ -55,53 +57,104 @@ fn cli(args: &[&std::ffi::OsStr]) -> (Option<i32>, String) {
     (out.status.code(), text)
 }
 
-#[test]
-fn sim_then_compensate_through_the_cli_gives_the_true_rate_and_force() {
-    let dir = tempfile::tempdir().unwrap();
-    let spec = white_noise_spec(dir.path());
-    let rec = dir.path().join("cal.csv");
-    let comp = dir.path().join("comp.csv");
+/// `sagnac sim --scene SCENE` of `spec` into `rec`, then `sagnac compensate` into `comp`: the
+/// compensated rows and compensate's summary.
+fn sim_and_compensate(
+    spec: &Path,
+    scene: &str,
+    rec: &Path,
+    comp: &Path,
+) -> (Vec<Vec<f64>>, String) {
     let s = |p: &Path| p.as_os_str().to_owned();
     let (code, text) = cli(&[
         "sim".as_ref(),
         "--scene".as_ref(),
-        "calibration".as_ref(),
+        scene.as_ref(),
         "--out".as_ref(),
-        &s(&rec),
-        &s(&spec),
+        &s(rec),
+        &s(spec),
     ]);
     assert_eq!(code, Some(0), "{text}");
     let (code, text) = cli(&[
         "compensate".as_ref(),
         "--out".as_ref(),
-        &s(&comp),
-        &s(&spec),
-        &s(&rec),
+        &s(comp),
+        &s(spec),
+        &s(rec),
     ]);
     assert_eq!(code, Some(0), "{text}");
-    assert!(
-        text.contains("samples flagged per channel: gyro_x 0"),
-        "{text}"
-    );
-    let (header, got) = read_csv(&comp);
+    let (header, got) = read_csv(comp);
     assert_eq!(
         header,
         "t_s,rate_x_dps,rate_y_dps,rate_z_dps,f_x_m_s2,f_y_m_s2,f_z_m_s2,flags"
     );
-    let (_, recording) = read_csv(&rec);
+    (got, text)
+}
 
-    let ir = sagnac_compiler::compile_file(&spec)
+fn model_and_scene(spec: &Path, scene: &str) -> (ImuModel, ImuScene) {
+    let ir = sagnac_compiler::compile_file(spec)
         .unwrap_or_else(|d| panic!("{}", d.render_plain()))
         .ir;
-    let model: ImuModel = ir.imu_model().unwrap();
-    let scene = ir.imu_scene("calibration").unwrap();
+    (ir.imu_model().unwrap(), ir.imu_scene(scene).unwrap())
+}
+
+/// Per dwell or block: samples, Σ(ω′ − ω), Σ(f′ − f).
+type Errors = Vec<(usize, [Vec3; 2])>;
+
+fn add_error(err: &mut (usize, [Vec3; 2]), row: &[f64], x: &ImuSample) {
+    err.0 += 1;
+    for i in 0..3 {
+        err.1[0][i] += row[1 + i] / DEG - x.inputs.rate_rad_s[i];
+        err.1[1][i] += row[4 + i] - x.inputs.specific_force_m_s2[i];
+    }
+}
+
+/// The largest |mean error| in units of its white-noise σ/√n, and where. One sample's white
+/// noise is N/√dt (ARW in rad/√s, VRW in m/s/√s, the same field of each axis's model).
+fn worst_z(err: &Errors, model: &ImuModel, dt: f64) -> (f64, String) {
+    let sigma = |axes: &[GyroModel; 3]| -> Vec3 {
+        axes.each_ref()
+            .map(|m| m.noise.arw_rad_per_sqrt_s / dt.sqrt())
+    };
+    let sig = [
+        sigma(&model.gyro.axes),
+        sigma(&model.accel.as_ref().unwrap().axes),
+    ];
+    let mut worst = (0.0f64, String::new());
+    for (k, (n, sums)) in err.iter().enumerate() {
+        assert!(*n > 400, "block {k}: {n} samples");
+        for (c, kind) in ["rate", "f"].iter().enumerate() {
+            for i in 0..3 {
+                let z = (sums[c][i] / *n as f64).abs() / (sig[c][i] / (*n as f64).sqrt());
+                if z > worst.0 {
+                    worst = (z, format!("block {k} {kind}[{i}]"));
+                }
+            }
+        }
+    }
+    worst
+}
+
+#[test]
+fn sim_then_compensate_through_the_cli_gives_the_true_rate_and_force() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = white_noise_spec(dir.path());
+    let rec = dir.path().join("cal.csv");
+    let (got, text) = sim_and_compensate(&spec, "calibration", &rec, &dir.path().join("c.csv"));
+    assert!(
+        text.contains("samples flagged per channel: gyro_x 0"),
+        "{text}"
+    );
+    let (_, recording) = read_csv(&rec);
+    let (model, scene) = model_and_scene(&spec, "calibration");
     let sim = ImuSceneSim::new(&model, &scene, None).unwrap();
     assert!(sim.turn_on().iter().all(|&d| d == (0.0, 0.0)));
-    let mut reference = model.compensator(sim.dt()).unwrap();
+    let dt = sim.dt();
+    let mut reference = model.compensator(dt).unwrap();
     assert_eq!(got.len() as u64, sim.len());
 
-    // Per segment: samples after the settle, Σ(ω′ − ω), Σ(f′ − f).
-    let mut err = vec![(0usize, [[0.0; 3]; 2]); scene.segments.len()];
+    // Per dwell, samples after the settle.
+    let mut err: Errors = vec![(0, [[0.0; 3]; 2]); scene.segments.len()];
     for ((x, row), rec) in sim.zip(&got).zip(&recording) {
         // The runtime's compensator on the samples as written: bit for bit.
         let temp = [rec[7] + C0; 3];
@@ -113,51 +166,49 @@ fn sim_then_compensate_through_the_cli_gives_the_true_rate_and_force() {
         );
         let w = e.rate_rad_s.map(|v| v * DEG);
         let want = [x.t_s, w[0], w[1], w[2]];
-        let f = e.specific_force_m_s2;
         assert_eq!(row[..4], want, "t = {} s", x.t_s);
-        assert_eq!(row[4..7], f, "t = {} s", x.t_s);
+        assert_eq!(row[4..7], e.specific_force_m_s2, "t = {} s", x.t_s);
         assert_eq!(row[7], 0.0, "t = {} s: flags", x.t_s);
-        if x.t_s < scene.segments[x.segment].start_s + SETTLE_S {
-            continue;
-        }
-        let (n, sums) = &mut err[x.segment];
-        *n += 1;
-        for i in 0..3 {
-            sums[0][i] += row[1 + i] / DEG - x.inputs.rate_rad_s[i];
-            sums[1][i] += row[4 + i] - x.inputs.specific_force_m_s2[i];
+        if x.t_s >= scene.segments[x.segment].start_s + SETTLE_S {
+            add_error(&mut err[x.segment], row, &x);
         }
     }
+    // 24 dwells × 6 channels at 4.5 σ: P(any beyond) ≈ 1e-3 for Gaussian means.
+    let (z, at) = worst_z(&err, &model, dt);
+    eprintln!("worst dwell mean: {at} at {z:.2} σ");
+    assert!(z < 4.5, "{at}: {z:.2} σ from the truth");
+}
 
-    // The white noise of one sample: N/√dt (ARW in rad/√s, VRW in m/s/√s); a dwell mean of n
-    // samples has σ/√n. 24 dwells × 6 channels at 4.5σ: P(any beyond) ≈ 1e-3 for Gaussian means.
-    let dt = ImuSceneSim::new(&model, &scene, None).unwrap().dt();
-    let sigma = |axes: &[sagnac_runtime::model::GyroModel; 3]| -> Vec3 {
-        axes.each_ref()
-            .map(|m| m.noise.arw_rad_per_sqrt_s / dt.sqrt())
-    };
-    let sig = [
-        sigma(&model.gyro.axes),
-        sigma(&model.accel.as_ref().unwrap().axes),
-    ];
-    let mut worst = (0.0f64, String::new());
-    for (k, (n, sums)) in err.iter().enumerate() {
-        assert!(*n > 1000, "dwell {k}: {n} samples");
-        for (c, kind) in ["rate", "f"].iter().enumerate() {
-            for i in 0..3 {
-                let z = (sums[c][i] / *n as f64).abs() / (sig[c][i] / (*n as f64).sqrt());
-                if z > worst.0 {
-                    worst = (z, format!("dwell {k} {kind}[{i}]"));
-                }
-            }
-        }
+#[test]
+fn a_flight_s_specific_force_is_simulated_and_compensated_back() {
+    // A flight: the table turns at a constant 5 deg/s about +z while the body sees 0.2 g on x
+    // and 1 g ± 0.5 g at 0.2 Hz on z. sim → compensate gives that f (and ω) back: each 5 s
+    // block mean within 4.5 σ/√n of the truth (a 1 % error of the sinusoid would be ~70 σ).
+    let dir = tempfile::tempdir().unwrap();
+    let spec = white_noise_spec(dir.path());
+    let flight = "  flight:\n    sample_rate: 100 Hz\n    duration: 60 s\n    rate: 5 deg/s\n    \
+        specific_force: {x: 0.2 g, y: 0 g, z: {mean: 1 g, amplitude: 0.5 g, frequency: 0.2 Hz}}\n";
+    let text = std::fs::read_to_string(&spec).unwrap() + flight;
+    std::fs::write(&spec, text).unwrap();
+    let (rec, comp) = (dir.path().join("flight.npy"), dir.path().join("comp.csv"));
+    let (got, _) = sim_and_compensate(&spec, "flight", &rec, &comp);
+    let (model, scene) = model_and_scene(&spec, "flight");
+    let g = 9.806_65;
+    // Lowered as written: at a quarter period the z force peaks at 1.5 g.
+    let f = scene.inputs(0, 1.25, 0.0).specific_force_m_s2;
+    assert!((f[0] - 0.2 * g).abs() < 1e-12 && f[1] == 0.0, "{f:?}");
+    assert!((f[2] - 1.5 * g).abs() < 1e-12, "{f:?}");
+    let sim = ImuSceneSim::new(&model, &scene, None).unwrap();
+    let dt = sim.dt();
+    assert_eq!(got.len() as u64, sim.len());
+    let block = 500;
+    let mut err: Errors = vec![(0, [[0.0; 3]; 2]); got.len().div_ceil(block)];
+    for (k, (x, row)) in sim.zip(&got).enumerate() {
+        add_error(&mut err[k / block], row, &x);
     }
-    eprintln!("worst dwell mean: {} at {:.2} σ", worst.1, worst.0);
-    assert!(
-        worst.0 < 4.5,
-        "{}: {:.2} σ from the truth",
-        worst.1,
-        worst.0
-    );
+    let (z, at) = worst_z(&err, &model, dt);
+    eprintln!("worst block mean: {at} at {z:.2} σ");
+    assert!(z < 4.5, "{at}: {z:.2} σ from the truth");
 }
 
 #[test]

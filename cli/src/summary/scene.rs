@@ -93,7 +93,7 @@ pub(super) fn scene(o: &mut String, s: &Scene) {
     }
 }
 
-/// An IMU scene's attitude, Earth rate and table axes.
+/// An IMU scene's attitude, Earth rate, table axes and a flight's specific force.
 fn motion(o: &mut String, m: &sagnac_compiler::ir::imu::Motion) {
     let earth = m
         .latitude
@@ -118,6 +118,24 @@ fn motion(o: &mut String, m: &sagnac_compiler::ir::imu::Motion) {
             4,
             "table axis up",
             &format!("per step [{}]; {earth}", poses.join(", ")),
+        );
+    }
+    if let Some(f) = &m.specific_force {
+        let axis = |a: &sagnac_compiler::ir::imu::ForceAxis| {
+            if a.amplitude.si == 0.0 {
+                return a.mean.text.clone();
+            }
+            let (m, amp, fr) = (&a.mean.text, &a.amplitude.text, &a.frequency.text);
+            // An unwritten mean is 0 (its text is empty).
+            let m = if m.is_empty() { "0" } else { m };
+            format!("{m} + {amp} sin(2π·{fr}·t)")
+        };
+        let axes: Vec<String> = f.iter().map(axis).collect();
+        row(
+            o,
+            4,
+            "specific force",
+            &format!("[{}] (body frame)", axes.join(", ")),
         );
     }
 }

@@ -9,16 +9,20 @@ use std::ops::Range;
 use super::reader::{Ctx, Fields};
 use super::value::{Expect, Sign, quantity};
 use crate::front::syntax::{Kind, Node};
-use crate::ir::imu::{Motion, Pose};
+use crate::ir::imu::{ForceAxis, Motion, Pose};
 use crate::ir::{Quantity, RateProfile};
 
 const RATE: Expect = Expect::new("angular rate", "rad/s", "10 deg/s", Sign::Any);
 const ANGLE: Expect = Expect::new("attitude angle", "rad", "10 deg", Sign::Any);
 const LATITUDE: Expect = Expect::new("latitude", "rad", "45 deg", Sign::Any);
 const DWELL: Expect = Expect::new("dwell time", "s", "100 s", Sign::Pos);
+const FORCE: Expect = Expect::new("specific force", "m/s^2", "1 g", Sign::Any);
+const FORCE_FREQUENCY: Expect = Expect::new("frequency", "Hz", "0.5 Hz", Sign::Pos);
+/// Beyond it a specific force is a unit slip (shock tables aside, IMUs range to ±50 g).
+const FORCE_LIMIT_G: f64 = 100.0;
 const TABLE_RATE: Expect = Expect::new("table rate", "rad/s", "10 deg/s", Sign::Pos);
 /// The scene keys only an IMU spec takes.
-pub(super) const IMU_SCENE_KEYS: &[&str] = &["attitude", "latitude", "profile"];
+pub(super) const IMU_SCENE_KEYS: &[&str] = &["attitude", "latitude", "profile", "specific_force"];
 /// The built-in profiles: how many static positions each has.
 const PROFILES: &[(&str, usize)] = &[("six_position", 6), ("twelve_position", 12)];
 const ATTITUDE_HELP: &str = "write `attitude: +z up` (a body axis, signed), or `{roll: 10 deg, pitch: 0 deg, heading: 0 deg}`";
@@ -330,12 +334,84 @@ pub(super) fn motion(
             Some(Some(q))
         }),
     };
+    let specific_force = match f.get("specific_force") {
+        None => Some(None),
+        Some((k, n)) => force(ctx, n, &f.child("specific_force"), k.span.clone(), axes).map(Some),
+    };
     Some(Motion {
         attitude: attitude?,
         latitude: latitude?,
         step_poses,
         profile,
+        specific_force: specific_force?,
     })
+}
+
+/// `specific_force: {x: 0 g, y: 0.2 g, z: {mean: 1 g, amplitude: 0.5 g, frequency: 0.2 Hz}}`:
+/// every axis, each a constant or a mean plus a sinusoid.
+fn force(
+    ctx: &mut Ctx,
+    node: &Node,
+    path: &str,
+    owner: Range<usize>,
+    axes: &[String; 3],
+) -> Option<Vec<ForceAxis>> {
+    let names: Vec<&str> = axes.iter().map(String::as_str).collect();
+    let f = Fields::read(ctx, node, path, owner, &names)?;
+    let out: Vec<Option<ForceAxis>> = (names.iter())
+        .map(|a| {
+            let n = f.req(ctx, a, "1 g")?;
+            force_axis(ctx, n, &f.child(a))
+        })
+        .collect();
+    out.into_iter().collect()
+}
+
+fn force_axis(ctx: &mut Ctx, node: &Node, path: &str) -> Option<ForceAxis> {
+    let zero = || Quantity::default_value(0.0);
+    let axis = if matches!(node.kind, Kind::Map(_)) {
+        let known = ["mean", "amplitude", "frequency"];
+        let f = Fields::read(ctx, node, path, node.span.clone(), &known)?;
+        let q = |ctx: &mut Ctx, key: &str, ex: &Expect| match f.opt(key) {
+            Some(n) => quantity(ctx, n, &f.child(key), ex),
+            None => Some(zero()),
+        };
+        let (mean, amplitude) = (q(ctx, "mean", &FORCE), q(ctx, "amplitude", &FORCE));
+        let frequency = match (f.opt("amplitude"), f.opt("frequency")) {
+            (Some(_), None) => f.req(ctx, "frequency", "0.5 Hz").map(|_| zero()),
+            _ => q(ctx, "frequency", &FORCE_FREQUENCY),
+        };
+        ForceAxis {
+            mean: mean?,
+            amplitude: amplitude?,
+            frequency: frequency?,
+        }
+    } else {
+        ForceAxis {
+            mean: quantity(ctx, node, path, &FORCE)?,
+            amplitude: zero(),
+            frequency: zero(),
+        }
+    };
+    let peak = axis.mean.si.abs() + axis.amplitude.si.abs();
+    let g = sagnac_runtime::imu::scene::STANDARD_GRAVITY;
+    if peak > FORCE_LIMIT_G * g {
+        let span = if node.span.is_empty() {
+            axis.mean.span.clone()
+        } else {
+            node.span.clone()
+        };
+        ctx.error(
+            span,
+            format!(
+                "`{path}` reaches {:.0} g, beyond ±{FORCE_LIMIT_G} g",
+                peak / g
+            ),
+        )
+        .add_help("a specific force in g or m/s^2, e.g. `1 g` or `9.81 m/s^2`");
+        return None;
+    }
+    Some(axis)
 }
 
 /// A single-gyro spec's scene with an IMU key: an error at each.
@@ -357,7 +433,7 @@ pub(super) fn refuse_imu_keys(ctx: &mut Ctx, f: &Fields) -> bool {
 /// A profile's scene must not also give what the profile sets.
 pub(super) fn refuse_with_profile(ctx: &mut Ctx, f: &Fields, profile: Range<usize>) -> bool {
     let mut ok = true;
-    for key in ["duration", "rate", "attitude"] {
+    for key in ["duration", "rate", "attitude", "specific_force"] {
         if let Some((k, _)) = f.get(key) {
             ctx.error(
                 k.span.clone(),

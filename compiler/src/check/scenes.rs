@@ -22,6 +22,7 @@ const SCENE_KEYS: &[&str] = &[
     "attitude",
     "latitude",
     "profile",
+    "specific_force",
 ];
 const SAMPLE_RATE: Expect = Expect::new("sample rate", "Hz", "100 Hz", Sign::Pos);
 const DURATION: Expect = Expect::new("duration", "s", "24 h", Sign::Pos);

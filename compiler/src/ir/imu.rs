@@ -177,6 +177,20 @@ pub struct Motion {
     pub step_poses: Vec<Pose>,
     /// The built-in profile the scene expands (`twelve_position`), if any.
     pub profile: Option<String>,
+    /// A flight's specific force per body axis (in the order of the axes), in place of
+    /// gravity along `up`.
+    pub specific_force: Option<Vec<ForceAxis>>,
+}
+
+/// One body axis of a flight's specific force: `mean + amplitude·sin(2π·frequency·t)`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ForceAxis {
+    /// m/s².
+    pub mean: Quantity,
+    /// m/s² (0 unless written).
+    pub amplitude: Quantity,
+    /// Hz (0 unless written).
+    pub frequency: Quantity,
 }
 
 impl Ir {
@@ -208,6 +222,14 @@ impl Ir {
             segments,
             gravity_m_s2: STANDARD_GRAVITY,
             latitude_rad: motion.latitude.as_ref().map(|q| q.si),
+            specific_force: motion.specific_force.as_ref().map(|f| {
+                let axis = |a: &ForceAxis| sagnac_runtime::imu::scene::ForceAxis {
+                    mean_m_s2: a.mean.si,
+                    amplitude_m_s2: a.amplitude.si,
+                    frequency_hz: a.frequency.si,
+                };
+                [axis(&f[0]), axis(&f[1]), axis(&f[2])]
+            }),
         })
     }
 }

@@ -8,7 +8,8 @@
 //! angle θ since the segment began (`n(θ) = north·cos θ − (up × north)·sin θ`). Rate steps
 //! start segments of their own (the operator re-mounts the unit between steps), so θ is the
 //! step's rate times the time since its start; a sinusoid or table rate is held to one
-//! segment without Earth rate (the compiler refuses a latitude there).
+//! segment without Earth rate (the compiler refuses a latitude there). A flight gives its
+//! specific force per body axis instead of gravity along `up`.
 
 use std::vec::Vec;
 
@@ -42,6 +43,26 @@ pub struct ImuScene {
     pub gravity_m_s2: f64,
     /// Latitude, rad; `None`: no Earth rate.
     pub latitude_rad: Option<f64>,
+    /// A flight's specific force per body axis, in place of gravity along `up`.
+    pub specific_force: Option<[ForceAxis; 3]>,
+}
+
+/// One body axis of a flight's specific force: `mean + amplitude·sin(2π·frequency·t)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ForceAxis {
+    /// m/s².
+    pub mean_m_s2: f64,
+    /// m/s² (0: constant).
+    pub amplitude_m_s2: f64,
+    /// Hz.
+    pub frequency_hz: f64,
+}
+
+impl ForceAxis {
+    fn at(&self, t: f64) -> f64 {
+        let phase = 2.0 * core::f64::consts::PI * self.frequency_hz * t;
+        self.mean_m_s2 + self.amplitude_m_s2 * libm::sin(phase)
+    }
 }
 
 /// The true inputs at one instant, body frame.
@@ -96,6 +117,14 @@ impl ImuScene {
         {
             return bad("Earth rate needs a static, constant or stepped table rate");
         }
+        let finite = |a: &ForceAxis| {
+            [a.mean_m_s2, a.amplitude_m_s2, a.frequency_hz]
+                .iter()
+                .all(|v| v.is_finite())
+        };
+        if self.specific_force.is_some_and(|f| !f.iter().all(finite)) {
+            return bad("a flight's specific force must be finite");
+        }
         Ok(())
     }
 
@@ -115,7 +144,10 @@ impl ImuScene {
         }
         Inputs {
             rate_rad_s: rate,
-            specific_force_m_s2: s.up.map(|u| self.gravity_m_s2 * u),
+            specific_force_m_s2: match &self.specific_force {
+                Some(f) => f.map(|a| a.at(t)),
+                None => s.up.map(|u| self.gravity_m_s2 * u),
+            },
         }
     }
 }
