@@ -556,12 +556,16 @@ fn write_npy(path: &Path, n: usize) {
 fn an_explicit_tau_list_gets_the_time_estimate_and_the_refusal() {
     let d = tmp();
     write_npy(&d.path().join("long.npy"), 3_000_000);
-    // 20,000 τ of 1 … 20000 s at 1 Hz: Σ (N − 2m) ≈ 5.6e10 terms, about 90 s estimated.
+    // 20,000 τ of 1 … 20000 s at 1 Hz by MDEV: Σ 2(N − 3m) ≈ 1.2e11 terms, about 550 s
+    // estimated (OADEV's 6e10 terms would be ≈ 27 s since its all-τ kernel, so accepted; a
+    // longer list would pass the kernel's 128 KiB limit on one argument).
     let list: Vec<String> = (1..=20_000).map(|i| i.to_string()).collect();
     let list = list.join(",");
     let o = run_in(
         d.path(),
-        &["allan", "long.npy", "--rate", "1", "--taus", &list],
+        &[
+            "allan", "long.npy", "--rate", "1", "--kind", "mdev", "--taus", &list,
+        ],
     );
     let (code, out, err) = parts(&o);
     assert_eq!(code, 1, "{out}{err}");

@@ -11,9 +11,9 @@ use crate::error::value_error;
 use crate::input::{RateSlice, rate as rate_input};
 
 /// Seconds of estimator work between two looks at Ctrl-C, by the run-time model of
-/// `analysis::estimated_seconds` (a conservative model: the all-τ pass runs several times
-/// faster on a current machine); below it one pass computes every τ (1e7 samples at octave τ
-/// in one pass).
+/// `analysis::estimated_seconds` (per-kind costs measured on the loaded project VM, so a
+/// slice takes about a second there and less on a free machine); below it one pass computes
+/// every τ (1e7 samples at octave τ in one pass).
 const SLICE_S: f64 = 1.0;
 
 /// The result of `sagnac.allan`: one entry per τ, as arrays.

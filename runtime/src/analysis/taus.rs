@@ -9,9 +9,35 @@ use super::theta::Theta;
 /// Refuse a τ set whose estimated run time exceeds this (seconds).
 pub const ALL_TAUS_LIMIT_S: f64 = 60.0;
 
-/// Cost of one sample-term of an overlapping sum on the reference machine (math-ref §6:
-/// 1.55–1.67 ns measured), used only for the refusal estimate.
-const NS_PER_TERM: f64 = 1.6;
+/// Wall-clock cost of one sample-term of each estimator's sum, ns, used only for the refusal
+/// estimate and the Python Ctrl-C slices. Measured on the shared 2-core project VM, 21 Dec
+/// 2026 20:34–20:40 UTC at load average 8.3–9.0 (the slow end: wall ≈ 2× CPU), with
+/// `sagnac allan r3e5.npy --rate 100 --kind K --taus all --force` (3e5 white-noise samples,
+/// test-profile binary): wall minus the per-τ cost below, over the terms of [`terms_up_to`],
+/// gives OADEV 0.35, OHDEV 0.43, MDEV 3.55, TOTDEV 4.6 ns; each rounded up by ≈ 1.3 so a
+/// busier machine is still not undercounted. MDEV and TOTDEV run the scalar per-τ loops,
+/// not the 16-lane all-τ kernel, hence the tenfold gap. ADEV's N/m strided terms were too few
+/// to time apart from the per-τ cost (its whole run fits that cost): it keeps the former
+/// single figure, 1.6 ns.
+fn ns_per_term(kind: Kind) -> f64 {
+    match kind {
+        Kind::Oadev => 0.45,
+        Kind::Ohdev => 0.55,
+        Kind::Adev => 1.6,
+        Kind::Mdev => 4.6,
+        Kind::Totdev => 6.0,
+    }
+}
+
+/// Wall-clock cost of one τ beyond its sums (interval, noise identification, output row), ns:
+/// the whole ADEV run above, 1.69 s for 150,000 τ, process start and load included, ≤ 11.3 µs
+/// per τ, rounded up.
+const NS_PER_TAU: f64 = 12_000.0;
+
+/// The run-time model: `terms` summed over `taus` averaging factors.
+fn model_seconds(kind: Kind, terms: f64, taus: f64) -> f64 {
+    (terms * ns_per_term(kind) + taus * NS_PER_TAU) * 1e-9
+}
 
 /// Which averaging factors m an analysis evaluates.
 #[derive(Debug, Clone, PartialEq)]
@@ -57,11 +83,12 @@ fn terms_up_to(kind: Kind, n: f64, l: f64) -> f64 {
     t.max(0.0)
 }
 
-/// Estimated seconds to evaluate `ms` on N samples (Σ terms × 1.6 ns).
+/// Estimated seconds to evaluate `ms` on N samples (Σ terms × the kind's cost per term, plus
+/// the cost per τ).
 pub fn estimated_seconds(kind: Kind, n_rate: usize, ms: &[usize]) -> f64 {
     let n = n_rate as f64;
     let terms: f64 = ms.iter().map(|&m| terms_at(kind, n, m as f64)).sum();
-    terms * NS_PER_TERM * 1e-9
+    model_seconds(kind, terms, ms.len() as f64)
 }
 
 /// Refuse evaluating `ms` when it is estimated to take more than [`ALL_TAUS_LIMIT_S`]: every
@@ -131,7 +158,8 @@ pub fn resolve_taus(
         TauSet::All => {
             // Estimate before allocating 1..limit (which could itself be huge), with the
             // cost model of every other τ set ([`estimated_seconds`]).
-            let est = terms_up_to(kind, n_rate as f64, limit as f64) * NS_PER_TERM * 1e-9;
+            let l = limit as f64;
+            let est = model_seconds(kind, terms_up_to(kind, n_rate as f64, l), l);
             if est > ALL_TAUS_LIMIT_S {
                 return Err(AnalysisError::TooSlow {
                     estimated_s: est,
@@ -222,7 +250,7 @@ mod tests {
                 let l = max_m(kind, n);
                 let ms: Vec<usize> = (1..=l).collect();
                 let list = estimated_seconds(kind, n, &ms);
-                let all = terms_up_to(kind, n as f64, l as f64) * NS_PER_TERM * 1e-9;
+                let all = model_seconds(kind, terms_up_to(kind, n as f64, l as f64), l as f64);
                 assert!(
                     all >= list * (1.0 - 1e-12),
                     "{kind:?} N={n}: {all} < {list}"
@@ -239,12 +267,12 @@ mod tests {
         }
     }
 
-    /// An explicit list gets the same refusal as `all`: 20,000 τ on 8.64 M samples (issue 15
-    /// item 8, hours there) is estimated beyond the limit and refused.
+    /// An explicit list gets the same refusal as `all`: 40,000 τ on 8.64 M samples (≈ 84 s
+    /// by the model) is estimated beyond the limit and refused.
     #[test]
     fn every_tau_set_gets_the_time_estimate() {
         let n = 8_640_000;
-        let ms: Vec<usize> = (1..=20_000).map(|i| i * 100).collect();
+        let ms: Vec<usize> = (1..=40_000).map(|i| i * 100).collect();
         match check_time(Kind::Oadev, n, &ms) {
             Err(AnalysisError::TooSlow { estimated_s, .. }) => {
                 assert!(estimated_s > ALL_TAUS_LIMIT_S, "{estimated_s}");
@@ -252,5 +280,23 @@ mod tests {
             other => panic!("{other:?}"),
         }
         assert!(check_time(Kind::Oadev, n, &[1, 2, 4, 8]).is_ok());
+    }
+
+    /// `--taus all` against the measured runs behind [`ns_per_term`]: OADEV on 7e5 samples
+    /// (≈ 5.4× the terms of the 3e5 run that took 9.7 s; the limit is ≈ 7.04e5) is accepted, where the former single
+    /// 1.6 ns refused it; MDEV on 3e5 samples (108 s measured, 48 s by the former model, so
+    /// accepted) and TOTDEV on 3e5 (209 s measured, 72 s by the former model) are refused.
+    #[test]
+    fn all_taus_refusal_follows_the_measured_runs() {
+        let all = |kind, n| resolve_taus(&TauSet::All, n, 0.01, kind).map(|ms| ms.len());
+        assert!(all(Kind::Oadev, 700_000).is_ok());
+        assert!(matches!(
+            all(Kind::Totdev, 300_000),
+            Err(AnalysisError::TooSlow { .. })
+        ));
+        assert!(matches!(
+            all(Kind::Mdev, 300_000),
+            Err(AnalysisError::TooSlow { .. })
+        ));
     }
 }
