@@ -179,11 +179,12 @@ impl Spec {
         let mut cols: [Vec<f64>; 5] = std::array::from_fn(|_| Vec::with_capacity(n));
         let mut saturated: Vec<bool> = Vec::with_capacity(n);
         let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
-        let mut buf = vec![Sample::default(); CHUNK];
-        loop {
-            let k = py.detach(|| {
-                let k = sim.fill_parallel(&mut buf, threads);
-                for s in &buf[..k] {
+        // One pipeline for the whole run (the rows of chunk c are appended while the other
+        // threads generate c + 1); Ctrl-C is looked at after each chunk, the GIL taken back
+        // for just that.
+        py.detach(|| {
+            sim.run_parallel(threads, |chunk: &[Sample]| {
+                for s in chunk {
                     cols[0].push(s.t_s);
                     cols[1].push(s.rate_true_rad_s * DEG);
                     cols[2].push(s.temp_ambient_k - C0);
@@ -191,13 +192,9 @@ impl Spec {
                     cols[4].push(s.u_v);
                     saturated.push(s.saturated);
                 }
-                k
-            });
-            if k == 0 {
-                break;
-            }
-            py.check_signals()?;
-        }
+                Python::attach(|py| py.check_signals())
+            })
+        })?;
         let d = PyDict::new(py);
         let [t, w, ta, tg, u] = cols;
         column(py, &d, "t_s", t)?;
