@@ -219,8 +219,9 @@ fn nan_is_an_error_naming_the_index() {
 fn all_taus_refused_with_estimate() {
     match resolve_taus(&TauSet::All, 10_000_000, 1e-3, Kind::Oadev) {
         Err(AnalysisError::TooSlow { estimated_s, .. }) => {
-            // Σ(N−2m) ≈ N²/4 = 2.5e13 terms × 1.6 ns ≈ 4e4 s.
-            assert!(estimated_s > 3e4 && estimated_s < 5e4, "{estimated_s}");
+            // Σ(N−2m) ≈ N²/4 = 2.5e13 terms × 0.45 ns ≈ 1.1e4 s, plus 12 µs for each of the
+            // 5e6 τ (taus.rs's OADEV cost model).
+            assert!(estimated_s > 1.0e4 && estimated_s < 1.3e4, "{estimated_s}");
         }
         other => panic!("{other:?}"),
     }
