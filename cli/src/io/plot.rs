@@ -13,7 +13,7 @@ use sagnac_runtime::analysis::{AllanPoint, NoiseFit};
 
 use crate::number::{Sig, Style};
 
-/// Legend label of a fitted component ("N" → "N (τ^-1/2)"; GM terms as they come).
+/// Legend label of a fitted component ("N" → "N (τ^-1/2)"; GM and NB terms by their kind).
 fn term_label(name: &str) -> String {
     let slope = match name {
         "Q" => " (τ⁻¹)",
@@ -21,6 +21,7 @@ fn term_label(name: &str) -> String {
         "B" => " (flat)",
         "K" => " (τ^1/2)",
         "R" => " (τ)",
+        "NB" => " (narrow band)",
         _ => " (Gauss–Markov)",
     };
     format!("{name}{slope}")
@@ -611,6 +612,13 @@ mod tests {
         assert_eq!(decade_label(100.0, true), "10²");
         assert_eq!(decade_label(2e-3, true), "");
         assert_eq!(decade_label(2e-3, false), "2.00e-3");
+    }
+
+    #[test]
+    fn components_are_labelled_by_their_kind() {
+        assert_eq!(term_label("N"), "N (τ^-1/2)");
+        assert_eq!(term_label("GM2"), "GM2 (Gauss–Markov)");
+        assert_eq!(term_label("NB"), "NB (narrow band)");
     }
 
     #[test]
